@@ -5,3 +5,33 @@ set_target_properties(headmotion_cli PROPERTIES OUTPUT_NAME headmotion)
 target_compile_options(headmotion_cli PRIVATE ${HEADMOTION_WARNINGS})
 target_compile_definitions(headmotion_cli PRIVATE HEADMOTION_VERSION="${PROJECT_VERSION}")
 target_link_libraries(headmotion_cli PRIVATE headmotion::headmotion CLI11::CLI11 Threads::Threads)
+
+# The built-in default database, built from the shared corpus beside the binary, where
+# `headmotion synth` and `headmotion db info` find it without --db (database/database.h,
+# FindDefaultDatabase).
+option(HEADMOTION_DEFAULT_DB "Build the default motion database from the corpus manifest" ON)
+set(HEADMOTION_CORPUS_MANIFEST "${HEADMOTION_SHARED_DIR}/corpus/manifest.json" CACHE FILEPATH
+    "Corpus manifest the default motion database is built from")
+set(HEADMOTION_DEFAULT_DB_FILE "${CMAKE_CURRENT_BINARY_DIR}/default.hmdb" CACHE INTERNAL
+    "The default motion database in the build tree")
+if(HEADMOTION_DEFAULT_DB AND NOT EXISTS "${HEADMOTION_CORPUS_MANIFEST}")
+  message(WARNING
+    "headmotion: the default motion database is not built: the corpus manifest "
+    "${HEADMOTION_CORPUS_MANIFEST} does not exist.\n"
+    "It is the paired speech and head-motion corpus of the headmotion reference data (a folder "
+    "'shared' beside the source tree, with corpus/manifest.json and the take files it lists). "
+    "Put that folder there, or point the build at any corpus manifest with "
+    "-DHEADMOTION_CORPUS_MANIFEST=/path/to/manifest.json (or -DHEADMOTION_SHARED_DIR=/path/to/shared), "
+    "or turn the database off with -DHEADMOTION_DEFAULT_DB=OFF and pass --db to headmotion synth.")
+elseif(HEADMOTION_DEFAULT_DB)
+  add_custom_command(
+    OUTPUT "${HEADMOTION_DEFAULT_DB_FILE}"
+    COMMAND headmotion_cli db build "${HEADMOTION_CORPUS_MANIFEST}"
+            -o "${HEADMOTION_DEFAULT_DB_FILE}" --quiet
+    DEPENDS headmotion_cli "${HEADMOTION_CORPUS_MANIFEST}"
+    COMMENT "Building the default motion database from ${HEADMOTION_CORPUS_MANIFEST}"
+    VERBATIM)
+  add_custom_target(headmotion_default_db ALL DEPENDS "${HEADMOTION_DEFAULT_DB_FILE}")
+  include(GNUInstallDirs)
+  install(FILES "${HEADMOTION_DEFAULT_DB_FILE}" DESTINATION "${CMAKE_INSTALL_DATADIR}/headmotion")
+endif()

@@ -1,2 +1,3 @@
 headmotion_module(NAME core
-  SOURCES result.cc atomic_file.cc text.cc)
+  SOURCES result.cc atomic_file.cc text.cc parallel.cc
+  PUBLIC_DEPS Threads::Threads)

@@ -148,4 +148,49 @@ Result<HeadTrack> Resample(const HeadTrack& track, double fps) {
   return out;
 }
 
+Result<HeadTrack> SampleTimeline(const HeadTrack& track, double start_time_s, double fps,
+                                 int64_t count) {
+  if (!(fps > 0.0) || !std::isfinite(fps) || !std::isfinite(start_time_s)) {
+    return MakeError(ErrorCode::kInvalidArgument, "sampling rate must be positive");
+  }
+  if (count < 0) return MakeError(ErrorCode::kInvalidArgument, "negative frame count");
+  HeadTrack out;
+  out.fps = fps;
+  out.start_time_s = start_time_s;
+  out.info = track.info;
+  const auto m = static_cast<size_t>(count);
+  out.rotations.assign(m, Eigen::Quaterniond::Identity());
+  if (track.has_translation()) out.translations_m.assign(m, Eigen::Vector3d::Zero());
+  out.valid.assign(m, 0);
+  if (!track.residual_mm.empty()) out.residual_mm.assign(m, 0.0F);
+  const int64_t n = track.size();
+  if (n == 0) return out;
+  // Frame positions within 1e-6 of a source frame snap onto it, so that sampling a track
+  // at its own rate and phase reproduces it exactly.
+  constexpr double kSnap = 1e-6;
+  for (size_t k = 0; k < m; ++k) {
+    const double t = start_time_s + static_cast<double>(k) / fps;
+    double src = (t - track.start_time_s) * track.fps;
+    if (src < -kSnap || src > static_cast<double>(n - 1) + kSnap) continue;
+    src = std::clamp(src, 0.0, static_cast<double>(n - 1));
+    auto i0 = static_cast<int64_t>(std::floor(src + kSnap));
+    i0 = std::min<int64_t>(i0, n - 1);
+    double u = src - static_cast<double>(i0);
+    if (u < kSnap) u = 0.0;
+    const int64_t i1 = u == 0.0 ? i0 : i0 + 1;
+    if (!track.is_valid(i0) || !track.is_valid(i1)) continue;
+    out.rotations[k] = u == 0.0 ? track.rotations[i0]
+                                : track.rotations[i0].slerp(u, track.rotations[i1]).normalized();
+    if (track.has_translation()) {
+      out.translations_m[k] = (1.0 - u) * track.translations_m[i0] + u * track.translations_m[i1];
+    }
+    if (!track.residual_mm.empty()) {
+      out.residual_mm[k] =
+          static_cast<float>((1.0 - u) * track.residual_mm[i0] + u * track.residual_mm[i1]);
+    }
+    out.valid[k] = 1;
+  }
+  return out;
+}
+
 }  // namespace headmotion::motion

@@ -100,5 +100,50 @@ TEST(ValidateTest, RejectsBrokenTracks) {
   (void)kPi;
 }
 
+TEST(SampleTimeline, ReproducesTheTrackAtItsOwnRateAndInterpolatesBetween) {
+  HeadTrack t;
+  t.fps = 30.0;
+  t.start_time_s = 0.5;
+  for (int i = 0; i < 31; ++i) {
+    t.rotations.push_back(FromYawPitchRoll({0.01 * i, 0.0, 0.0}));
+    t.translations_m.emplace_back(0.001 * i, 0.0, 0.0);
+  }
+  Result<HeadTrack> same = SampleTimeline(t, 0.5, 30.0, 31);
+  ASSERT_TRUE(same.ok());
+  for (int i = 0; i < 31; ++i) {
+    EXPECT_TRUE(same->is_valid(i));
+    EXPECT_EQ(same->rotations[i].coeffs(), t.rotations[i].coeffs());
+  }
+  // 120 Hz from 0.4 s: frames before 0.5 s and after 1.5 s have no sample.
+  Result<HeadTrack> fine = SampleTimeline(t, 0.4, 120.0, 150);
+  ASSERT_TRUE(fine.ok());
+  EXPECT_EQ(fine->valid.size(), 150u);
+  for (int k = 0; k < 150; ++k) {
+    const double time = 0.4 + k / 120.0;
+    const bool inside = time >= 0.5 - 1e-9 && time <= 1.5 + 1e-9;
+    EXPECT_EQ(fine->is_valid(k), inside) << k;
+    if (!inside) continue;
+    EXPECT_NEAR(ToYawPitchRoll(fine->rotations[k]).yaw, 0.01 * (time - 0.5) * 30.0, 1e-9) << k;
+    EXPECT_NEAR(fine->translations_m[k].x(), 0.001 * (time - 0.5) * 30.0, 1e-12) << k;
+  }
+  EXPECT_FALSE(SampleTimeline(t, 0.0, 0.0, 3).ok());
+  EXPECT_FALSE(SampleTimeline(t, 0.0, 120.0, -1).ok());
+}
+
+TEST(SampleTimeline, FramesBlendingAGapHaveNoSample) {
+  HeadTrack t;
+  t.fps = 10.0;
+  for (int i = 0; i < 10; ++i) t.rotations.push_back(Eigen::Quaterniond::Identity());
+  t.valid.assign(10, 1);
+  t.valid[4] = 0;
+  Result<HeadTrack> s = SampleTimeline(t, 0.0, 40.0, 37);
+  ASSERT_TRUE(s.ok());
+  for (int k = 0; k < 37; ++k) {
+    const double src = k / 4.0;  // Source frame position.
+    const bool touches = src > 3.0 && src < 5.0;
+    EXPECT_EQ(s->is_valid(k), !touches) << k;
+  }
+}
+
 }  // namespace
 }  // namespace headmotion::motion

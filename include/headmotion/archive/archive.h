@@ -190,6 +190,8 @@ class Archive {
   uint64_t file_size() const { return size_; }
   // True when the data is a read-only mapping of the file rather than a copy.
   bool is_mapped() const { return data_.get_deleter().mapped; }
+  // The whole validated file image (e.g. to save an archive built in memory).
+  std::span<const std::byte> image() const { return {data_.get(), static_cast<size_t>(size_)}; }
   // In file order.
   const std::vector<SectionInfo>& sections() const { return sections_; }
   // nullptr when there is no section of that name.

@@ -89,4 +89,12 @@ GapReport FillGaps(HeadTrack& track, double max_gap_s);
 // shortest arc). Invalid frames stay invalid at the new rate. Fails on fps <= 0.
 Result<HeadTrack> Resample(const HeadTrack& track, double fps);
 
+// Samples the track at `count` frames of rate `fps` whose first frame lies at `start_time_s`
+// on the track's timeline (e.g. the frame centres of a pitch track): slerp between the two
+// neighbouring frames. A frame outside the track's span [start, start + (n - 1) / fps], or
+// blending an invalid frame, is invalid in the result (which always has a validity mask).
+// Fails on fps <= 0 or count < 0.
+Result<HeadTrack> SampleTimeline(const HeadTrack& track, double start_time_s, double fps,
+                                 int64_t count);
+
 }  // namespace headmotion::motion

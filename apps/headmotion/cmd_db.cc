@@ -1,0 +1,105 @@
+// `headmotion db build MANIFEST [-o DB] [--no-mirror] [--exclude ID...] [--jobs N]`
+// `headmotion db info [DB] [--json]`
+// Builds a motion database from a corpus manifest; describes one (the default without DB).
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "command.h"
+#include "headmotion/core/text.h"
+#include "headmotion/corpus/manifest.h"
+#include "headmotion/database/build.h"
+#include "headmotion/database/database.h"
+#include "headmotion/database/summary.h"
+
+namespace {
+
+using namespace headmotion;
+
+struct DbArgs {
+  CLI::App* build = nullptr;
+  CLI::App* info = nullptr;
+  std::string manifest;
+  std::string output = "motion.hmdb";
+  std::vector<std::string> exclude;
+  bool no_mirror = false;
+  bool quiet = false;
+  int jobs = 0;
+  std::string database;
+  bool json = false;
+};
+
+int RunBuild(const DbArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
+  Result<corpus::Manifest> manifest = corpus::ReadManifest(args.manifest);
+  if (!manifest) return cli::ReportError(manifest.error());
+  database::BuildParams params;
+  params.mirror = !args.no_mirror;
+  database::BuildOptions options;
+  options.jobs = args.jobs;
+  options.exclude = args.exclude;
+  const bool terminal = isatty(STDERR_FILENO) != 0 && !args.quiet;
+  if (terminal) {
+    options.progress = [](const database::BuildProgress& p) {
+      std::fprintf(stderr, "\r\033[K[%zu/%zu] analysed %s", p.done, p.total, p.take_id.c_str());
+      if (p.done == p.total) std::fputs("\r\033[K", stderr);
+      std::fflush(stderr);
+    };
+  }
+  Result<database::BuildResult> built = database::BuildDatabase(*manifest, params, options);
+  if (!built) return cli::ReportError(built.error());
+  Status saved = built->database.Save(args.output);
+  if (!saved) return cli::ReportError(saved.error());
+  if (!args.quiet) {
+    for (const std::string& note : built->notes) std::cerr << "headmotion: note: " << note << "\n";
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!args.quiet) {
+    const database::Database& db = built->database;
+    std::cout << "built " << args.output << ": " << db.take_count() << " takes, "
+              << db.phrase_count() << " phrases, " << db.segment_count() << " segments in "
+              << FormatDouble(seconds, 3) << " s\n";
+  }
+  return 0;
+}
+
+int RunInfo(const DbArgs& args) {
+  std::string path = args.database;
+  if (path.empty()) {
+    Result<std::string> found = database::FindDefaultDatabase();
+    if (!found) return cli::ReportError(found.error());
+    path = *found;
+  }
+  Result<database::Database> db = database::Database::Open(path);
+  if (!db) return cli::ReportError(db.error());
+  const database::DatabaseSummary summary = database::Summarize(*db);
+  std::cout << (args.json ? database::SummaryToJson(*db, summary)
+                          : database::FormatSummary(*db, summary));
+  return 0;
+}
+
+}  // namespace
+
+HM_REGISTER_COMMAND(db, [](CLI::App& app) -> headmotion::cli::CommandRunner {
+  auto args = std::make_shared<DbArgs>();
+  auto* db = app.add_subcommand("db", "Build or describe a motion database");
+  db->require_subcommand(1);
+  args->build = db->add_subcommand("build", "Build a motion database from a corpus manifest");
+  args->build->add_option("manifest", args->manifest, "Corpus manifest (JSON)")->required();
+  args->build->add_option("-o,--output", args->output, "Database file to write")
+      ->capture_default_str();
+  args->build->add_option("--exclude", args->exclude, "Leave out these take ids");
+  args->build->add_flag("--no-mirror", args->no_mirror, "Do not add mirrored copies of the takes");
+  args->build->add_option("-j,--jobs", args->jobs, "Analysis threads (0 = one per core)")
+      ->check(CLI::NonNegativeNumber);
+  args->build->add_flag("-q,--quiet", args->quiet, "No progress and no summary line");
+  args->info = db->add_subcommand("info", "Describe a motion database");
+  args->info->add_option("database", args->database,
+                         "Database file (default: the built-in database)");
+  args->info->add_flag("--json", args->json, "Print the summary as JSON");
+  return [args] { return args->build->parsed() ? RunBuild(*args) : RunInfo(*args); };
+});

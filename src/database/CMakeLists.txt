@@ -1,0 +1,5 @@
+headmotion_module(NAME database
+  SOURCES database.cc sections.cc build.cc summary.cc
+  PUBLIC_DEPS headmotion::archive headmotion::prosody headmotion::corpus headmotion::audio
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(headmotion_database PRIVATE HEADMOTION_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,360 @@
+#include "headmotion/database/build.h"
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "database/sections.h"
+#include "headmotion/audio/decode.h"
+#include "headmotion/core/parallel.h"
+#include "headmotion/core/text.h"
+#include "headmotion/prosody/features.h"
+
+#ifndef HEADMOTION_VERSION
+#define HEADMOTION_VERSION "unknown"
+#endif
+
+namespace headmotion::database {
+
+namespace {
+
+std::string Seconds(double s) { return FormatDouble(s, 3) + " s"; }
+
+// Mean pose over the frames with a sample: quaternions sign-aligned to the first and
+// normalised (adequate for the small spread of head orientations), translations averaged.
+Pose NeutralPose(const motion::HeadTrack& track) {
+  Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Quaterniond> first;
+  int64_t n = 0;
+  for (int64_t i = 0; i < track.size(); ++i) {
+    if (!track.is_valid(i)) continue;
+    Eigen::Quaterniond q = track.rotations[static_cast<size_t>(i)];
+    if (!first) first = q;
+    if (q.dot(*first) < 0.0) q.coeffs() = -q.coeffs();
+    sum += Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+    if (track.has_translation()) translation += track.translations_m[static_cast<size_t>(i)];
+    ++n;
+  }
+  Pose pose;
+  if (n == 0 || sum.norm() == 0.0) return pose;
+  sum.normalize();
+  pose.rotation = Eigen::Quaternionf(static_cast<float>(sum[0]), static_cast<float>(sum[1]),
+                                     static_cast<float>(sum[2]), static_cast<float>(sum[3]));
+  pose.translation = (translation / static_cast<double>(n)).cast<float>();
+  return pose;
+}
+
+// Angular velocity (rad/s) taking q0 to q1 in `dt` seconds: q1 = exp(w dt / 2) q0.
+Eigen::Vector3d AngularVelocity(const Eigen::Quaterniond& q0, const Eigen::Quaterniond& q1,
+                                double dt) {
+  Eigen::Quaterniond d = q1 * q0.conjugate();
+  if (d.w() < 0.0) d.coeffs() = -d.coeffs();
+  const Eigen::AngleAxisd aa(d.normalized());
+  return aa.axis() * (aa.angle() / dt);
+}
+
+// Pose and velocity at frame `at` of the take, the velocity from the frames `from` -> `to`.
+void PutBoundary(const motion::HeadTrack& m, int64_t at, int64_t from, int64_t to, double step_s,
+                 std::vector<float>& out) {
+  const auto k = static_cast<size_t>(at);
+  const Eigen::Quaterniond& q = m.rotations[k];
+  const Eigen::Vector3d t = m.has_translation() ? m.translations_m[k] : Eigen::Vector3d::Zero();
+  Eigen::Vector3d w = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero();
+  if (to > from) {
+    const double dt = static_cast<double>(to - from) * step_s;
+    const auto a = static_cast<size_t>(from), b = static_cast<size_t>(to);
+    w = AngularVelocity(m.rotations[a], m.rotations[b], dt);
+    if (m.has_translation()) v = (m.translations_m[b] - m.translations_m[a]) / dt;
+  }
+  for (double x : {q.w(), q.x(), q.y(), q.z(), t.x(), t.y(), t.z(), w.x(), w.y(), w.z(), v.x(),
+                   v.y(), v.z()}) {
+    out.push_back(static_cast<float>(x));
+  }
+}
+
+TakeInfo InfoOf(const corpus::Take& take) {
+  TakeInfo info;
+  info.id = take.id;
+  info.source_id = take.id;
+  info.speaker = take.speaker;
+  info.audio = take.audio_path;
+  info.motion = take.motion_path;
+  info.motion_format = take.motion_format_name;
+  info.license = take.license;
+  info.source = take.source;
+  info.capture = take.capture;
+  return info;
+}
+
+}  // namespace
+
+Result<AnalyzedTake> AnalyzeRecording(const std::string& audio_path, const motion::HeadTrack& track,
+                                      TakeInfo info, const BuildParams& params) {
+  HM_RETURN_IF_ERROR(params.Validate());
+  Result<audio::Signal> signal = audio::DecodeMono(audio_path);
+  if (!signal) return signal.error();
+  Result<pitch::PitchTrack> pitch = pitch::TrackPitch(*signal, params.pitch);
+  if (!pitch) return pitch.error().InFile(audio_path);
+  Result<prosody::Segmentation> seg = prosody::SegmentPitch(*pitch, params.segmentation);
+  if (!seg) return seg.error().InFile(audio_path);
+  HM_RETURN_IF_ERROR(motion::Validate(track));
+
+  AnalyzedTake out{.info = std::move(info),
+                   .pitch = std::move(*pitch),
+                   .segmentation = std::move(*seg),
+                   .motion = {},
+                   .notes = {}};
+  out.info.audio_duration_s = signal->duration_s();
+  out.info.first_frame_time_s = out.pitch.grid.first_time_s;
+  out.info.frame_step_s = out.pitch.grid.step_s;
+  out.info.has_translation = track.has_translation();
+
+  motion::HeadTrack filled = track;
+  if (filled.valid.empty()) filled.valid.assign(filled.rotations.size(), 1);
+  const motion::GapReport gaps = motion::FillGaps(filled, params.max_motion_gap_s);
+  int64_t long_gap_frames = 0;
+  for (const motion::Gap& g : gaps.remaining) long_gap_frames += g.frame_count;
+  if (long_gap_frames > 0) {
+    out.notes.push_back(std::to_string(gaps.remaining.size()) + " motion gap(s) longer than " +
+                        Seconds(params.max_motion_gap_s) + " (" +
+                        Seconds(static_cast<double>(long_gap_frames) / filled.fps) + ") left out");
+  }
+  Result<motion::HeadTrack> sampled = motion::SampleTimeline(
+      filled, out.pitch.grid.first_time_s, 1.0 / out.pitch.grid.step_s, out.pitch.grid.count);
+  if (!sampled) return sampled.error().InFile(track.info.source_file);
+  out.motion = std::move(*sampled);
+  int64_t with_motion = 0;
+  for (uint8_t v : out.motion.valid) with_motion += v;
+  out.info.motion_frames = with_motion;
+  if (with_motion == 0) {
+    return MakeError(ErrorCode::kData, track.info.source_file, "",
+                     "the motion does not overlap the audio " + audio_path +
+                         " (check the take's audio_offset_s)");
+  }
+  const double covered =
+      static_cast<double>(with_motion) / static_cast<double>(out.pitch.grid.count);
+  if (covered < 0.99) {
+    out.notes.push_back("motion covers " + FormatDouble(100.0 * covered, 3) + " % of the audio");
+  }
+  return out;
+}
+
+Result<AnalyzedTake> AnalyzeTake(const corpus::Manifest& manifest, const corpus::Take& take,
+                                 const BuildParams& params) {
+  Result<motion::HeadTrack> track = corpus::ImportTakeMotion(manifest, take);
+  if (!track) return track.error();
+  Result<AnalyzedTake> analyzed = AnalyzeRecording(take.audio_path, *track, InfoOf(take), params);
+  if (!analyzed) return analyzed.error();
+  for (const std::string& note : track->info.notes) analyzed->notes.push_back(note);
+  return analyzed;
+}
+
+Result<Database> AssembleDatabase(const std::vector<const AnalyzedTake*>& inputs,
+                                  const BuildParams& params, const BuildSource& source) {
+  HM_RETURN_IF_ERROR(params.Validate());
+  if (inputs.empty()) return MakeError(ErrorCode::kData, "no takes to build a database from");
+
+  // Database-wide: contour length and feature normaliser.
+  std::vector<const prosody::Segmentation*> segmentations;
+  std::vector<prosody::PhraseFeatures> all_features;
+  std::set<std::string> ids;
+  for (const AnalyzedTake* t : inputs) {
+    if (std::abs(t->pitch.grid.step_s - params.pitch.time_step_s) > 1e-12 ||
+        t->motion.size() != t->pitch.grid.count) {
+      return MakeError(ErrorCode::kInvalidArgument, t->info.audio, "",
+                       "take analysed with other parameters");
+    }
+    for (const std::string& id : {t->info.id, t->info.id + "~mirror"}) {
+      if (!ids.insert(id).second) {
+        return MakeError(ErrorCode::kInvalidArgument, "duplicate take id '" + id + "'");
+      }
+    }
+    segmentations.push_back(&t->segmentation);
+    for (const prosody::PhraseFeatures& f : prosody::AllPhraseFeatures(t->segmentation)) {
+      all_features.push_back(f);
+    }
+  }
+  if (all_features.empty()) {
+    return MakeError(ErrorCode::kData, "no voiced speech in any take: the database would be empty");
+  }
+  BuildInfo build;
+  build.params = params;
+  build.frame_rate_hz = 1.0 / params.pitch.time_step_s;
+  build.contour_length =
+      std::max(1, static_cast<int>(std::lround(prosody::MeanVoicedFrames(segmentations))));
+  Result<prosody::FeatureNormalizer> normalizer = prosody::FeatureNormalizer::Fit(all_features);
+  if (!normalizer) return normalizer.error();
+  build.normalizer = *normalizer;
+  build.manifest = source.manifest;
+  build.manifest_name = source.manifest_name;
+  build.tool_version = HEADMOTION_VERSION;
+
+  std::vector<TakeInfo> takes;
+  std::vector<int64_t> take_ranges;
+  std::vector<double> take_times;
+  std::vector<float> take_neutral, rotation, translation, f0, intensity, contour, boundary;
+  std::vector<uint8_t> valid, segment_flags;
+  std::vector<int64_t> phrase_take, phrase_range, segment_range;
+  std::vector<double> phrase_features;
+  int64_t frame_sum = 0, phrase_sum = 0, segment_sum = 0;
+
+  auto add_take = [&](const AnalyzedTake& a, const motion::HeadTrack& m, bool mirrored) {
+    TakeInfo info = a.info;
+    info.mirrored = mirrored;
+    if (mirrored) info.id = a.info.id + "~mirror";
+    const prosody::Segmentation& seg = a.segmentation;
+    const int64_t frames = a.pitch.grid.count;
+    info.frame_begin = frame_sum;
+    info.frame_count = frames;
+    info.first_phrase = phrase_sum;
+    info.phrase_count = static_cast<int64_t>(seg.phrases().size());
+    info.first_segment = segment_sum;
+    info.segment_count = static_cast<int64_t>(seg.segments().size());
+    info.neutral = NeutralPose(m);
+    const int64_t take_index = static_cast<int64_t>(takes.size());
+    for (int64_t v : {info.frame_begin, info.frame_count, info.first_phrase, info.phrase_count,
+                      info.first_segment, info.segment_count, info.motion_frames}) {
+      take_ranges.push_back(v);
+    }
+    take_times.push_back(info.first_frame_time_s);
+    take_times.push_back(info.audio_duration_s);
+    for (float v : {info.neutral.rotation.w(), info.neutral.rotation.x(), info.neutral.rotation.y(),
+                    info.neutral.rotation.z(), info.neutral.translation.x(),
+                    info.neutral.translation.y(), info.neutral.translation.z()}) {
+      take_neutral.push_back(v);
+    }
+    for (int64_t i = 0; i < frames; ++i) {
+      const auto k = static_cast<size_t>(i);
+      const bool has = m.valid[k] != 0;
+      const Eigen::Quaterniond q = has ? m.rotations[k] : Eigen::Quaterniond::Identity();
+      const Eigen::Vector3d t =
+          has && m.has_translation() ? m.translations_m[k] : Eigen::Vector3d::Zero();
+      for (double v : {q.w(), q.x(), q.y(), q.z()}) rotation.push_back(static_cast<float>(v));
+      for (double v : {t.x(), t.y(), t.z()}) translation.push_back(static_cast<float>(v));
+      valid.push_back(has ? 1 : 0);
+      f0.push_back(static_cast<float>(seg.pitch().f0_hz(i)));
+      intensity.push_back(static_cast<float>(a.pitch.frames[k].intensity_db));
+    }
+    const std::vector<prosody::PhraseFeatures> features = prosody::AllPhraseFeatures(seg);
+    for (size_t p = 0; p < seg.phrases().size(); ++p) {
+      const prosody::Phrase& ph = seg.phrases()[p];
+      phrase_take.push_back(take_index);
+      for (int64_t v : {segment_sum + ph.first_segment, ph.segment_count, ph.begin, ph.end}) {
+        phrase_range.push_back(v);
+      }
+      for (double v : features[p].values) phrase_features.push_back(v);
+      for (int64_t s = ph.first_segment; s < ph.first_segment + ph.segment_count; ++s) {
+        const prosody::Segment& sg = seg.segments()[static_cast<size_t>(s)];
+        for (int64_t v :
+             {take_index, phrase_sum + static_cast<int64_t>(p), sg.begin, sg.voiced_end, sg.end}) {
+          segment_range.push_back(v);
+        }
+        bool complete = true;
+        for (int64_t i = sg.begin; i < sg.end && complete; ++i) {
+          complete = m.valid[static_cast<size_t>(i)] != 0;
+        }
+        segment_flags.push_back(complete ? kMotionComplete : 0);
+        const prosody::SegmentFeatures sf =
+            prosody::SegmentFeaturesOf(seg, static_cast<size_t>(s), build.contour_length);
+        for (double v : sf.contour) contour.push_back(static_cast<float>(v));
+        const int64_t w = std::min<int64_t>(params.velocity_frames, sg.length() - 1);
+        PutBoundary(m, sg.begin, sg.begin, sg.begin + w, a.pitch.grid.step_s, boundary);
+        PutBoundary(m, sg.end - 1, sg.end - 1 - w, sg.end - 1, a.pitch.grid.step_s, boundary);
+      }
+    }
+    frame_sum += frames;
+    phrase_sum += info.phrase_count;
+    segment_sum += info.segment_count;
+    takes.push_back(std::move(info));
+  };
+  for (const AnalyzedTake* t : inputs) {
+    add_take(*t, t->motion, false);
+    if (params.mirror) add_take(*t, motion::Mirror(t->motion), true);
+  }
+  bool any_usable = false;
+  for (uint8_t f : segment_flags) any_usable = any_usable || (f & kMotionComplete) != 0;
+  if (!any_usable) {
+    return MakeError(ErrorCode::kData, "no segment has complete head motion");
+  }
+
+  std::vector<double> normalizer_values(build.normalizer.mean.begin(), build.normalizer.mean.end());
+  normalizer_values.insert(normalizer_values.end(), build.normalizer.scale.begin(),
+                           build.normalizer.scale.end());
+  archive::ArchiveWriter writer(kMagic, kFormatVersion);
+  HM_RETURN_IF_ERROR(writer.AddText(kBuildSection, BuildInfoToJson(build)));
+  HM_RETURN_IF_ERROR(writer.AddText(kTakesSection, TakesToJson(takes)));
+  HM_RETURN_IF_ERROR(writer.Add(kTakeRanges, std::span<const int64_t>(take_ranges)));
+  HM_RETURN_IF_ERROR(writer.Add(kTakeTimes, std::span<const double>(take_times)));
+  HM_RETURN_IF_ERROR(writer.Add(kTakeNeutral, std::span<const float>(take_neutral)));
+  HM_RETURN_IF_ERROR(writer.Add(kNormalizer, std::span<const double>(normalizer_values)));
+  HM_RETURN_IF_ERROR(writer.Add(kFrameRotation, std::span<const float>(rotation)));
+  HM_RETURN_IF_ERROR(writer.Add(kFrameTranslation, std::span<const float>(translation)));
+  HM_RETURN_IF_ERROR(writer.Add(kFrameValid, std::span<const uint8_t>(valid)));
+  HM_RETURN_IF_ERROR(writer.Add(kFrameF0, std::span<const float>(f0)));
+  HM_RETURN_IF_ERROR(writer.Add(kFrameIntensity, std::span<const float>(intensity)));
+  HM_RETURN_IF_ERROR(writer.Add(kPhraseTake, std::span<const int64_t>(phrase_take)));
+  HM_RETURN_IF_ERROR(writer.Add(kPhraseRange, std::span<const int64_t>(phrase_range)));
+  HM_RETURN_IF_ERROR(writer.Add(kPhraseFeatures, std::span<const double>(phrase_features)));
+  HM_RETURN_IF_ERROR(writer.Add(kSegmentRange, std::span<const int64_t>(segment_range)));
+  HM_RETURN_IF_ERROR(writer.Add(kSegmentFlags, std::span<const uint8_t>(segment_flags)));
+  HM_RETURN_IF_ERROR(writer.Add(kSegmentContour, std::span<const float>(contour)));
+  HM_RETURN_IF_ERROR(writer.Add(kSegmentBoundary, std::span<const float>(boundary)));
+  const std::string image = writer.Encode();
+  Result<archive::Archive> a = archive::Archive::FromBytes(
+      image, ArchiveFormatOf(),
+      "<database built from " + (source.manifest.empty() ? "memory" : source.manifest) + ">");
+  if (!a) return a.error();
+  return Database::FromArchive(std::move(*a));
+}
+
+Result<BuildResult> BuildDatabase(const corpus::Manifest& manifest, const BuildParams& params,
+                                  const BuildOptions& options) {
+  HM_RETURN_IF_ERROR(params.Validate());
+  std::vector<std::string> notes;
+  const std::set<std::string> excluded(options.exclude.begin(), options.exclude.end());
+  std::vector<const corpus::Take*> selected;
+  for (const corpus::Take& take : manifest.takes) {
+    const bool out = excluded.count(take.id) > 0 ||
+                     (!take.duplicate_of.empty() && excluded.count(take.duplicate_of) > 0);
+    if (out) continue;
+    if (!take.duplicate_of.empty()) {
+      notes.push_back(take.id + ": skipped, a duplicate of " + take.duplicate_of);
+      continue;
+    }
+    selected.push_back(&take);
+  }
+  for (const std::string& id : options.exclude) {
+    if (manifest.Find(id) == nullptr) {
+      return MakeError(ErrorCode::kNotFound, manifest.path, "",
+                       "no take '" + id + "' to leave out");
+    }
+  }
+  if (selected.empty()) {
+    return MakeError(ErrorCode::kData, manifest.path, "", "no takes left to build from");
+  }
+  std::vector<std::optional<Result<AnalyzedTake>>> analyzed(selected.size());
+  size_t done = 0;
+  ParallelFor(
+      selected.size(), options.jobs,
+      [&](size_t i) { analyzed[i] = AnalyzeTake(manifest, *selected[i], params); },
+      [&](size_t i) {
+        ++done;
+        if (options.progress) options.progress({done, selected.size(), selected[i]->id});
+      });
+  std::vector<const AnalyzedTake*> takes;
+  for (size_t i = 0; i < selected.size(); ++i) {
+    const Result<AnalyzedTake>& a = *analyzed[i];
+    if (!a) return a.error();
+    takes.push_back(&*a);
+    for (const std::string& note : a->notes) notes.push_back(selected[i]->id + ": " + note);
+  }
+  std::error_code ec;
+  const std::filesystem::path where = std::filesystem::weakly_canonical(manifest.path, ec);
+  Result<Database> db =
+      AssembleDatabase(takes, params, {ec ? manifest.path : where.string(), manifest.name});
+  if (!db) return db.error();
+  return BuildResult{std::move(*db), std::move(notes)};
+}
+
+}  // namespace headmotion::database
