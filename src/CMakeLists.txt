@@ -1,5 +1,5 @@
 # One static library per pipeline stage; each depends only on the stages above it:
-#   core -> audio -> pitch -> prosody -> motion -> corpus -> database -> (synthesis)
+#   core -> audio -> pitch -> prosody -> motion -> corpus -> database -> synthesis
 # archive (the binary container the database is stored in) depends only on core.
 add_subdirectory(core)
 add_subdirectory(archive)
@@ -9,6 +9,7 @@ add_subdirectory(prosody)
 add_subdirectory(motion)
 add_subdirectory(corpus)
 add_subdirectory(database)
+add_subdirectory(synthesis)
 
 # The umbrella target: link headmotion::headmotion to get every stage.
 add_library(headmotion INTERFACE)

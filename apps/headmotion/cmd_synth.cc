@@ -1,0 +1,241 @@
+// `headmotion synth AUDIO... [-o OUT] [--db DB] [--fps F] [--seed S] [--variants K]
+//  [--intensity X] [--still] [--no-translation] [--explain FILE.json] [--format EXT] [--jobs N]`
+// Speech in, head motion out. One input: OUT is the motion file (default <stem>.bvh). Several
+// inputs, a directory, or --variants > 1: OUT is a folder (default .) receiving
+// <stem>[-<k>].<format> per input and variant. Inputs are processed in parallel; a file that
+// fails is reported and skipped, the others are still written.
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+
+#include "command.h"
+#include "headmotion/core/atomic_file.h"
+#include "headmotion/core/parallel.h"
+#include "headmotion/core/text.h"
+#include "headmotion/database/database.h"
+#include "headmotion/synthesis/synthesize.h"
+#include "motion_writer.h"
+
+namespace {
+
+using namespace headmotion;
+namespace fs = std::filesystem;
+
+struct SynthArgs {
+  std::vector<std::string> inputs;
+  std::string output;
+  std::string database;
+  std::string explain;
+  std::string format = "bvh";
+  double fps = 30.0;
+  uint64_t seed = 0;
+  int variants = 1;
+  double intensity = 1.0;
+  bool still = false;
+  bool no_translation = false;
+  bool quiet = false;
+  int jobs = 0;
+};
+
+bool IsAudioFile(const fs::path& p) {
+  static const std::set<std::string> kExtensions = {".wav", ".flac", ".ogg",  ".oga", ".opus",
+                                                    ".mp3", ".aif",  ".aiff", ".au",  ".caf"};
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  return kExtensions.count(ext) > 0;
+}
+
+struct Job {
+  std::string audio;
+  std::string output;
+  std::string explain;
+  uint64_t seed = 0;
+};
+
+Result<std::vector<Job>> PlanJobs(const SynthArgs& args) {
+  std::vector<std::string> audio;
+  bool batch = args.inputs.size() > 1 || args.variants > 1;
+  for (const std::string& in : args.inputs) {
+    std::error_code ec;
+    if (fs::is_directory(in, ec)) {
+      batch = true;
+      std::vector<std::string> found;
+      for (const fs::directory_entry& e : fs::directory_iterator(in, ec)) {
+        if (e.is_regular_file() && IsAudioFile(e.path())) found.push_back(e.path().string());
+      }
+      if (ec) return MakeError(ErrorCode::kIo, in, "", "cannot list the folder: " + ec.message());
+      if (found.empty())
+        return MakeError(ErrorCode::kNotFound, in, "", "no audio files in the folder");
+      std::sort(found.begin(), found.end());
+      audio.insert(audio.end(), found.begin(), found.end());
+    } else {
+      audio.push_back(in);
+    }
+  }
+  std::vector<Job> jobs;
+  if (!batch) {
+    Job j;
+    j.audio = audio.front();
+    j.output =
+        args.output.empty() ? fs::path(j.audio).stem().string() + "." + args.format : args.output;
+    j.explain = args.explain;
+    j.seed = args.seed;
+    jobs.push_back(j);
+    return jobs;
+  }
+  const fs::path out_dir = args.output.empty() ? fs::path(".") : fs::path(args.output);
+  std::error_code ec;
+  if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
+    return MakeError(ErrorCode::kInvalidArgument, out_dir.string(), "",
+                     "with several inputs or variants, -o names a folder, not a file");
+  }
+  std::set<std::string> names;
+  for (const std::string& a : audio) {
+    for (int v = 0; v < args.variants; ++v) {
+      const std::string stem =
+          fs::path(a).stem().string() + (args.variants > 1 ? "-" + std::to_string(v + 1) : "");
+      if (!names.insert(stem).second) {
+        return MakeError(ErrorCode::kInvalidArgument, a, "",
+                         "two inputs would write " + stem + "." + args.format + "; rename one");
+      }
+      Job j;
+      j.audio = a;
+      j.output = (out_dir / (stem + "." + args.format)).string();
+      if (!args.explain.empty())
+        j.explain = (fs::path(args.explain) / (stem + ".explain.json")).string();
+      j.seed = args.seed + static_cast<uint64_t>(v);
+      jobs.push_back(j);
+    }
+  }
+  return jobs;
+}
+
+int Run(const SynthArgs& args) {
+  // The output format is checked before any work.
+  Result<std::vector<Job>> jobs = PlanJobs(args);
+  if (!jobs) return cli::ReportError(jobs.error());
+  for (const Job& j : *jobs) {
+    Status ok = cli::CheckMotionOutput(j.output);
+    if (!ok) return cli::ReportError(ok.error());
+  }
+  std::string db_path = args.database;
+  if (db_path.empty()) {
+    Result<std::string> found = database::FindDefaultDatabase();
+    if (!found) return cli::ReportError(found.error());
+    db_path = *found;
+  }
+  Result<database::Database> db = database::Database::Open(db_path);
+  if (!db) return cli::ReportError(db.error());
+  const bool batch = jobs->size() > 1;
+  if (batch) {
+    std::set<fs::path> folders;
+    for (const Job& j : *jobs) {
+      folders.insert(fs::path(j.output).parent_path());
+      if (!j.explain.empty()) folders.insert(fs::path(j.explain).parent_path());
+    }
+    for (const fs::path& f : folders) {
+      std::error_code ec;
+      if (!f.empty()) fs::create_directories(f, ec);
+      if (ec) return cli::ReportError(MakeError(ErrorCode::kIo, f.string(), "", ec.message()));
+    }
+  }
+
+  synthesis::SynthesisParams params;
+  params.output.fps = args.fps;
+  params.output.intensity = args.intensity;
+  params.output.still = args.still;
+  params.output.translation = !args.no_translation;
+  if (Status valid = params.Validate(); !valid) return cli::ReportError(valid.error());
+
+  std::vector<std::optional<Error>> errors(jobs->size());
+  std::vector<std::vector<std::string>> warnings(jobs->size());
+  const bool terminal = isatty(STDERR_FILENO) != 0 && !args.quiet && batch;
+  size_t done = 0;
+  ParallelFor(
+      jobs->size(), args.jobs,
+      [&](size_t i) {
+        const Job& job = (*jobs)[i];
+        synthesis::SynthesisParams p = params;
+        p.output.seed = job.seed;
+        Result<synthesis::SynthesisResult> r = synthesis::SynthesizeFile(job.audio, *db, p);
+        if (!r) {
+          errors[i] = r.error();
+          return;
+        }
+        Status written = cli::WriteMotion(r->motion, job.output, p.output.translation);
+        if (written && !job.explain.empty()) {
+          written = WriteFileAtomic(job.explain, synthesis::ExplanationToJson(r->explanation));
+          if (!written) {
+            std::error_code ec;
+            fs::remove(job.output, ec);  // No motion without the explanation asked for.
+          }
+        }
+        if (!written) {
+          errors[i] = written.error();
+          return;
+        }
+        warnings[i] = r->explanation.warnings;
+      },
+      [&](size_t i) {
+        ++done;
+        if (terminal) {
+          std::fprintf(stderr, "\r\033[K[%zu/%zu] %s", done, jobs->size(),
+                       (*jobs)[i].audio.c_str());
+          if (done == jobs->size()) std::fputs("\r\033[K", stderr);
+          std::fflush(stderr);
+        }
+      });
+  size_t failed = 0;
+  for (size_t i = 0; i < jobs->size(); ++i) {
+    for (const std::string& w : warnings[i]) cli::ReportWarning((*jobs)[i].audio + ": " + w);
+    if (errors[i]) {
+      ++failed;
+      cli::ReportError(*errors[i]);
+    }
+  }
+  if (!args.quiet && batch) {
+    std::cout << "wrote " << jobs->size() - failed << " of " << jobs->size() << " motion files"
+              << (failed ? " (" + std::to_string(failed) + " failed)" : "") << "\n";
+  }
+  return failed == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+HM_REGISTER_COMMAND(synth, [](CLI::App& app) -> headmotion::cli::CommandRunner {
+  auto args = std::make_shared<SynthArgs>();
+  auto* sub = app.add_subcommand("synth", "Synthesise head motion for speech recordings");
+  sub->add_option("audio", args->inputs, "Speech recordings or folders of them")->required();
+  sub->add_option("-o,--output", args->output,
+                  "Motion file to write (.bvh, .csv, .json, .gltf, .glb); a folder with several "
+                  "inputs or variants");
+  sub->add_option("--db", args->database, "Motion database (default: the built-in one)");
+  sub->add_option("--fps", args->fps, "Output frame rate")->capture_default_str();
+  sub->add_option("--seed", args->seed, "0: the best path; other values: other plausible motion")
+      ->capture_default_str();
+  sub->add_option("--variants", args->variants, "Write this many variants (seeds S, S+1, ...)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  sub->add_option("--intensity", args->intensity, "Scale the motion around the neutral pose")
+      ->capture_default_str();
+  sub->add_flag("--still", args->still, "Write a still head");
+  sub->add_flag("--no-translation", args->no_translation, "Rotation only, no head translation");
+  sub->add_option("--explain", args->explain,
+                  "Write the chosen path with every cost term (JSON; a folder in batch mode)");
+  sub->add_option("--format", args->format,
+                  "Output format in batch mode: bvh, csv, json, gltf, glb")
+      ->capture_default_str();
+  sub->add_option("-j,--jobs", args->jobs, "Parallel files (0 = one per core)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_flag("-q,--quiet", args->quiet, "No progress and no summary line");
+  return [args] { return Run(*args); };
+});

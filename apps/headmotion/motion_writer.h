@@ -1,0 +1,16 @@
+// Writing a synthesised head track in the format of the output path's extension.
+#pragma once
+
+#include <string>
+
+#include "headmotion/core/result.h"
+#include "headmotion/motion/head_track.h"
+
+namespace headmotion::cli {
+
+// Fails when the extension names no supported format.
+Status CheckMotionOutput(const std::string& path);
+// Writes atomically; `translation` false leaves the translation out.
+Status WriteMotion(const motion::HeadTrack& track, const std::string& path, bool translation);
+
+}  // namespace headmotion::cli

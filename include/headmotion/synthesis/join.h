@@ -1,0 +1,67 @@
+// headmotion synthesis, joining (Chuang & Bregler's "Final Joining"): the chosen database
+// segments are resampled to the input segments' lengths, each started where the previous one
+// ended, the offset pulled back toward the recorded pose (no drift), the seams smoothed, and
+// pauses filled with low-amplitude sway. All on the input's frame timeline (120 Hz), in
+// rotation vectors around the neutral pose (phi: q = exp(phi) * neutral) and position offsets
+// from the neutral position; ToOutput turns the curve into a head track at the output rate.
+//
+//   MotionCurve curve = IdleMotion(db, frames, first_time_s, params.join, seed);
+//   std::vector<int64_t> seams;
+//   PlacePhrase(db, placements, params.join, next_phrase_begin, curve, &seams);
+//   SmoothSeams(seams, params.join, curve);
+//   motion::HeadTrack track = ToOutput(curve, duration_s, params.output);
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "headmotion/database/database.h"
+#include "headmotion/motion/head_track.h"
+#include "headmotion/synthesis/params.h"
+
+namespace headmotion::synthesis {
+
+struct MotionCurve {
+  double first_time_s = 0.0;              // Time of frame 0 on the audio.
+  double step_s = 0.0;                    // Frame interval.
+  std::vector<Eigen::Vector3d> phi;       // Rotation vector (rad) around the neutral pose.
+  std::vector<Eigen::Vector3d> position;  // Offset from the neutral position (m).
+  int64_t size() const { return static_cast<int64_t>(phi.size()); }
+};
+
+// One chosen database segment laid onto input frames [begin, end).
+struct Placement {
+  int64_t begin = 0;
+  int64_t end = 0;
+  int64_t segment = 0;
+};
+
+// The frames of a database segment resampled to `length` >= 1 frames (slerp; first and last
+// frame kept), relative to its take's neutral pose.
+MotionCurve SegmentMotion(const database::Database& db, int64_t segment, int64_t length);
+
+// `frames` of idle sway (deterministic for a seed): pieces of recorded database motion,
+// low-passed (Gaussian, idle_sigma_s), scaled by idle_amplitude and cross-faded.
+MotionCurve IdleMotion(const database::Database& db, int64_t frames, double first_time_s,
+                       const JoinParams& params, uint64_t seed);
+
+// Lays a phrase's placements (contiguous, in order) onto `curve`, which holds the motion
+// before them (idle or earlier phrases): each starts one frame of its own motion after the
+// previous frame, its offset decaying over drift_time_s; after the phrase the curve fades
+// back into what it held over idle_blend_s, but not past `fade_limit` (the next phrase's
+// first frame). Appends each placement's first frame and the phrase end to `seams`.
+void PlacePhrase(const database::Database& db, const std::vector<Placement>& placements,
+                 const JoinParams& params, int64_t fade_limit, MotionCurve& curve,
+                 std::vector<int64_t>* seams);
+
+// Blends a smoothed copy in around every seam (see JoinParams::seam_smooth_s).
+void SmoothSeams(const std::vector<int64_t>& seams, const JoinParams& params, MotionCurve& curve);
+
+// The head track at params.fps covering [0, duration_s): round(duration_s * fps) frames (at
+// least one), frame k at k / fps, interpolated from the curve (held at its ends); intensity
+// scales phi and the position; `still` gives identity rotations and zero translation;
+// without `translation` the track has none.
+motion::HeadTrack ToOutput(const MotionCurve& curve, double duration_s, const OutputParams& params);
+
+}  // namespace headmotion::synthesis

@@ -1,0 +1,89 @@
+// headmotion synthesis parameters: every weight and size of matching, path search and
+// joining, in one documented struct (section 3.2 of Chuang & Bregler; docs/synthesis.md).
+#pragma once
+
+#include <cstdint>
+
+#include "headmotion/core/result.h"
+
+namespace headmotion::synthesis {
+
+// Stage 1 and stage 2 of the matching (section 3.2.2).
+struct MatchParams {
+  // Stage 1: the M database phrases nearest to an input phrase by Euclidean distance of the
+  // normalised phrase features. 0 = every phrase (stage 1 off).
+  int phrases = 24;
+  // Stage 2: the N best segments per input segment among those phrases' segments.
+  int candidates = 12;
+  // Dtotal = c * Pdist + (1 - c) * Ldist. Pdist: RMS difference of the length-normalised
+  // contours (semitones re the phrase mean); Ldist: |len_db - len_in| / len_in of the pitch
+  // segments. c weighs a semitone of contour difference against a 100 % length difference.
+  double c = 0.5;
+};
+
+// The path cost sum_k (alpha * S_k + beta * G_k,k+1) of section 3.2.2.
+struct PathParams {
+  double alpha = 1.0;  // Weight of the segment costs S_k.
+  double beta = 1.0;   // Weight of the transition costs G.
+  // S_k = Dtotal + tail_weight * |tail_db - tail_in| / (segment length of the input).
+  double tail_weight = 0.5;
+  // G = position_weight * |dphi| / position_scale + velocity_weight * |dw| / velocity_scale
+  //     - consecutive_bonus (the next segment follows in the database)
+  //     + repeat_penalty (the same recorded segment, or its mirror image, again).
+  // dphi: the head orientations (rotation vectors relative to each take's neutral pose) at
+  // the end of one segment and the start of the next; dw their angular velocities.
+  double position_weight = 1.0;
+  double position_scale_rad = 0.15;  // ~8.6 degrees.
+  double velocity_weight = 1.0;
+  double velocity_scale_rad_s = 0.6;
+  double consecutive_bonus = 0.6;
+  double repeat_penalty = 1.5;
+  // A segment used again within this many seconds of the output (not only next to itself)
+  // also pays repeat_penalty: the path is searched again with the reused nodes penalised,
+  // up to repeat_passes times.
+  double repeat_window_s = 8.0;
+  int repeat_passes = 3;
+  // Variants (a seed other than 0): every node cost gets Gumbel noise of this scale, so that
+  // other good paths are chosen; 0 = always the best path.
+  double variation = 0.35;
+};
+
+// Final joining of the chosen motion (section 3.2.2, "Final Joining").
+struct JoinParams {
+  // Each segment starts where the previous one ended; the offset this needs decays to zero
+  // over drift_time_s (raised cosine), so the head returns to the recorded segment's own pose
+  // relative to its take's neutral instead of drifting (the paper split long sequences by
+  // hand to the same end).
+  double drift_time_s = 0.8;
+  // Seams are smoothed over +-seam_smooth_s: a Gaussian-smoothed copy (sigma = half of it) is
+  // blended in with a triangular weight, making the velocity continuous.
+  double seam_smooth_s = 0.06;
+  // Pauses and silence: low-amplitude sway made from the database's motion, low-passed with
+  // this Gaussian sigma and scaled by idle_amplitude; speech motion fades into and out of it
+  // over idle_blend_s.
+  double idle_sigma_s = 0.35;
+  double idle_amplitude = 0.6;
+  double idle_blend_s = 0.4;
+  // Idle motion is cut from database stretches of this length (s), cross-faded.
+  double idle_piece_s = 4.0;
+};
+
+// Output shaping (the CLI's options).
+struct OutputParams {
+  double fps = 30.0;        // Output frame rate; the timeline covers the whole audio.
+  double intensity = 1.0;   // Scales the motion around the neutral pose (0 = still).
+  bool still = false;       // A truly still head: identity rotation, zero translation.
+  bool translation = true;  // Include head translation (offsets from the neutral position).
+  uint64_t seed = 0;        // 0: the best path; other values: a variant (PathParams::variation).
+};
+
+struct SynthesisParams {
+  MatchParams match;
+  PathParams path;
+  JoinParams join;
+  OutputParams output;
+
+  Status Validate() const;
+};
+
+}  // namespace headmotion::synthesis

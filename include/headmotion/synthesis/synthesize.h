@@ -1,0 +1,98 @@
+// headmotion synthesis: speech in, head motion out (Chuang & Bregler, section 3.2).
+//
+//   1. AnalyzeInput: pitch, cleaning, segments and phrases exactly as the database was built.
+//   2. Per input phrase: stage 1 (NearestPhrases), stage 2 (MatchSegments), the Viterbi path
+//      (BuildLattice, RunForward, Backtrack), searched again while it reuses a recorded
+//      segment within PathParams::repeat_window_s.
+//   3. Joining on the input's 120 Hz timeline: idle sway everywhere, each phrase's chosen
+//      segments laid on it (PlacePhrase), seams smoothed; then the output rate, intensity,
+//      still head and translation options (ToOutput).
+// The result carries the motion and an Explanation of every choice and cost term.
+//
+//   Result<database::Database> db = database::Database::Open(path);
+//   SynthesisParams params;                 // defaults: docs/synthesis.md
+//   params.output.fps = 30;
+//   Result<SynthesisResult> r = SynthesizeFile("speech.wav", *db, params);
+//   WriteHeadTrack(r->motion, "speech.bvh", {});   // motion/export.h
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "headmotion/audio/decode.h"
+#include "headmotion/database/database.h"
+#include "headmotion/motion/head_track.h"
+#include "headmotion/synthesis/matching.h"
+#include "headmotion/synthesis/params.h"
+#include "headmotion/synthesis/path.h"
+
+namespace headmotion::synthesis {
+
+// Why one input segment moved as it did.
+struct SegmentChoice {
+  int64_t input_segment = 0;
+  int64_t input_phrase = 0;
+  double begin_s = 0.0;  // Input segment on the audio (s).
+  double end_s = 0.0;
+  double voiced_s = 0.0;
+  double tail_s = 0.0;
+  Candidate chosen;           // Database segment and its stage-2 terms.
+  int candidate_rank = 0;     // Its rank among the N candidates (0 = best S).
+  std::string take;           // Database take id.
+  double take_begin_s = 0.0;  // The segment on the take's audio (s).
+  double take_end_s = 0.0;
+  TransitionTerms transition;  // From the previous segment of the phrase (zero for the first).
+  double extra_cost = 0.0;     // Repeat penalties from earlier phrases and variant noise.
+  double path_cost = 0.0;      // Accumulated alpha S + beta G + extra up to here.
+};
+
+struct PhraseChoice {
+  int64_t input_phrase = 0;
+  double begin_s = 0.0;
+  double end_s = 0.0;
+  std::vector<PhraseMatch> nearest;  // Stage 1.
+  double path_cost = 0.0;
+  int search_passes = 1;  // Viterbi runs (more when reuse was penalised).
+};
+
+struct Explanation {
+  std::string database;
+  SynthesisParams params;
+  double duration_s = 0.0;
+  std::vector<PhraseChoice> phrases;
+  std::vector<SegmentChoice> segments;
+  std::vector<std::string> warnings;
+};
+
+struct SynthesisResult {
+  motion::HeadTrack motion;
+  Explanation explanation;
+};
+
+// Ablations of the method, for the evaluation.
+enum class SearchMode {
+  kViterbi,  // The method: the best path through the lattice.
+  kGreedy,   // Each segment's best candidate alone (no transition costs).
+};
+
+struct SynthesisOptions {
+  SearchMode search = SearchMode::kViterbi;
+};
+
+// Fails on invalid parameters; an input without voiced speech gives idle motion of the right
+// length with a warning in the explanation.
+Result<SynthesisResult> Synthesize(const InputAnalysis& input, const database::Database& db,
+                                   const SynthesisParams& params,
+                                   const SynthesisOptions& options = {});
+Result<SynthesisResult> SynthesizeSignal(const audio::Signal& signal, const database::Database& db,
+                                         const SynthesisParams& params,
+                                         const SynthesisOptions& options = {});
+// Decodes `audio_path` first; errors name the file.
+Result<SynthesisResult> SynthesizeFile(const std::string& audio_path, const database::Database& db,
+                                       const SynthesisParams& params,
+                                       const SynthesisOptions& options = {});
+
+// The explanation as JSON (docs/synthesis.md describes the fields).
+std::string ExplanationToJson(const Explanation& explanation);
+
+}  // namespace headmotion::synthesis

@@ -1,0 +1,265 @@
+#include "headmotion/synthesis/join.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "synthesis/random.h"
+#include "synthesis/rotation.h"
+
+namespace headmotion::synthesis {
+
+namespace {
+
+int64_t FramesOf(double seconds, double step_s) {
+  return std::max<int64_t>(1, std::llround(seconds / step_s));
+}
+
+// Three passes of a running mean approximate a Gaussian of `sigma` frames; ends clamp.
+void GaussianLowPass(std::vector<Eigen::Vector3d>& v, double sigma) {
+  if (v.size() < 2 || sigma <= 0.0) return;
+  const auto half =
+      static_cast<int64_t>(std::lround(0.5 * (std::sqrt(4.0 * sigma * sigma + 1.0) - 1.0)));
+  if (half < 1) return;
+  const auto n = static_cast<int64_t>(v.size());
+  std::vector<Eigen::Vector3d> tmp(v.size());
+  for (int pass = 0; pass < 3; ++pass) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    auto at = [&](int64_t i) -> const Eigen::Vector3d& {
+      return v[static_cast<size_t>(std::clamp<int64_t>(i, 0, n - 1))];
+    };
+    for (int64_t i = -half; i <= half; ++i) sum += at(i);
+    const double scale = 1.0 / static_cast<double>(2 * half + 1);
+    for (int64_t i = 0; i < n; ++i) {
+      tmp[static_cast<size_t>(i)] = sum * scale;
+      sum += at(i + half + 1) - at(i - half);
+    }
+    v.swap(tmp);
+  }
+}
+
+}  // namespace
+
+MotionCurve SegmentMotion(const database::Database& db, int64_t segment, int64_t length) {
+  const database::SegmentRecord rec = db.segment(static_cast<size_t>(segment));
+  const auto t = static_cast<size_t>(rec.take);
+  const database::TakeInfo& take = db.take(t);
+  const Eigen::Quaterniond neutral = take.neutral.rotation.cast<double>();
+  const Eigen::Vector3d neutral_pos = take.neutral.translation.cast<double>();
+  MotionCurve m;
+  m.step_s = db.build().params.pitch.time_step_s;
+  m.first_time_s = db.time_s(t, rec.begin);
+  const int64_t src_len = rec.length();
+  m.phi.resize(static_cast<size_t>(length));
+  m.position.resize(static_cast<size_t>(length));
+  for (int64_t i = 0; i < length; ++i) {
+    const double src = length == 1 ? 0.0
+                                   : static_cast<double>(i) * static_cast<double>(src_len - 1) /
+                                         static_cast<double>(length - 1);
+    const auto i0 = std::min<int64_t>(static_cast<int64_t>(std::floor(src)), src_len - 1);
+    const int64_t i1 = std::min<int64_t>(i0 + 1, src_len - 1);
+    const double u = src - static_cast<double>(i0);
+    const database::Pose a = db.pose(t, rec.begin + i0);
+    const database::Pose b = db.pose(t, rec.begin + i1);
+    const Eigen::Quaterniond q =
+        a.rotation.cast<double>().slerp(u, b.rotation.cast<double>()).normalized();
+    m.phi[static_cast<size_t>(i)] = RelativeTo(q, neutral);
+    m.position[static_cast<size_t>(i)] =
+        take.has_translation ? Eigen::Vector3d((1.0 - u) * a.translation.cast<double>() +
+                                               u * b.translation.cast<double>() - neutral_pos)
+                             : Eigen::Vector3d::Zero();
+  }
+  return m;
+}
+
+MotionCurve IdleMotion(const database::Database& db, int64_t frames, double first_time_s,
+                       const JoinParams& params, uint64_t seed) {
+  MotionCurve curve;
+  curve.step_s = db.build().params.pitch.time_step_s;
+  curve.first_time_s = first_time_s;
+  const auto n = static_cast<size_t>(std::max<int64_t>(frames, 0));
+  curve.phi.assign(n, Eigen::Vector3d::Zero());
+  curve.position.assign(n, Eigen::Vector3d::Zero());
+  if (n == 0 || params.idle_amplitude == 0.0) return curve;
+  const double step = curve.step_s;
+  const double sigma = params.idle_sigma_s / step;
+  const auto pad = static_cast<int64_t>(std::ceil(3.0 * sigma));
+  int64_t piece = FramesOf(params.idle_piece_s, step);
+  const int64_t overlap = std::min<int64_t>(piece / 2, FramesOf(params.idle_blend_s, step));
+  SplitMix64 rng(seed ^ 0x1d1e5a7f00d5eedULL);
+  std::vector<Eigen::Vector3d> phi, pos;
+  for (int64_t at = 0; at < static_cast<int64_t>(n);) {
+    // A stretch of recorded motion without gaps; shorter pieces when none is found.
+    int64_t take = -1, start = 0;
+    for (int64_t len = piece; len >= 8 && take < 0; len /= 2) {
+      for (int attempt = 0; attempt < 32 && take < 0; ++attempt) {
+        const auto t = static_cast<int64_t>(rng.Below(db.take_count()));
+        const database::TakeInfo& info = db.take(static_cast<size_t>(t));
+        if (info.frame_count < len) continue;
+        const auto s =
+            static_cast<int64_t>(rng.Below(static_cast<uint64_t>(info.frame_count - len + 1)));
+        bool complete = true;
+        for (int64_t i = s; i < s + len && complete; ++i) {
+          complete = db.has_motion(static_cast<size_t>(t), i);
+        }
+        if (complete) {
+          take = t;
+          start = s;
+          piece = len;
+        }
+      }
+    }
+    if (take < 0) break;  // No motion to sway with: the head stays neutral.
+    const database::TakeInfo& info = db.take(static_cast<size_t>(take));
+    const Eigen::Quaterniond neutral = info.neutral.rotation.cast<double>();
+    const Eigen::Vector3d neutral_pos = info.neutral.translation.cast<double>();
+    phi.clear();
+    pos.clear();
+    // Padded by the filter's reach where the take has motion, so the ends are not flattened.
+    int64_t lo = start, hi = start + piece;
+    while (lo > 0 && start - lo < pad && db.has_motion(static_cast<size_t>(take), lo - 1)) --lo;
+    while (hi < info.frame_count && hi - start - piece < pad &&
+           db.has_motion(static_cast<size_t>(take), hi)) {
+      ++hi;
+    }
+    for (int64_t i = lo; i < hi; ++i) {
+      const database::Pose p = db.pose(static_cast<size_t>(take), i);
+      phi.push_back(RelativeTo(p.rotation.cast<double>(), neutral));
+      pos.push_back(info.has_translation
+                        ? Eigen::Vector3d(p.translation.cast<double>() - neutral_pos)
+                        : Eigen::Vector3d::Zero());
+    }
+    GaussianLowPass(phi, sigma);
+    GaussianLowPass(pos, sigma);
+    for (int64_t i = 0; i < piece && at + i < static_cast<int64_t>(n); ++i) {
+      const auto k = static_cast<size_t>(at + i);
+      const auto src = static_cast<size_t>(start - lo + i);
+      const Eigen::Vector3d p = params.idle_amplitude * phi[src];
+      const Eigen::Vector3d x = params.idle_amplitude * pos[src];
+      // Cross-fade with the previous piece over its overlap.
+      const double w = (at > 0 && i < overlap)
+                           ? static_cast<double>(i + 1) / static_cast<double>(overlap + 1)
+                           : 1.0;
+      curve.phi[k] = (1.0 - w) * curve.phi[k] + w * p;
+      curve.position[k] = (1.0 - w) * curve.position[k] + w * x;
+    }
+    at += std::max<int64_t>(1, piece - overlap);
+  }
+  return curve;
+}
+
+void PlacePhrase(const database::Database& db, const std::vector<Placement>& placements,
+                 const JoinParams& params, int64_t fade_limit, MotionCurve& curve,
+                 std::vector<int64_t>* seams) {
+  if (placements.empty()) return;
+  const double step = curve.step_s;
+  const double drift_frames = std::max(1.0, params.drift_time_s / step);
+  const int64_t end = placements.back().end;
+  HM_ASSERT(placements.front().begin >= 0 && end <= curve.size());
+  const Eigen::Vector3d before_phi = curve.phi[static_cast<size_t>(end - 1)];
+  const Eigen::Vector3d before_pos = curve.position[static_cast<size_t>(end - 1)];
+  for (const Placement& pl : placements) {
+    const int64_t length = pl.end - pl.begin;
+    HM_ASSERT(length >= 1);
+    const MotionCurve m = SegmentMotion(db, pl.segment, length);
+    Eigen::Vector3d d_phi = Eigen::Vector3d::Zero(), d_pos = Eigen::Vector3d::Zero();
+    if (pl.begin > 0) {
+      const auto prev = static_cast<size_t>(pl.begin - 1);
+      const Eigen::Vector3d step_phi =
+          length > 1 ? Eigen::Vector3d(m.phi[1] - m.phi[0]) : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d step_pos =
+          length > 1 ? Eigen::Vector3d(m.position[1] - m.position[0]) : Eigen::Vector3d::Zero();
+      d_phi = curve.phi[prev] + step_phi - m.phi[0];
+      d_pos = curve.position[prev] + step_pos - m.position[0];
+    }
+    for (int64_t i = 0; i < length; ++i) {
+      const double g = RaisedCosineDecay(static_cast<double>(i) / drift_frames);
+      const auto k = static_cast<size_t>(pl.begin + i);
+      curve.phi[k] = m.phi[static_cast<size_t>(i)] + g * d_phi;
+      curve.position[k] = m.position[static_cast<size_t>(i)] + g * d_pos;
+    }
+    if (seams != nullptr) seams->push_back(pl.begin);
+  }
+  // Fade back into what the curve held after the phrase.
+  const Eigen::Vector3d d_phi = curve.phi[static_cast<size_t>(end - 1)] - before_phi;
+  const Eigen::Vector3d d_pos = curve.position[static_cast<size_t>(end - 1)] - before_pos;
+  const double fade = std::max(1.0, params.idle_blend_s / step);
+  const int64_t stop =
+      std::min<int64_t>({curve.size(), fade_limit, end + static_cast<int64_t>(std::ceil(fade))});
+  for (int64_t f = end; f < stop; ++f) {
+    const double g = RaisedCosineDecay(static_cast<double>(f - end + 1) / fade);
+    curve.phi[static_cast<size_t>(f)] += g * d_phi;
+    curve.position[static_cast<size_t>(f)] += g * d_pos;
+  }
+  if (seams != nullptr && end < curve.size()) seams->push_back(end);
+}
+
+void SmoothSeams(const std::vector<int64_t>& seams, const JoinParams& params, MotionCurve& curve) {
+  const double w = std::max(1.0, params.seam_smooth_s / curve.step_s);
+  const double sigma = 0.5 * w;
+  const auto radius = static_cast<int64_t>(std::ceil(3.0 * sigma));
+  std::vector<double> kernel;
+  double sum = 0.0;
+  for (int64_t r = -radius; r <= radius; ++r) {
+    kernel.push_back(std::exp(-0.5 * static_cast<double>(r * r) / (sigma * sigma)));
+    sum += kernel.back();
+  }
+  for (double& k : kernel) k /= sum;
+  const int64_t n = curve.size();
+  const auto reach = static_cast<int64_t>(std::ceil(2.0 * w));
+  std::vector<Eigen::Vector3d> phi, pos;
+  for (int64_t s : seams) {
+    const int64_t lo = std::max<int64_t>(0, s - reach), hi = std::min<int64_t>(n, s + reach);
+    if (hi <= lo) continue;
+    phi.assign(static_cast<size_t>(hi - lo), Eigen::Vector3d::Zero());
+    pos.assign(static_cast<size_t>(hi - lo), Eigen::Vector3d::Zero());
+    for (int64_t f = lo; f < hi; ++f) {
+      for (int64_t r = -radius; r <= radius; ++r) {
+        const auto src = static_cast<size_t>(std::clamp<int64_t>(f + r, 0, n - 1));
+        const double k = kernel[static_cast<size_t>(r + radius)];
+        phi[static_cast<size_t>(f - lo)] += k * curve.phi[src];
+        pos[static_cast<size_t>(f - lo)] += k * curve.position[src];
+      }
+    }
+    for (int64_t f = lo; f < hi; ++f) {
+      // Seam between frames s - 1 and s: the weight peaks there and falls to 0 at the reach.
+      const double d = std::abs(static_cast<double>(f) + 0.5 - static_cast<double>(s));
+      const double b = std::max(0.0, 1.0 - d / static_cast<double>(reach));
+      const auto k = static_cast<size_t>(f);
+      curve.phi[k] = (1.0 - b) * curve.phi[k] + b * phi[static_cast<size_t>(f - lo)];
+      curve.position[k] = (1.0 - b) * curve.position[k] + b * pos[static_cast<size_t>(f - lo)];
+    }
+  }
+}
+
+motion::HeadTrack ToOutput(const MotionCurve& curve, double duration_s,
+                           const OutputParams& params) {
+  motion::HeadTrack track;
+  track.fps = params.fps;
+  track.start_time_s = 0.0;
+  track.info.format = "headmotion";
+  const int64_t frames = std::max<int64_t>(1, std::llround(duration_s * params.fps));
+  track.rotations.resize(static_cast<size_t>(frames), Eigen::Quaterniond::Identity());
+  if (params.translation)
+    track.translations_m.assign(static_cast<size_t>(frames), Eigen::Vector3d::Zero());
+  if (params.still || curve.size() == 0) return track;
+  const int64_t n = curve.size();
+  for (int64_t k = 0; k < frames; ++k) {
+    const double t = static_cast<double>(k) / params.fps;
+    const double src =
+        std::clamp((t - curve.first_time_s) / curve.step_s, 0.0, static_cast<double>(n - 1));
+    const auto i0 = std::min<int64_t>(static_cast<int64_t>(std::floor(src)), n - 1);
+    const int64_t i1 = std::min<int64_t>(i0 + 1, n - 1);
+    const double u = src - static_cast<double>(i0);
+    const Eigen::Vector3d phi =
+        (1.0 - u) * curve.phi[static_cast<size_t>(i0)] + u * curve.phi[static_cast<size_t>(i1)];
+    track.rotations[static_cast<size_t>(k)] = ExpRotation(params.intensity * phi);
+    if (params.translation) {
+      track.translations_m[static_cast<size_t>(k)] =
+          params.intensity * ((1.0 - u) * curve.position[static_cast<size_t>(i0)] +
+                              u * curve.position[static_cast<size_t>(i1)]);
+    }
+  }
+  return track;
+}
+
+}  // namespace headmotion::synthesis

@@ -1,0 +1,118 @@
+#include "headmotion/synthesis/matching.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace headmotion::synthesis {
+
+Result<InputAnalysis> AnalyzeInputPitch(pitch::PitchTrack track, const database::Database& db) {
+  const database::BuildParams& params = db.build().params;
+  if (std::abs(track.grid.step_s - params.pitch.time_step_s) > 1e-12) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "pitch track time step differs from the database's");
+  }
+  Result<prosody::Segmentation> seg = prosody::SegmentPitch(track, params.segmentation);
+  if (!seg) return seg.error();
+  InputAnalysis in{.pitch = std::move(track),
+                   .segmentation = std::move(*seg),
+                   .phrase_features = {},
+                   .segments = {},
+                   .duration_s = 0.0};
+  in.duration_s = in.pitch.duration_s;
+  for (const prosody::PhraseFeatures& f : prosody::AllPhraseFeatures(in.segmentation)) {
+    in.phrase_features.push_back(db.build().normalizer.Apply(f));
+  }
+  for (size_t s = 0; s < in.segmentation.segments().size(); ++s) {
+    in.segments.push_back(prosody::SegmentFeaturesOf(in.segmentation, s, db.contour_length()));
+  }
+  return in;
+}
+
+Result<InputAnalysis> AnalyzeInput(const audio::Signal& signal, const database::Database& db) {
+  Result<pitch::PitchTrack> track = pitch::TrackPitch(signal, db.build().params.pitch);
+  if (!track) return track.error();
+  return AnalyzeInputPitch(std::move(*track), db);
+}
+
+std::vector<PhraseMatch> NearestPhrases(const database::Database& db,
+                                        const prosody::PhraseFeatures& normalized,
+                                        const MatchParams& params) {
+  std::vector<PhraseMatch> all;
+  all.reserve(db.phrase_count());
+  for (size_t p = 0; p < db.phrase_count(); ++p) {
+    const database::PhraseRecord rec = db.phrase(p);
+    bool usable = false;
+    for (int64_t s = rec.first_segment; s < rec.first_segment + rec.segment_count && !usable; ++s) {
+      usable = db.segment(static_cast<size_t>(s)).usable();
+    }
+    if (!usable) continue;
+    const prosody::PhraseFeatures z = db.normalized_phrase_features(p);
+    double d2 = 0.0;
+    for (size_t k = 0; k < prosody::kPhraseFeatureCount; ++k) {
+      const double d = z[k] - normalized[k];
+      d2 += d * d;
+    }
+    all.push_back({static_cast<int64_t>(p), std::sqrt(d2)});
+  }
+  const auto less = [](const PhraseMatch& a, const PhraseMatch& b) {
+    return a.distance < b.distance || (a.distance == b.distance && a.phrase < b.phrase);
+  };
+  const size_t keep =
+      params.phrases <= 0 ? all.size() : std::min(all.size(), static_cast<size_t>(params.phrases));
+  std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(keep), all.end(), less);
+  all.resize(keep);
+  return all;
+}
+
+std::vector<std::vector<Candidate>> MatchSegments(const database::Database& db,
+                                                  const InputAnalysis& input, size_t phrase,
+                                                  const std::vector<PhraseMatch>& near,
+                                                  const SynthesisParams& params) {
+  const prosody::Phrase& ph = input.segmentation.phrases()[phrase];
+  const double c = params.match.c;
+  const auto n_keep = static_cast<size_t>(std::max(1, params.match.candidates));
+  std::vector<std::vector<Candidate>> out;
+  const auto less = [](const Candidate& a, const Candidate& b) {
+    return a.cost < b.cost || (a.cost == b.cost && a.segment < b.segment);
+  };
+  for (int64_t s = ph.first_segment; s < ph.first_segment + ph.segment_count; ++s) {
+    const prosody::SegmentFeatures& in = input.segments[static_cast<size_t>(s)];
+    const prosody::Segment& seg = input.segmentation.segments()[static_cast<size_t>(s)];
+    const double in_voiced = static_cast<double>(in.voiced_frames);
+    const double in_length = static_cast<double>(seg.length());
+    std::vector<Candidate> list;
+    for (size_t rank = 0; rank < near.size(); ++rank) {
+      const database::PhraseRecord rec = db.phrase(static_cast<size_t>(near[rank].phrase));
+      for (int64_t d = rec.first_segment; d < rec.first_segment + rec.segment_count; ++d) {
+        const database::SegmentRecord ds = db.segment(static_cast<size_t>(d));
+        if (!ds.usable()) continue;
+        std::span<const float> contour = db.contour(static_cast<size_t>(d));
+        double ss = 0.0;
+        for (size_t j = 0; j < contour.size(); ++j) {
+          const double diff = static_cast<double>(contour[j]) - in.contour[j];
+          ss += diff * diff;
+        }
+        Candidate cand;
+        cand.segment = d;
+        cand.phrase_rank = static_cast<int64_t>(rank);
+        cand.phrase_distance = near[rank].distance;
+        cand.pdist = std::sqrt(ss / static_cast<double>(contour.size()));
+        cand.ldist = std::abs(static_cast<double>(ds.voiced_length()) - in_voiced) / in_voiced;
+        cand.dtotal = c * cand.pdist + (1.0 - c) * cand.ldist;
+        cand.tail_dist =
+            std::abs(static_cast<double>(ds.tail_length()) - static_cast<double>(in.tail_frames)) /
+            in_length;
+        cand.cost = cand.dtotal + params.path.tail_weight * cand.tail_dist;
+        list.push_back(cand);
+      }
+    }
+    const size_t keep = std::min(n_keep, list.size());
+    std::partial_sort(list.begin(), list.begin() + static_cast<std::ptrdiff_t>(keep), list.end(),
+                      less);
+    list.resize(keep);
+    out.push_back(std::move(list));
+  }
+  return out;
+}
+
+}  // namespace headmotion::synthesis

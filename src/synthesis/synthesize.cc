@@ -1,0 +1,295 @@
+#include "headmotion/synthesis/synthesize.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <unordered_map>
+
+#include "headmotion/core/text.h"
+#include "headmotion/synthesis/join.h"
+#include "synthesis/random.h"
+
+namespace headmotion::synthesis {
+
+Status SynthesisParams::Validate() const {
+  auto bad = [](const std::string& what) { return MakeError(ErrorCode::kInvalidArgument, what); };
+  auto finite_nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  if (match.phrases < 0) return bad("stage-1 phrase count must be >= 0");
+  if (match.candidates < 1) return bad("stage-2 candidate count must be >= 1");
+  if (!(match.c >= 0.0 && match.c <= 1.0)) return bad("c must lie in [0, 1]");
+  for (double v :
+       {path.alpha, path.beta, path.tail_weight, path.position_weight, path.velocity_weight,
+        path.consecutive_bonus, path.repeat_penalty, path.repeat_window_s, path.variation}) {
+    if (!finite_nonneg(v)) return bad("path weights must be finite and >= 0");
+  }
+  if (!(path.position_scale_rad > 0.0) || !(path.velocity_scale_rad_s > 0.0) ||
+      !std::isfinite(path.position_scale_rad) || !std::isfinite(path.velocity_scale_rad_s)) {
+    return bad("position and velocity scales must be positive");
+  }
+  if (path.repeat_passes < 0 || path.repeat_passes > 100) return bad("repeat passes in [0, 100]");
+  for (double v : {join.drift_time_s, join.seam_smooth_s, join.idle_sigma_s, join.idle_amplitude,
+                   join.idle_blend_s}) {
+    if (!finite_nonneg(v)) return bad("joining times and amplitudes must be finite and >= 0");
+  }
+  if (!(join.idle_piece_s >= 0.1) || !std::isfinite(join.idle_piece_s)) {
+    return bad("idle piece length must be >= 0.1 s");
+  }
+  if (!(output.fps >= 1.0 && output.fps <= 1000.0)) return bad("fps must lie in [1, 1000]");
+  if (!(output.intensity >= 0.0 && output.intensity <= 10.0)) {
+    return bad("intensity must lie in [0, 10]");
+  }
+  return Status::Ok();
+}
+
+Result<SynthesisResult> Synthesize(const InputAnalysis& input, const database::Database& db,
+                                   const SynthesisParams& params, const SynthesisOptions& options) {
+  HM_RETURN_IF_ERROR(params.Validate());
+  const prosody::Segmentation& seg = input.segmentation;
+  const int64_t frames = seg.pitch().size();
+  const double step = seg.step_s();
+  SynthesisResult result;
+  Explanation& ex = result.explanation;
+  ex.database = db.path();
+  ex.params = params;
+  ex.duration_s = input.duration_s;
+  const uint64_t seed = params.output.seed;
+  MotionCurve curve = IdleMotion(db, frames, seg.pitch().grid().first_time_s, params.join, seed);
+  if (seg.segments().empty()) {
+    ex.warnings.push_back("no voiced speech found: the motion is idle sway only");
+  }
+  SplitMix64 noise(seed * 0x2545f4914f6cdd1dULL + 1);
+  // Recorded segments used so far, with the time (s) they were last used.
+  std::unordered_map<int64_t, double> used;
+  std::vector<int64_t> seams;
+  const auto& phrases = seg.phrases();
+  for (size_t p = 0; p < phrases.size(); ++p) {
+    const prosody::Phrase& ph = phrases[p];
+    PhraseChoice pc;
+    pc.input_phrase = static_cast<int64_t>(p);
+    pc.begin_s = seg.pitch().time_s(ph.begin);
+    pc.end_s = seg.pitch().time_s(ph.end - 1) + step;
+    pc.nearest = NearestPhrases(db, input.phrase_features[p], params.match);
+    const std::vector<std::vector<Candidate>> cands =
+        MatchSegments(db, input, p, pc.nearest, params);
+    bool complete = !cands.empty();
+    for (const auto& c : cands) complete = complete && !c.empty();
+    if (!complete) {
+      ex.warnings.push_back("phrase at " + FormatDouble(pc.begin_s, 4) +
+                            " s: no database segment with motion to match; idle motion there");
+      ex.phrases.push_back(std::move(pc));
+      continue;
+    }
+    const size_t k_count = cands.size();
+    std::vector<SegmentEnds> chosen_ends;
+    std::vector<std::vector<SegmentEnds>> ends(k_count);
+    for (size_t k = 0; k < k_count; ++k) {
+      for (const Candidate& c : cands[k]) ends[k].push_back(EndsOf(db, c.segment));
+    }
+    auto time_of = [&](size_t k) {
+      return seg.pitch().time_s(seg.segments()[static_cast<size_t>(ph.first_segment) + k].begin);
+    };
+    std::vector<std::vector<double>> extra(k_count);
+    for (size_t k = 0; k < k_count; ++k) {
+      for (size_t i = 0; i < cands[k].size(); ++i) {
+        double e = seed != 0 ? -params.path.variation * noise.Gumbel() : 0.0;
+        auto it = used.find(ends[k][i].source);
+        if (it != used.end() && time_of(k) - it->second < params.path.repeat_window_s) {
+          e += params.path.repeat_penalty;
+        }
+        extra[k].push_back(e);
+      }
+    }
+    std::vector<int> path;
+    ForwardPass forward;
+    for (int pass = 0;; ++pass) {
+      pc.search_passes = pass + 1;
+      const Lattice lattice = BuildLattice(db, cands, params.path, extra);
+      if (options.search == SearchMode::kGreedy) {
+        path.assign(k_count, 0);
+        for (size_t k = 0; k < k_count; ++k) {
+          for (size_t i = 1; i < lattice.node[k].size(); ++i) {
+            if (lattice.node[k][i] < lattice.node[k][static_cast<size_t>(path[k])]) {
+              path[k] = static_cast<int>(i);
+            }
+          }
+        }
+        break;
+      }
+      forward = RunForward(lattice);
+      path = Backtrack(forward);
+      if (pass >= params.path.repeat_passes) break;
+      // Reuse of a recorded segment further back than the previous one, within the window:
+      // penalise the later use and search again.
+      bool changed = false;
+      for (size_t k = 2; k < k_count; ++k) {
+        const SegmentEnds& e = ends[k][static_cast<size_t>(path[k])];
+        for (size_t j = 0; j + 1 < k; ++j) {
+          if (ends[j][static_cast<size_t>(path[j])].source == e.source &&
+              time_of(k) - time_of(j) < params.path.repeat_window_s) {
+            extra[k][static_cast<size_t>(path[k])] += params.path.repeat_penalty;
+            changed = true;
+            break;
+          }
+        }
+      }
+      if (!changed) break;
+    }
+    std::vector<Placement> placements;
+    double cost = 0.0;
+    for (size_t k = 0; k < k_count; ++k) {
+      const auto i = static_cast<size_t>(path[k]);
+      const Candidate& c = cands[k][i];
+      const int64_t s = ph.first_segment + static_cast<int64_t>(k);
+      const prosody::Segment& in = seg.segments()[static_cast<size_t>(s)];
+      SegmentChoice sc;
+      sc.input_segment = s;
+      sc.input_phrase = static_cast<int64_t>(p);
+      sc.begin_s = seg.pitch().time_s(in.begin);
+      sc.end_s = seg.pitch().time_s(in.end - 1) + step;
+      sc.voiced_s = seg.seconds(in.voiced_length());
+      sc.tail_s = seg.seconds(in.tail_length());
+      sc.chosen = c;
+      sc.candidate_rank = path[k];
+      const database::SegmentRecord rec = db.segment(static_cast<size_t>(c.segment));
+      sc.take = db.take(static_cast<size_t>(rec.take)).id;
+      sc.take_begin_s = db.time_s(static_cast<size_t>(rec.take), rec.begin);
+      sc.take_end_s = db.time_s(static_cast<size_t>(rec.take), rec.end);
+      if (k > 0) {
+        sc.transition =
+            Transition(ends[k - 1][static_cast<size_t>(path[k - 1])], ends[k][i], params.path);
+      }
+      sc.extra_cost = extra[k][i];
+      cost += params.path.alpha * c.cost + params.path.beta * sc.transition.total() + sc.extra_cost;
+      sc.path_cost = cost;
+      ex.segments.push_back(sc);
+      placements.push_back({in.begin, in.end, c.segment});
+      used[ends[k][i].source] = sc.begin_s;
+    }
+    pc.path_cost = cost;
+    ex.phrases.push_back(std::move(pc));
+    const int64_t fade_limit = p + 1 < phrases.size() ? phrases[p + 1].begin : frames;
+    PlacePhrase(db, placements, params.join, fade_limit, curve, &seams);
+  }
+  SmoothSeams(seams, params.join, curve);
+  result.motion = ToOutput(curve, input.duration_s, params.output);
+  return result;
+}
+
+Result<SynthesisResult> SynthesizeSignal(const audio::Signal& signal, const database::Database& db,
+                                         const SynthesisParams& params,
+                                         const SynthesisOptions& options) {
+  HM_RETURN_IF_ERROR(params.Validate());
+  const double window = db.build().params.pitch.window_s();
+  if (signal.duration_s() < window) {
+    return MakeError(ErrorCode::kData, signal.source.path, "",
+                     "the audio is " + FormatDouble(signal.duration_s(), 4) + " s long; at least " +
+                         FormatDouble(window, 4) + " s (one pitch analysis window) are needed");
+  }
+  Result<InputAnalysis> input = AnalyzeInput(signal, db);
+  if (!input) return input.error().InFile(signal.source.path);
+  input->duration_s = signal.duration_s();
+  return Synthesize(*input, db, params, options);
+}
+
+Result<SynthesisResult> SynthesizeFile(const std::string& audio_path, const database::Database& db,
+                                       const SynthesisParams& params,
+                                       const SynthesisOptions& options) {
+  HM_RETURN_IF_ERROR(params.Validate());
+  Result<audio::Signal> signal = audio::DecodeMono(audio_path);
+  if (!signal) return signal.error();
+  signal->source.path = audio_path;
+  Result<SynthesisResult> r = SynthesizeSignal(*signal, db, params, options);
+  if (!r) return r.error().InFile(audio_path);
+  return r;
+}
+
+std::string ExplanationToJson(const Explanation& ex) {
+  using nlohmann::json;
+  const SynthesisParams& p = ex.params;
+  json params = {
+      {"match",
+       {{"phrases", p.match.phrases}, {"candidates", p.match.candidates}, {"c", p.match.c}}},
+      {"path",
+       {{"alpha", p.path.alpha},
+        {"beta", p.path.beta},
+        {"tail_weight", p.path.tail_weight},
+        {"position_weight", p.path.position_weight},
+        {"position_scale_rad", p.path.position_scale_rad},
+        {"velocity_weight", p.path.velocity_weight},
+        {"velocity_scale_rad_s", p.path.velocity_scale_rad_s},
+        {"consecutive_bonus", p.path.consecutive_bonus},
+        {"repeat_penalty", p.path.repeat_penalty},
+        {"repeat_window_s", p.path.repeat_window_s},
+        {"repeat_passes", p.path.repeat_passes},
+        {"variation", p.path.variation}}},
+      {"join",
+       {{"drift_time_s", p.join.drift_time_s},
+        {"seam_smooth_s", p.join.seam_smooth_s},
+        {"idle_sigma_s", p.join.idle_sigma_s},
+        {"idle_amplitude", p.join.idle_amplitude},
+        {"idle_blend_s", p.join.idle_blend_s},
+        {"idle_piece_s", p.join.idle_piece_s}}},
+      {"output",
+       {{"fps", p.output.fps},
+        {"intensity", p.output.intensity},
+        {"still", p.output.still},
+        {"translation", p.output.translation},
+        {"seed", p.output.seed}}},
+  };
+  json phrases = json::array();
+  for (const PhraseChoice& pc : ex.phrases) {
+    json nearest = json::array();
+    for (const PhraseMatch& m : pc.nearest) {
+      nearest.push_back({{"phrase", m.phrase}, {"distance", m.distance}});
+    }
+    phrases.push_back({{"phrase", pc.input_phrase},
+                       {"begin_s", pc.begin_s},
+                       {"end_s", pc.end_s},
+                       {"path_cost", pc.path_cost},
+                       {"search_passes", pc.search_passes},
+                       {"nearest_phrases", nearest}});
+  }
+  json segments = json::array();
+  for (const SegmentChoice& s : ex.segments) {
+    segments.push_back({
+        {"segment", s.input_segment},
+        {"phrase", s.input_phrase},
+        {"begin_s", s.begin_s},
+        {"end_s", s.end_s},
+        {"voiced_s", s.voiced_s},
+        {"tail_s", s.tail_s},
+        {"database",
+         {{"take", s.take},
+          {"segment", s.chosen.segment},
+          {"begin_s", s.take_begin_s},
+          {"end_s", s.take_end_s},
+          {"phrase_rank", s.chosen.phrase_rank},
+          {"phrase_distance", s.chosen.phrase_distance}}},
+        {"candidate_rank", s.candidate_rank},
+        {"segment_cost",
+         {{"pdist", s.chosen.pdist},
+          {"ldist", s.chosen.ldist},
+          {"dtotal", s.chosen.dtotal},
+          {"tail_dist", s.chosen.tail_dist},
+          {"S", s.chosen.cost}}},
+        {"transition_cost",
+         {{"position", s.transition.position},
+          {"velocity", s.transition.velocity},
+          {"consecutive", s.transition.consecutive},
+          {"repeat", s.transition.repeat},
+          {"G", s.transition.total()}}},
+        {"extra_cost", s.extra_cost},
+        {"path_cost", s.path_cost},
+    });
+  }
+  json doc = {{"format", "headmotion-explanation"},
+              {"version", 1},
+              {"database", ex.database},
+              {"duration_s", ex.duration_s},
+              {"parameters", params},
+              {"warnings", ex.warnings},
+              {"phrases", phrases},
+              {"segments", segments}};
+  return doc.dump(2) + "\n";
+}
+
+}  // namespace headmotion::synthesis
