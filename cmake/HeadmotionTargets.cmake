@@ -55,6 +55,7 @@ function(headmotion_test)
   target_link_libraries(${T_NAME} PRIVATE ${T_DEPS} headmotion_test_support GTest::gtest_main)
   target_compile_definitions(${T_NAME} PRIVATE
       HEADMOTION_SHARED_DIR="${HEADMOTION_SHARED_DIR}"
-      HEADMOTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      HEADMOTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      HEADMOTION_DEFAULT_DB_FILE="${HEADMOTION_DEFAULT_DB_FILE}")
   gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
 endfunction()

@@ -84,7 +84,6 @@ MotionCurve IdleMotion(const database::Database& db, int64_t frames, double firs
   const double sigma = params.idle_sigma_s / step;
   const auto pad = static_cast<int64_t>(std::ceil(3.0 * sigma));
   int64_t piece = FramesOf(params.idle_piece_s, step);
-  const int64_t overlap = std::min<int64_t>(piece / 2, FramesOf(params.idle_blend_s, step));
   SplitMix64 rng(seed ^ 0x1d1e5a7f00d5eedULL);
   std::vector<Eigen::Vector3d> phi, pos;
   for (int64_t at = 0; at < static_cast<int64_t>(n);) {
@@ -130,19 +129,24 @@ MotionCurve IdleMotion(const database::Database& db, int64_t frames, double firs
     }
     GaussianLowPass(phi, sigma);
     GaussianLowPass(pos, sigma);
+    // Each piece starts where the previous one ended; the offset this needs fades out over
+    // half the piece, slowly enough to stay a sway.
+    const Eigen::Vector3d p0 = params.idle_amplitude * phi[static_cast<size_t>(start - lo)];
+    const Eigen::Vector3d x0 = params.idle_amplitude * pos[static_cast<size_t>(start - lo)];
+    Eigen::Vector3d d_phi = Eigen::Vector3d::Zero(), d_pos = Eigen::Vector3d::Zero();
+    if (at > 0) {
+      d_phi = curve.phi[static_cast<size_t>(at - 1)] - p0;
+      d_pos = curve.position[static_cast<size_t>(at - 1)] - x0;
+    }
+    const double fade = std::max(1.0, 0.5 * static_cast<double>(piece));
     for (int64_t i = 0; i < piece && at + i < static_cast<int64_t>(n); ++i) {
       const auto k = static_cast<size_t>(at + i);
       const auto src = static_cast<size_t>(start - lo + i);
-      const Eigen::Vector3d p = params.idle_amplitude * phi[src];
-      const Eigen::Vector3d x = params.idle_amplitude * pos[src];
-      // Cross-fade with the previous piece over its overlap.
-      const double w = (at > 0 && i < overlap)
-                           ? static_cast<double>(i + 1) / static_cast<double>(overlap + 1)
-                           : 1.0;
-      curve.phi[k] = (1.0 - w) * curve.phi[k] + w * p;
-      curve.position[k] = (1.0 - w) * curve.position[k] + w * x;
+      const double g = RaisedCosineDecay(static_cast<double>(i) / fade);
+      curve.phi[k] = params.idle_amplitude * phi[src] + g * d_phi;
+      curve.position[k] = params.idle_amplitude * pos[src] + g * d_pos;
     }
-    at += std::max<int64_t>(1, piece - overlap);
+    at += piece;
   }
   return curve;
 }

@@ -42,7 +42,7 @@ struct Placement {
 MotionCurve SegmentMotion(const database::Database& db, int64_t segment, int64_t length);
 
 // `frames` of idle sway (deterministic for a seed): pieces of recorded database motion,
-// low-passed (Gaussian, idle_sigma_s), scaled by idle_amplitude and cross-faded.
+// low-passed (Gaussian, idle_sigma_s), scaled by idle_amplitude and joined end to start.
 MotionCurve IdleMotion(const database::Database& db, int64_t frames, double first_time_s,
                        const JoinParams& params, uint64_t seed);
 

@@ -64,7 +64,8 @@ struct JoinParams {
   double idle_sigma_s = 0.35;
   double idle_amplitude = 0.6;
   double idle_blend_s = 0.4;
-  // Idle motion is cut from database stretches of this length (s), cross-faded.
+  // Idle motion is cut from database stretches of this length (s), each started where the
+  // previous one ended (the offset fading out over half a piece).
   double idle_piece_s = 4.0;
 };
 

@@ -1,0 +1,422 @@
+// Synthesis: lattice search, matching, joining and the whole pipeline, on a synthetic database
+// and on the default database with real recordings.
+#include <gtest/gtest.h>
+#include <sndfile.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "headmotion/database/build.h"
+#include "headmotion/synthesis/join.h"
+#include "headmotion/synthesis/path.h"
+#include "headmotion/synthesis/synthesize.h"
+#include "support/synthetic_database.h"
+#include "support/test_audio.h"
+#include "support/test_support.h"
+#include "synthesis/rotation.h"
+
+namespace headmotion::synthesis {
+namespace {
+
+using testing::SyntheticTake;
+
+const database::Database& SyntheticDb() {
+  static const database::Database* db = [] {
+    static const database::AnalyzedTake a = SyntheticTake("alpha", 20.0, 0);
+    static const database::AnalyzedTake b = SyntheticTake("beta", 16.0, 1);
+    Result<database::Database> r = database::AssembleDatabase({&a, &b}, {}, {"synthetic", ""});
+    HM_ASSERT(r.ok());
+    return new database::Database(std::move(*r));
+  }();
+  return *db;
+}
+
+// Input: the synthetic take "alpha" itself (a speech whose exact match is in the database).
+InputAnalysis SelfInput(double seconds = 20.0, int variant = 0) {
+  database::AnalyzedTake t = SyntheticTake("input", seconds, variant);
+  Result<InputAnalysis> in = AnalyzeInputPitch(std::move(t.pitch), SyntheticDb());
+  HM_ASSERT(in.ok());
+  in->duration_s = seconds;
+  return std::move(*in);
+}
+
+double AngleOf(const Eigen::Quaterniond& q) {
+  return 2.0 * std::acos(std::min(1.0, std::abs(q.normalized().w())));
+}
+
+// --- The lattice search -------------------------------------------------------------------
+
+TEST(Path, ForwardAndBacktrackFindTheCheapestPath) {
+  Lattice l;
+  l.node = {{1.0, 0.0}, {5.0, 0.0, 1.0}, {0.0, 2.0}};
+  // Stage 0 -> 1 (2 x 3) and 1 -> 2 (3 x 2).
+  l.transition = {{0.0, 9.0, 0.0, 9.0, 9.0, 9.0}, {0.0, 0.0, 9.0, 0.0, 0.0, 5.0}};
+  const ForwardPass f = RunForward(l);
+  // Best: 0 -> node 0 (1.0), -> node 2 (1.0 + 0), -> node 0 (0 + 0): total 2.0.
+  EXPECT_DOUBLE_EQ(f.cost[2][0], 2.0);
+  EXPECT_EQ(Backtrack(f), (std::vector<int>{0, 2, 0}));
+  // Brute force agrees.
+  double best = 1e9;
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 3; ++b)
+      for (int c = 0; c < 2; ++c) {
+        best = std::min(best, l.node[0][a] + l.transition[0][a * 3 + b] + l.node[1][b] +
+                                  l.transition[1][b * 2 + c] + l.node[2][c]);
+      }
+  EXPECT_DOUBLE_EQ(best, 2.0);
+}
+
+TEST(Path, TiesGoToTheLowerIndexAndOneStageWorks) {
+  Lattice l;
+  l.node = {{1.0, 1.0, 1.0}, {2.0, 2.0}};
+  l.transition = {std::vector<double>(6, 0.0)};
+  EXPECT_EQ(Backtrack(RunForward(l)), (std::vector<int>{0, 0}));
+  Lattice one;
+  one.node = {{3.0, 1.0, 1.0}};
+  EXPECT_EQ(Backtrack(RunForward(one)), (std::vector<int>{1}));
+  EXPECT_TRUE(Backtrack(RunForward(Lattice{})).empty());
+}
+
+TEST(Path, TransitionTermsRewardConsecutiveAndPenaliseRepeats) {
+  const database::Database& db = SyntheticDb();
+  PathParams p;
+  const database::TakeInfo& alpha = db.take(0);
+  const int64_t s = alpha.first_segment;
+  const SegmentEnds a = EndsOf(db, s), b = EndsOf(db, s + 1);
+  ASSERT_EQ(a.next, s + 1);
+  const TransitionTerms t = Transition(a, b, p);
+  EXPECT_DOUBLE_EQ(t.consecutive, -p.consecutive_bonus);
+  // Consecutive recorded segments join almost seamlessly.
+  EXPECT_LT(t.position, 0.2);
+  EXPECT_EQ(t.repeat, 0.0);
+  // The mirror image of a segment counts as the same recorded segment.
+  const database::TakeInfo& mirror = db.take(1);
+  ASSERT_TRUE(mirror.mirrored);
+  const SegmentEnds m = EndsOf(db, mirror.first_segment);
+  EXPECT_EQ(m.source, a.source);
+  EXPECT_DOUBLE_EQ(Transition(a, m, p).repeat, p.repeat_penalty);
+  EXPECT_DOUBLE_EQ(Transition(a, a, p).repeat, p.repeat_penalty);
+}
+
+// --- Matching -----------------------------------------------------------------------------
+
+TEST(Matching, StageOneKeepsTheNearestPhrasesInOrder) {
+  const database::Database& db = SyntheticDb();
+  const prosody::PhraseFeatures z = db.normalized_phrase_features(3);
+  MatchParams p;
+  p.phrases = 5;
+  const std::vector<PhraseMatch> near = NearestPhrases(db, z, p);
+  ASSERT_EQ(near.size(), 5u);
+  EXPECT_DOUBLE_EQ(near[0].distance, 0.0);
+  for (size_t i = 1; i < near.size(); ++i) EXPECT_LE(near[i - 1].distance, near[i].distance);
+  p.phrases = 0;
+  EXPECT_EQ(NearestPhrases(db, z, p).size(), db.phrase_count());
+}
+
+TEST(Matching, StageTwoFindsTheRecordedSegmentForItsOwnSpeech) {
+  const database::Database& db = SyntheticDb();
+  const InputAnalysis in = SelfInput();
+  SynthesisParams params;
+  ASSERT_EQ(in.segmentation.segments().size(), static_cast<size_t>(db.take(0).segment_count));
+  for (size_t p = 0; p < in.segmentation.phrases().size(); ++p) {
+    const std::vector<PhraseMatch> near = NearestPhrases(db, in.phrase_features[p], params.match);
+    const auto lists = MatchSegments(db, in, p, near, params);
+    const prosody::Phrase& ph = in.segmentation.phrases()[p];
+    ASSERT_EQ(lists.size(), static_cast<size_t>(ph.segment_count));
+    for (size_t k = 0; k < lists.size(); ++k) {
+      ASSERT_FALSE(lists[k].empty());
+      EXPECT_LE(lists[k].size(), static_cast<size_t>(params.match.candidates));
+      for (size_t i = 1; i < lists[k].size(); ++i)
+        EXPECT_LE(lists[k][i - 1].cost, lists[k][i].cost);
+      // The best is the same recorded segment (or its mirror image): zero cost.
+      EXPECT_NEAR(lists[k][0].cost, 0.0, 1e-5);
+      const database::SegmentRecord rec = db.segment(static_cast<size_t>(lists[k][0].segment));
+      EXPECT_EQ(db.take(static_cast<size_t>(rec.take)).source_id, "alpha");
+      EXPECT_EQ(rec.begin,
+                in.segmentation.segments()[static_cast<size_t>(ph.first_segment) + k].begin);
+    }
+  }
+}
+
+// --- Joining ------------------------------------------------------------------------------
+
+TEST(Join, SegmentMotionKeepsEndsAndResamples) {
+  const database::Database& db = SyntheticDb();
+  const int64_t s = db.take(0).first_segment + 2;
+  const database::SegmentRecord rec = db.segment(static_cast<size_t>(s));
+  const MotionCurve same = SegmentMotion(db, s, rec.length());
+  const MotionCurve longer = SegmentMotion(db, s, rec.length() * 2);
+  const Eigen::Quaterniond n = db.take(0).neutral.rotation.cast<double>();
+  EXPECT_LT(
+      (same.phi.front() - RelativeTo(db.pose(0, rec.begin).rotation.cast<double>(), n)).norm(),
+      1e-6);
+  EXPECT_LT((longer.phi.back() - same.phi.back()).norm(), 1e-9);
+  EXPECT_LT((longer.phi.front() - same.phi.front()).norm(), 1e-9);
+  EXPECT_EQ(longer.size(), rec.length() * 2);
+}
+
+TEST(Join, IdleMotionSwaysGentlyAndIsDeterministic) {
+  const database::Database& db = SyntheticDb();
+  JoinParams p;
+  const MotionCurve a = IdleMotion(db, 2400, 0.0, p, 7);
+  const MotionCurve b = IdleMotion(db, 2400, 0.0, p, 7);
+  const MotionCurve c = IdleMotion(db, 2400, 0.0, p, 8);
+  ASSERT_EQ(a.size(), 2400);
+  double max_angle = 0.0, max_step = 0.0, moved = 0.0;
+  for (int64_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a.phi[i], b.phi[i]);
+    max_angle = std::max(max_angle, a.phi[i].norm());
+    if (i > 0) max_step = std::max(max_step, (a.phi[i] - a.phi[i - 1]).norm());
+    moved = std::max(moved, (a.phi[i] - c.phi[i]).norm());
+  }
+  EXPECT_GT(max_angle, 0.01);       // Not frozen.
+  EXPECT_LT(max_angle, 0.3 * 0.7);  // Below the recorded amplitude (0.3 rad yaw, scaled).
+  EXPECT_LT(max_step, 0.004);       // Slow: < 0.5 rad/s at 120 Hz.
+  EXPECT_GT(moved, 1e-3);           // Another seed, other sway.
+}
+
+// --- The whole pipeline (synthetic database) ---------------------------------------------
+
+TEST(Synthesize, OutputCoversTheAudioWithUnitRotations) {
+  const InputAnalysis in = SelfInput(20.0, 3);
+  for (double fps : {30.0, 120.0, 24.0}) {
+    SynthesisParams params;
+    params.output.fps = fps;
+    Result<SynthesisResult> r = Synthesize(in, SyntheticDb(), params);
+    ASSERT_TRUE(r.ok()) << r.error().ToString();
+    const motion::HeadTrack& m = r->motion;
+    EXPECT_NEAR(m.duration_s(), 20.0, 1.0 / fps);
+    EXPECT_TRUE(motion::Validate(m).ok());
+    for (const auto& q : m.rotations) ASSERT_NEAR(q.norm(), 1.0, 1e-9);
+    EXPECT_EQ(r->explanation.segments.size(), in.segmentation.segments().size());
+  }
+}
+
+TEST(Synthesize, SeedsGiveVariantsAndTheSameSeedTheSameMotion) {
+  const InputAnalysis in = SelfInput(20.0, 3);
+  SynthesisParams params;
+  auto run = [&](uint64_t seed) {
+    params.output.seed = seed;
+    Result<SynthesisResult> r = Synthesize(in, SyntheticDb(), params);
+    HM_ASSERT(r.ok());
+    return std::move(*r);
+  };
+  const SynthesisResult a = run(5), b = run(5), c = run(6), best = run(0);
+  ASSERT_EQ(a.motion.size(), b.motion.size());
+  for (int64_t i = 0; i < a.motion.size(); ++i) {
+    ASSERT_EQ(a.motion.rotations[i].coeffs(), b.motion.rotations[i].coeffs());
+  }
+  int differing = 0;
+  for (size_t k = 0; k < a.explanation.segments.size(); ++k) {
+    differing +=
+        a.explanation.segments[k].chosen.segment != c.explanation.segments[k].chosen.segment;
+  }
+  EXPECT_GT(differing, 0);
+  // Seed 0 is the best path: no noise, only repeat penalties in the extra costs.
+  for (const SegmentChoice& s : best.explanation.segments) {
+    const double n = s.extra_cost / params.path.repeat_penalty;
+    EXPECT_NEAR(n, std::round(n), 1e-12);
+  }
+}
+
+TEST(Synthesize, ViterbiPathCostsNoMoreThanGreedy) {
+  const InputAnalysis in = SelfInput(20.0, 2);
+  SynthesisParams params;
+  Result<SynthesisResult> v = Synthesize(in, SyntheticDb(), params);
+  Result<SynthesisResult> g =
+      Synthesize(in, SyntheticDb(), params, {.search = SearchMode::kGreedy});
+  ASSERT_TRUE(v.ok() && g.ok());
+  ASSERT_EQ(v->explanation.phrases.size(), g->explanation.phrases.size());
+  double total_v = 0.0, total_g = 0.0;
+  for (size_t p = 0; p < v->explanation.phrases.size(); ++p) {
+    EXPECT_LE(v->explanation.phrases[p].path_cost, g->explanation.phrases[p].path_cost + 1e-9);
+    total_v += v->explanation.phrases[p].path_cost;
+    total_g += g->explanation.phrases[p].path_cost;
+  }
+  EXPECT_LT(total_v, total_g);
+}
+
+TEST(Synthesize, IntensityScalesStillStopsAndTranslationCanBeLeftOut) {
+  const InputAnalysis in = SelfInput(10.0, 1);
+  SynthesisParams params;
+  Result<SynthesisResult> one = Synthesize(in, SyntheticDb(), params);
+  params.output.intensity = 2.0;
+  Result<SynthesisResult> two = Synthesize(in, SyntheticDb(), params);
+  params.output.intensity = 1.0;
+  params.output.still = true;
+  Result<SynthesisResult> still = Synthesize(in, SyntheticDb(), params);
+  params.output.still = false;
+  params.output.translation = false;
+  Result<SynthesisResult> no_t = Synthesize(in, SyntheticDb(), params);
+  ASSERT_TRUE(one.ok() && two.ok() && still.ok() && no_t.ok());
+  double max_angle = 0.0;
+  for (int64_t i = 0; i < one->motion.size(); ++i) {
+    const Eigen::Vector3d a = LogRotation(one->motion.rotations[i]);
+    const Eigen::Vector3d b = LogRotation(two->motion.rotations[i]);
+    ASSERT_LT((b - 2.0 * a).norm(), 1e-9);
+    EXPECT_LT((two->motion.translations_m[i] - 2.0 * one->motion.translations_m[i]).norm(), 1e-12);
+    EXPECT_EQ(still->motion.rotations[i].coeffs(), Eigen::Quaterniond::Identity().coeffs());
+    EXPECT_EQ(still->motion.translations_m[i], Eigen::Vector3d::Zero());
+    max_angle = std::max(max_angle, a.norm());
+  }
+  EXPECT_GT(max_angle, 0.05);
+  EXPECT_TRUE(one->motion.has_translation());
+  EXPECT_FALSE(no_t->motion.has_translation());
+}
+
+TEST(Synthesize, LongSpeechDoesNotDrift) {
+  // 5 minutes of speech: every orientation stays within the database's own range.
+  const InputAnalysis in = SelfInput(300.0, 4);
+  Result<SynthesisResult> r = Synthesize(in, SyntheticDb(), {});
+  ASSERT_TRUE(r.ok());
+  double db_max = 0.0;
+  const database::Database& db = SyntheticDb();
+  for (size_t t = 0; t < db.take_count(); ++t) {
+    const Eigen::Quaterniond n = db.take(t).neutral.rotation.cast<double>();
+    for (int64_t i = 0; i < db.take(t).frame_count; ++i) {
+      db_max = std::max(db_max, RelativeTo(db.pose(t, i).rotation.cast<double>(), n).norm());
+    }
+  }
+  double out_max = 0.0, last_minute_max = 0.0;
+  for (int64_t i = 0; i < r->motion.size(); ++i) {
+    const double a = AngleOf(r->motion.rotations[i]);
+    out_max = std::max(out_max, a);
+    if (r->motion.time_s(i) > 240.0) last_minute_max = std::max(last_minute_max, a);
+  }
+  EXPECT_LT(out_max, db_max * 1.15);
+  EXPECT_LT(last_minute_max, db_max * 1.15);
+  EXPECT_GT(last_minute_max, 0.05);
+}
+
+TEST(Synthesize, SilenceGivesIdleMotionWithAWarning) {
+  database::AnalyzedTake t = SyntheticTake("silent", 6.0, 0);
+  for (pitch::PitchFrame& f : t.pitch.frames) f.f0_hz = 0.0;
+  Result<InputAnalysis> in = AnalyzeInputPitch(std::move(t.pitch), SyntheticDb());
+  ASSERT_TRUE(in.ok());
+  in->duration_s = 6.0;
+  Result<SynthesisResult> r = Synthesize(*in, SyntheticDb(), {});
+  ASSERT_TRUE(r.ok());
+  EXPECT_NEAR(r->motion.duration_s(), 6.0, 1.0 / 30.0);
+  ASSERT_EQ(r->explanation.warnings.size(), 1u);
+  EXPECT_NE(r->explanation.warnings[0].find("no voiced speech"), std::string::npos);
+  double max_angle = 0.0;
+  for (const auto& q : r->motion.rotations) max_angle = std::max(max_angle, AngleOf(q));
+  EXPECT_GT(max_angle, 0.005);  // Not a frozen head.
+}
+
+TEST(Synthesize, InvalidParametersAndTooShortAudioAreRefused) {
+  SynthesisParams bad;
+  bad.output.fps = 0.0;
+  EXPECT_FALSE(Synthesize(SelfInput(5.0), SyntheticDb(), bad).ok());
+  bad = {};
+  bad.match.c = 2.0;
+  EXPECT_FALSE(bad.Validate().ok());
+  bad = {};
+  bad.output.intensity = -1.0;
+  EXPECT_FALSE(bad.Validate().ok());
+  audio::Signal tiny;
+  tiny.sample_rate = 16000;
+  tiny.samples.assign(100, 0.0F);
+  tiny.source.path = "tiny.wav";
+  Result<SynthesisResult> r = SynthesizeSignal(tiny, SyntheticDb(), {});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().ToString().find("tiny.wav"), std::string::npos);
+  EXPECT_NE(r.error().ToString().find("at least"), std::string::npos);
+}
+
+TEST(Synthesize, ExplanationNamesEveryTerm) {
+  Result<SynthesisResult> r = Synthesize(SelfInput(8.0), SyntheticDb(), {});
+  ASSERT_TRUE(r.ok());
+  const std::string json = ExplanationToJson(r->explanation);
+  for (const char* key :
+       {"\"pdist\"", "\"ldist\"", "\"tail_dist\"", "\"position\"", "\"velocity\"",
+        "\"consecutive\"", "\"repeat\"", "\"take\"", "\"nearest_phrases\"", "\"path_cost\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  }
+}
+
+// --- Real recordings on the default database ----------------------------------------------
+
+class DefaultDatabase : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!std::filesystem::exists(HEADMOTION_DEFAULT_DB_FILE)) {
+      GTEST_SKIP() << "default database not built";
+    }
+    Result<database::Database> db = database::Database::Open(HEADMOTION_DEFAULT_DB_FILE);
+    ASSERT_TRUE(db.ok()) << db.error().ToString();
+    db_ = std::make_unique<database::Database>(std::move(*db));
+  }
+  std::unique_ptr<database::Database> db_;
+};
+
+// Per-frame angle change (rad) of the database's real motion at 120 Hz, sorted, and the
+// largest change of that change (an acceleration bound).
+std::vector<double> RealSteps(const database::Database& db, double* max_accel) {
+  std::vector<double> steps;
+  *max_accel = 0.0;
+  for (size_t t = 0; t < db.take_count(); ++t) {
+    double previous = -1.0;
+    for (int64_t i = 1; i < db.take(t).frame_count; ++i) {
+      if (!db.has_motion(t, i) || !db.has_motion(t, i - 1)) {
+        previous = -1.0;
+        continue;
+      }
+      const double step = db.pose(t, i).rotation.cast<double>().angularDistance(
+          db.pose(t, i - 1).rotation.cast<double>());
+      if (previous >= 0.0) *max_accel = std::max(*max_accel, std::abs(step - previous));
+      previous = step;
+      steps.push_back(step);
+    }
+  }
+  std::sort(steps.begin(), steps.end());
+  return steps;
+}
+
+TEST_F(DefaultDatabase, LibriVoxMotionIsSmoothAndWithinTheRealRange) {
+  const std::string wav =
+      "/usr/share/pocketsphinx/test/data/librivox/sense_and_sensibility_01_austen_64kb-0870.wav";
+  if (!std::filesystem::exists(wav)) GTEST_SKIP() << "pocketsphinx-testdata not installed";
+  SynthesisParams params;
+  params.output.fps = 120.0;
+  Result<SynthesisResult> r = SynthesizeFile(wav, *db_, params);
+  ASSERT_TRUE(r.ok()) << r.error().ToString();
+  const motion::HeadTrack& m = r->motion;
+  ASSERT_TRUE(motion::Validate(m).ok());
+  double real_accel = 0.0;
+  const std::vector<double> real = RealSteps(*db_, &real_accel);
+  const double p99 = real[real.size() * 99 / 100];
+  const double real_max = real.back();
+  std::vector<double> steps, accel;
+  for (int64_t i = 1; i < m.size(); ++i) {
+    steps.push_back(m.rotations[i].angularDistance(m.rotations[i - 1]));
+    for (double v : m.rotations[i].coeffs()) ASSERT_TRUE(std::isfinite(v));
+  }
+  for (size_t i = 1; i < steps.size(); ++i) accel.push_back(std::abs(steps[i] - steps[i - 1]));
+  EXPECT_LE(*std::max_element(steps.begin(), steps.end()), real_max);
+  // Every seam: no jump larger than the real data's 99th-percentile frame-to-frame change.
+  ASSERT_GT(r->explanation.segments.size(), 8u);
+  for (const SegmentChoice& s : r->explanation.segments) {
+    const auto f = static_cast<size_t>(std::llround(s.begin_s * 120.0));
+    for (size_t k = f > 2 ? f - 2 : 0; k < std::min(steps.size(), f + 2); ++k) {
+      EXPECT_LE(steps[k], p99) << "seam at " << s.begin_s << " s";
+    }
+  }
+  // Acceleration within the real motion's.
+  EXPECT_LE(*std::max_element(accel.begin(), accel.end()), real_accel);
+  EXPECT_GT(*std::max_element(steps.begin(), steps.end()), 0.0005);  // It moves.
+}
+
+TEST_F(DefaultDatabase, AnotherDatabaseVersionIsRefused) {
+  archive::ArchiveWriter w(database::kMagic, database::kFormatVersion + 1);
+  ASSERT_TRUE(w.AddText("build", "{}").ok());
+  const std::string path = (headmotion::testing::TempDir() / "newer.hmdb").string();
+  ASSERT_TRUE(w.Write(path).ok());
+  Result<database::Database> db = database::Database::Open(path);
+  ASSERT_FALSE(db.ok());
+  EXPECT_NE(db.error().ToString().find("version"), std::string::npos) << db.error().ToString();
+}
+
+}  // namespace
+}  // namespace headmotion::synthesis
