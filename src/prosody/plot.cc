@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -17,9 +18,7 @@
 namespace headmotion::prosody {
 namespace {
 
-struct Rgb {
-  double r, g, b;
-};
+using Rgb = PlotColor;
 constexpr Rgb kInk{0.12, 0.12, 0.14};
 constexpr Rgb kGrid{0.88, 0.88, 0.90};
 constexpr Rgb kRaw{0.15, 0.30, 0.65};
@@ -51,97 +50,11 @@ std::string Label(double value, double step) {
   int decimals = step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  // "-0" reads oddly on an axis that crosses zero.
+  if (std::string(buffer).find_first_not_of("-0.") == std::string::npos) {
+    std::snprintf(buffer, sizeof buffer, "%.*f", decimals, 0.0);
+  }
   return buffer;
-}
-
-// One panel: maps time (s) and F0 (Hz) to device coordinates.
-struct Panel {
-  double x0, y0, w, h;  // Plot area (device units).
-  double t0, t1, f0, f1;
-  double X(double t) const { return x0 + (t - t0) / (t1 - t0) * w; }
-  double Y(double hz) const { return y0 + h - (hz - f0) / (f1 - f0) * h; }
-};
-
-void Text(cairo_t* cr, double x, double y, const std::string& s, double align, double size,
-          bool bold = false) {
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
-                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  cairo_move_to(cr, x - align * e.x_advance, y);
-  cairo_show_text(cr, s.c_str());
-}
-
-void Axes(cairo_t* cr, const Panel& p, const std::string& title, bool time_label) {
-  double tstep = NiceStep(p.t1 - p.t0, std::max(4.0, p.w / 90.0));
-  double fstep = NiceStep(p.f1 - p.f0, std::max(3.0, p.h / 45.0));
-  cairo_set_line_width(cr, 1.0);
-  SetColor(cr, kGrid);
-  for (double t = std::ceil(p.t0 / tstep) * tstep; t <= p.t1 + 1e-9; t += tstep) {
-    cairo_move_to(cr, p.X(t), p.y0);
-    cairo_line_to(cr, p.X(t), p.y0 + p.h);
-  }
-  for (double f = std::ceil(p.f0 / fstep) * fstep; f <= p.f1 + 1e-9; f += fstep) {
-    cairo_move_to(cr, p.x0, p.Y(f));
-    cairo_line_to(cr, p.x0 + p.w, p.Y(f));
-  }
-  cairo_stroke(cr);
-  SetColor(cr, kInk);
-  cairo_rectangle(cr, p.x0, p.y0, p.w, p.h);
-  cairo_stroke(cr);
-  for (double t = std::ceil(p.t0 / tstep) * tstep; t <= p.t1 + 1e-9; t += tstep) {
-    cairo_move_to(cr, p.X(t), p.y0 + p.h);
-    cairo_line_to(cr, p.X(t), p.y0 + p.h + 5);
-    cairo_stroke(cr);
-    Text(cr, p.X(t), p.y0 + p.h + 19, Label(t, tstep), 0.5, 12);
-  }
-  for (double f = std::ceil(p.f0 / fstep) * fstep; f <= p.f1 + 1e-9; f += fstep) {
-    cairo_move_to(cr, p.x0 - 5, p.Y(f));
-    cairo_line_to(cr, p.x0, p.Y(f));
-    cairo_stroke(cr);
-    Text(cr, p.x0 - 8, p.Y(f) + 4, Label(f, fstep), 1.0, 12);
-  }
-  Text(cr, p.x0, p.y0 - 8, title, 0.0, 14, true);
-  if (time_label) Text(cr, p.x0 + p.w / 2, p.y0 + p.h + 38, "Time (s)", 0.5, 13);
-  cairo_save(cr);
-  cairo_translate(cr, p.x0 - 50, p.y0 + p.h / 2);
-  cairo_rotate(cr, -M_PI / 2);
-  Text(cr, 0, 0, "F0 (Hz)", 0.5, 13);
-  cairo_restore(cr);
-}
-
-// Legend entries right-aligned above a panel: a swatch drawn by `swatch` then the text.
-void LegendItem(cairo_t* cr, double* right, double y, const std::string& text, const Rgb& color,
-                int kind) {
-  cairo_set_font_size(cr, 12);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, text.c_str(), &e);
-  double x = *right - e.x_advance;
-  SetColor(cr, kInk);
-  cairo_move_to(cr, x, y);
-  cairo_show_text(cr, text.c_str());
-  double sx = x - 22;
-  SetColor(cr, color);
-  if (kind == 0) {  // Dot.
-    cairo_arc(cr, sx + 8, y - 4, 2.5, 0, 2 * M_PI);
-    cairo_fill(cr);
-  } else if (kind == 1 || kind == 2) {  // Line, dashed when 2.
-    cairo_set_line_width(cr, 2.0);
-    if (kind == 2) {
-      const double dash[] = {4.0, 3.0};
-      cairo_set_dash(cr, dash, 2, 0);
-    }
-    cairo_move_to(cr, sx, y - 4);
-    cairo_line_to(cr, sx + 16, y - 4);
-    cairo_stroke(cr);
-    cairo_set_dash(cr, nullptr, 0, 0);
-  } else {  // Filled box.
-    cairo_rectangle(cr, sx, y - 10, 16, 10);
-    cairo_fill(cr);
-  }
-  *right = sx - 16;
 }
 
 // Axis limits around [lo, hi] rounded outward to ticks, unless the options fix them.
@@ -180,50 +93,28 @@ void Draw(cairo_t* cr, const pitch::PitchTrack& track, const Segmentation& seg, 
   cairo_paint(cr);
   const double left = 80, right = 24, top = 58, gap = 78, bottom = 58;
   const double ph = (height - top - gap - bottom) / 2.0;
-  Panel raw{left, top, width - left - right, ph, t0, t1, raw_min, raw_max};
-  Panel low{left, top + ph + gap, width - left - right, ph, t0, t1, low_min, low_max};
+  PlotArea raw{left, top, width - left - right, ph, t0, t1, raw_min, raw_max};
+  PlotArea low{left, top + ph + gap, width - left - right, ph, t0, t1, low_min, low_max};
 
   SetColor(cr, kInk);
-  Text(cr, width / 2.0, 26,
-       options.title.empty() ? std::string("Pitch and segments") : options.title, 0.5, 16, true);
+  DrawPlotText(cr, width / 2.0, 26,
+               options.title.empty() ? std::string("Pitch and segments") : options.title, 0.5, 16,
+               true);
 
-  // Bottom panel background: segment shading below the grid lines' ink.
-  cairo_save(cr);
-  cairo_rectangle(cr, low.x0, low.y0, low.w, low.h);
-  cairo_clip(cr);
-  for (size_t s = 0; s < seg.segments().size(); ++s) {
-    const Segment& g = seg.segments()[s];
-    double xb = low.X(clean.time_s(g.begin) - half_step);
-    double xv = low.X(clean.time_s(g.voiced_end) - half_step);
-    double xe = low.X(clean.time_s(g.end) - half_step);
-    SetColor(cr, kVoicedShade[s % 2]);
-    cairo_rectangle(cr, xb, low.y0, xv - xb, low.h);
-    cairo_fill(cr);
-    SetColor(cr, kTailShade);
-    cairo_rectangle(cr, xv, low.y0, xe - xv, low.h);
-    cairo_fill(cr);
-  }
-  cairo_restore(cr);
-
-  Axes(cr, raw, "Raw pitch (tracker output)", false);
-  Axes(cr, low, "Cleaned and segmented", true);
-  char summary[96];
-  std::snprintf(summary, sizeof summary, "%zu segments in %zu phrases", seg.segments().size(),
-                seg.phrases().size());
-  SetColor(cr, kInk);
-  Text(cr, low.x0 + low.w, low.y0 + low.h + 38, summary, 1.0, 12);
+  DrawSegmentedPitchPanel(cr, seg, low, "Cleaned and segmented", true);
+  DrawPlotAxes(cr, raw, "Raw pitch (tracker output)", "F0 (Hz)", false);
 
   // Raw panel: plausible range, then the frames.
   cairo_save(cr);
-  cairo_rectangle(cr, raw.x0, raw.y0, raw.w, raw.h);
+  cairo_rectangle(cr, raw.x, raw.y, raw.width, raw.height);
   cairo_clip(cr);
   SetColor(cr, kRemoved);
   cairo_set_line_width(cr, 1.0);
   const double dash[] = {6.0, 4.0};
   cairo_set_dash(cr, dash, 2, 0);
   for (double hz : {clean.range().floor_hz, clean.range().ceiling_hz}) {
-    cairo_move_to(cr, raw.x0, raw.Y(hz));
-    cairo_line_to(cr, raw.x0 + raw.w, raw.Y(hz));
+    cairo_move_to(cr, raw.x, raw.Y(hz));
+    cairo_line_to(cr, raw.x + raw.width, raw.Y(hz));
   }
   cairo_stroke(cr);
   cairo_set_dash(cr, nullptr, 0, 0);
@@ -237,22 +128,148 @@ void Draw(cairo_t* cr, const pitch::PitchTrack& track, const Segmentation& seg, 
     cairo_fill(cr);
   }
   cairo_restore(cr);
-  double legend = raw.x0 + raw.w;
-  LegendItem(cr, &legend, raw.y0 - 8, "plausible range", kRemoved, 2);
-  LegendItem(cr, &legend, raw.y0 - 8, "removed: blip", kDroppedInk, 0);
-  LegendItem(cr, &legend, raw.y0 - 8, "removed: range / octave", kRemoved, 0);
-  LegendItem(cr, &legend, raw.y0 - 8, "voiced frame", kRaw, 0);
+  double legend = raw.x + raw.width;
+  DrawLegendItem(cr, &legend, raw.y - 8, "plausible range", kRemoved, LegendSwatch::kDashedLine);
+  DrawLegendItem(cr, &legend, raw.y - 8, "removed: blip", kDroppedInk, LegendSwatch::kDot);
+  DrawLegendItem(cr, &legend, raw.y - 8, "removed: range / octave", kRemoved, LegendSwatch::kDot);
+  DrawLegendItem(cr, &legend, raw.y - 8, "voiced frame", kRaw, LegendSwatch::kDot);
+}
 
-  // Bottom panel: onsets, phrase boundaries, the contour.
+}  // namespace
+
+Result<ImageFormat> ImageFormatFromPath(const std::string& path) {
+  std::string lower = ToLower(path);
+  if (EndsWith(lower, ".png")) return ImageFormat::kPng;
+  if (EndsWith(lower, ".svg")) return ImageFormat::kSvg;
+  return MakeError(ErrorCode::kInvalidArgument, path, "",
+                   "unsupported figure format (the name must end in .png or .svg)");
+}
+
+void DrawPlotText(cairo_t* cr, double x, double y, const std::string& s, double align, double size,
+                  bool bold) {
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
+                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, s.c_str(), &e);
+  cairo_move_to(cr, x - align * e.x_advance, y);
+  cairo_show_text(cr, s.c_str());
+}
+
+void DrawPlotAxes(cairo_t* cr, const PlotArea& p, const std::string& title,
+                  const std::string& value_label, bool time_label) {
+  double tstep = NiceStep(p.t1_s - p.t0_s, std::max(4.0, p.width / 90.0));
+  double fstep = NiceStep(p.v1 - p.v0, std::max(3.0, p.height / 45.0));
+  cairo_set_line_width(cr, 1.0);
+  SetColor(cr, kGrid);
+  for (double t = std::ceil(p.t0_s / tstep) * tstep; t <= p.t1_s + 1e-9; t += tstep) {
+    cairo_move_to(cr, p.X(t), p.y);
+    cairo_line_to(cr, p.X(t), p.y + p.height);
+  }
+  for (double f = std::ceil(p.v0 / fstep) * fstep; f <= p.v1 + 1e-9; f += fstep) {
+    cairo_move_to(cr, p.x, p.Y(f));
+    cairo_line_to(cr, p.x + p.width, p.Y(f));
+  }
+  cairo_stroke(cr);
+  SetColor(cr, kInk);
+  cairo_rectangle(cr, p.x, p.y, p.width, p.height);
+  cairo_stroke(cr);
+  for (double t = std::ceil(p.t0_s / tstep) * tstep; t <= p.t1_s + 1e-9; t += tstep) {
+    cairo_move_to(cr, p.X(t), p.y + p.height);
+    cairo_line_to(cr, p.X(t), p.y + p.height + 5);
+    cairo_stroke(cr);
+    DrawPlotText(cr, p.X(t), p.y + p.height + 19, Label(t, tstep), 0.5, 12);
+  }
+  for (double f = std::ceil(p.v0 / fstep) * fstep; f <= p.v1 + 1e-9; f += fstep) {
+    cairo_move_to(cr, p.x - 5, p.Y(f));
+    cairo_line_to(cr, p.x, p.Y(f));
+    cairo_stroke(cr);
+    DrawPlotText(cr, p.x - 8, p.Y(f) + 4, Label(f, fstep), 1.0, 12);
+  }
+  DrawPlotText(cr, p.x, p.y - 8, title, 0.0, 14, true);
+  if (time_label) DrawPlotText(cr, p.x + p.width / 2, p.y + p.height + 38, "Time (s)", 0.5, 13);
   cairo_save(cr);
-  cairo_rectangle(cr, low.x0, low.y0, low.w, low.h);
+  cairo_translate(cr, p.x - 50, p.y + p.height / 2);
+  cairo_rotate(cr, -M_PI / 2);
+  DrawPlotText(cr, 0, 0, value_label, 0.5, 13);
+  cairo_restore(cr);
+}
+
+void DrawLegendItem(cairo_t* cr, double* right, double y, const std::string& text,
+                    const PlotColor& color, LegendSwatch swatch) {
+  cairo_set_font_size(cr, 12);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, text.c_str(), &e);
+  double x = *right - e.x_advance;
+  SetColor(cr, kInk);
+  cairo_move_to(cr, x, y);
+  cairo_show_text(cr, text.c_str());
+  double sx = x - 22;
+  SetColor(cr, color);
+  if (swatch == LegendSwatch::kDot) {
+    cairo_arc(cr, sx + 8, y - 4, 2.5, 0, 2 * M_PI);
+    cairo_fill(cr);
+  } else if (swatch == LegendSwatch::kLine || swatch == LegendSwatch::kDashedLine) {
+    cairo_set_line_width(cr, 2.0);
+    if (swatch == LegendSwatch::kDashedLine) {
+      const double dash[] = {4.0, 3.0};
+      cairo_set_dash(cr, dash, 2, 0);
+    }
+    cairo_move_to(cr, sx, y - 4);
+    cairo_line_to(cr, sx + 16, y - 4);
+    cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0);
+  } else {
+    cairo_rectangle(cr, sx, y - 10, 16, 10);
+    cairo_fill(cr);
+  }
+  *right = sx - 16;
+}
+
+void DrawSegmentedPitchPanel(cairo_t* cr, const Segmentation& seg, PlotArea low,
+                             const std::string& title, bool time_label) {
+  const CleanPitch& clean = seg.pitch();
+  const int64_t n = clean.size();
+  const double half_step = 0.5 * clean.grid().step_s;
+  if (low.v0 == 0.0 && low.v1 == 0.0) {
+    std::tie(low.v0, low.v1) = AxisLimits(clean.range().floor_hz, clean.range().ceiling_hz, {});
+  }
+  // Segment shading below the grid lines' ink.
+  cairo_save(cr);
+  cairo_rectangle(cr, low.x, low.y, low.width, low.height);
+  cairo_clip(cr);
+  for (size_t s = 0; s < seg.segments().size(); ++s) {
+    const Segment& g = seg.segments()[s];
+    double xb = low.X(clean.time_s(g.begin) - half_step);
+    double xv = low.X(clean.time_s(g.voiced_end) - half_step);
+    double xe = low.X(clean.time_s(g.end) - half_step);
+    SetColor(cr, kVoicedShade[s % 2]);
+    cairo_rectangle(cr, xb, low.y, xv - xb, low.height);
+    cairo_fill(cr);
+    SetColor(cr, kTailShade);
+    cairo_rectangle(cr, xv, low.y, xe - xv, low.height);
+    cairo_fill(cr);
+  }
+  cairo_restore(cr);
+
+  DrawPlotAxes(cr, low, title, "F0 (Hz)", time_label);
+  char summary[96];
+  std::snprintf(summary, sizeof summary, "%zu segments in %zu phrases", seg.segments().size(),
+                seg.phrases().size());
+  SetColor(cr, kInk);
+  DrawPlotText(cr, low.x + low.width, low.y + low.height + 38, summary, 1.0, 12);
+
+  // Onsets, phrase boundaries, the contour.
+  cairo_save(cr);
+  cairo_rectangle(cr, low.x, low.y, low.width, low.height);
   cairo_clip(cr);
   cairo_set_line_width(cr, 1.0);
   SetColor(cr, kOnset);
   for (const Segment& g : seg.segments()) {
     double x = std::round(low.X(clean.time_s(g.begin) - half_step)) + 0.5;
-    cairo_move_to(cr, x, low.y0);
-    cairo_line_to(cr, x, low.y0 + low.h);
+    cairo_move_to(cr, x, low.y);
+    cairo_line_to(cr, x, low.y + low.height);
   }
   cairo_stroke(cr);
   for (int pass = 0; pass < 2; ++pass) {
@@ -285,51 +302,32 @@ void Draw(cairo_t* cr, const pitch::PitchTrack& track, const Segmentation& seg, 
   for (const Phrase& p : seg.phrases()) {
     for (int64_t frame : {p.begin, p.end}) {
       double x = low.X(clean.time_s(frame) - half_step);
-      cairo_move_to(cr, x, low.y0);
-      cairo_line_to(cr, x, low.y0 + low.h);
+      cairo_move_to(cr, x, low.y);
+      cairo_line_to(cr, x, low.y + low.height);
     }
   }
   cairo_stroke(cr);
   cairo_restore(cr);
-  legend = low.x0 + low.w;
-  LegendItem(cr, &legend, low.y0 - 8, "phrase boundary", kPhrase, 1);
-  LegendItem(cr, &legend, low.y0 - 8, "voiceless tail", kTailShade, 3);
-  LegendItem(cr, &legend, low.y0 - 8, "pitch segment", kVoicedShade[1], 3);
-  LegendItem(cr, &legend, low.y0 - 8, "interpolated", kFilled, 1);
-  LegendItem(cr, &legend, low.y0 - 8, "cleaned F0", kClean, 1);
+  double legend = low.x + low.width;
+  DrawLegendItem(cr, &legend, low.y - 8, "phrase boundary", kPhrase, LegendSwatch::kLine);
+  DrawLegendItem(cr, &legend, low.y - 8, "voiceless tail", kTailShade, LegendSwatch::kBox);
+  DrawLegendItem(cr, &legend, low.y - 8, "pitch segment", kVoicedShade[1], LegendSwatch::kBox);
+  DrawLegendItem(cr, &legend, low.y - 8, "interpolated", kFilled, LegendSwatch::kLine);
+  DrawLegendItem(cr, &legend, low.y - 8, "cleaned F0", kClean, LegendSwatch::kLine);
 }
 
-}  // namespace
-
-Result<ImageFormat> ImageFormatFromPath(const std::string& path) {
-  std::string lower = ToLower(path);
-  if (EndsWith(lower, ".png")) return ImageFormat::kPng;
-  if (EndsWith(lower, ".svg")) return ImageFormat::kSvg;
-  return MakeError(ErrorCode::kInvalidArgument, path, "",
-                   "unsupported figure format (the name must end in .png or .svg)");
-}
-
-Result<std::string> RenderPitchFigure(const pitch::PitchTrack& track,
-                                      const Segmentation& segmentation, ImageFormat format,
-                                      const PitchPlotOptions& options) {
-  if (static_cast<int64_t>(track.frames.size()) != segmentation.pitch().size()) {
-    return MakeError(ErrorCode::kInvalidArgument,
-                     "figure: the segmentation does not belong to this pitch track");
-  }
+Result<std::string> RenderFigure(ImageFormat format, int width, int height,
+                                 const std::function<void(cairo_t*)>& draw) {
   auto in_range = [](int v) { return v >= 200 && v <= 20000; };
-  int width = options.width_px;
-  if (width == 0) {
-    width = static_cast<int>(std::clamp(40.0 * track.duration_s + 104.0, 900.0, 3200.0));
-  }
-  if (!in_range(width) || !in_range(options.height_px)) {
+  if (!in_range(width) || !in_range(height)) {
     return MakeError(ErrorCode::kInvalidArgument,
                      "figure: width and height must be 200 - 20000 px");
   }
   std::string bytes;
   cairo_surface_t* surface =
       format == ImageFormat::kPng
-          ? cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, options.height_px)
-          : cairo_svg_surface_create_for_stream(AppendBytes, &bytes, width, options.height_px);
+          ? cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height)
+          : cairo_svg_surface_create_for_stream(AppendBytes, &bytes, width, height);
   std::unique_ptr<cairo_surface_t, void (*)(cairo_surface_t*)> owner(surface,
                                                                      cairo_surface_destroy);
   if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
@@ -338,7 +336,7 @@ Result<std::string> RenderPitchFigure(const pitch::PitchTrack& track,
         std::string("figure: cairo: ") + cairo_status_to_string(cairo_surface_status(surface)));
   }
   cairo_t* cr = cairo_create(surface);
-  Draw(cr, track, segmentation, width, options.height_px, options);
+  draw(cr);
   cairo_status_t status = cairo_status(cr);
   cairo_destroy(cr);
   if (status == CAIRO_STATUS_SUCCESS && format == ImageFormat::kPng) {
@@ -351,6 +349,22 @@ Result<std::string> RenderPitchFigure(const pitch::PitchTrack& track,
                      std::string("figure: cairo: ") + cairo_status_to_string(status));
   }
   return bytes;
+}
+
+Result<std::string> RenderPitchFigure(const pitch::PitchTrack& track,
+                                      const Segmentation& segmentation, ImageFormat format,
+                                      const PitchPlotOptions& options) {
+  if (static_cast<int64_t>(track.frames.size()) != segmentation.pitch().size()) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "figure: the segmentation does not belong to this pitch track");
+  }
+  int width = options.width_px;
+  if (width == 0) {
+    width = static_cast<int>(std::clamp(40.0 * track.duration_s + 104.0, 900.0, 3200.0));
+  }
+  return RenderFigure(format, width, options.height_px, [&](cairo_t* cr) {
+    Draw(cr, track, segmentation, width, options.height_px, options);
+  });
 }
 
 Status WritePitchFigure(const pitch::PitchTrack& track, const Segmentation& segmentation,
