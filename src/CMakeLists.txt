@@ -1,5 +1,6 @@
 # One static library per pipeline stage; each depends only on the stages above it:
 #   core -> audio -> pitch -> prosody -> motion -> corpus -> (database -> synthesis -> export)
+# render (the ball head, videos through ffmpeg, motion figures) depends on motion and prosody.
 # archive (the binary container the database is stored in) depends only on core.
 add_subdirectory(core)
 add_subdirectory(archive)
@@ -8,6 +9,7 @@ add_subdirectory(pitch)
 add_subdirectory(prosody)
 add_subdirectory(motion)
 add_subdirectory(corpus)
+add_subdirectory(render)
 
 # The umbrella target: link headmotion::headmotion to get every stage.
 add_library(headmotion INTERFACE)

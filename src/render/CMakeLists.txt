@@ -1,0 +1,4 @@
+headmotion_module(NAME render
+  SOURCES ball_head.cc overlay.cc
+  PUBLIC_DEPS headmotion::motion headmotion::prosody headmotion::audio
+  PRIVATE_DEPS PkgConfig::CAIRO Threads::Threads)
