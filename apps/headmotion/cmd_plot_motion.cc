@@ -1,0 +1,80 @@
+// `headmotion plot-motion MOTION [--audio AUDIO] -o FIG.png|svg`
+// Draws yaw, pitch and roll over time; with speech, its segmented pitch contour below.
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "command.h"
+#include "headmotion/audio/decode.h"
+#include "headmotion/pitch/tracker.h"
+#include "headmotion/prosody/plot.h"
+#include "headmotion/prosody/segmentation.h"
+#include "headmotion/render/motion_plot.h"
+#include "track_input.h"
+
+namespace headmotion::cli {
+namespace {
+
+struct PlotMotionArgs {
+  std::string motion;
+  std::string audio;
+  std::string output;
+  int width = 0;
+  int height = 0;
+  pitch::PitchParams params;
+};
+
+int Run(const PlotMotionArgs& args) {
+  // The output name is checked first so that a wrong extension costs no analysis.
+  auto format = prosody::ImageFormatFromPath(args.output);
+  if (!format) return ReportError(format.error());
+  Result<motion::HeadTrack> track = ReadMotionFile(args.motion);
+  if (!track) return ReportError(track.error().InFile(args.motion));
+  std::optional<prosody::Segmentation> segmentation;
+  if (!args.audio.empty()) {
+    auto signal = audio::DecodeMono(args.audio);
+    if (!signal) return ReportError(signal.error());
+    auto pitch_track = pitch::TrackPitch(*signal, args.params);
+    if (!pitch_track) return ReportError(pitch_track.error().InFile(args.audio));
+    auto segments = prosody::SegmentPitch(*pitch_track, {});
+    if (!segments) return ReportError(segments.error().InFile(args.audio));
+    if (segments->segments().empty()) {
+      ReportWarning(args.audio + ": no voiced speech found; the pitch panel has no segments");
+    }
+    segmentation = std::move(*segments);
+  }
+  render::MotionPlotOptions options;
+  options.title = std::filesystem::path(args.motion).filename().string();
+  if (!args.audio.empty()) {
+    options.title += " with " + std::filesystem::path(args.audio).filename().string();
+  }
+  options.width_px = args.width;
+  options.height_px = args.height;
+  Status written = render::WriteMotionFigure(*track, segmentation ? &*segmentation : nullptr,
+                                             args.output, options);
+  if (!written) return ReportError(written.error());
+  return 0;
+}
+
+}  // namespace
+}  // namespace headmotion::cli
+
+HM_REGISTER_NAMED_COMMAND(
+    plot_motion, "plot-motion", [](CLI::App& app) -> headmotion::cli::CommandRunner {
+      auto args = std::make_shared<headmotion::cli::PlotMotionArgs>();
+      auto* sub = app.add_subcommand(
+          "plot-motion",
+          "Draw a head track's yaw, pitch and roll over time, with the speech's segments");
+      sub->add_option("MOTION", args->motion,
+                      "Head track: head-track CSV from 'import' or any capture file import reads")
+          ->required();
+      sub->add_option("--audio", args->audio, "Speech: adds its segmented pitch contour");
+      sub->add_option("-o,--output", args->output, "Figure to write (.png or .svg)")->required();
+      sub->add_option("--width", args->width, "Figure width in px (default: by duration)");
+      sub->add_option("--height", args->height, "Figure height in px (default: by panels)");
+      sub->add_option("--floor", args->params.floor_hz, "Pitch tracker floor in Hz")
+          ->capture_default_str();
+      sub->add_option("--ceiling", args->params.ceiling_hz, "Pitch tracker ceiling in Hz")
+          ->capture_default_str();
+      return [args] { return headmotion::cli::Run(*args); };
+    });
