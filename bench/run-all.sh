@@ -6,3 +6,4 @@ b="$root/build/release/bench"
 echo "== pitch accuracy on FDA-UE (with Praat as peer)"; "$b/pitch_accuracy" --praat
 echo "== agreement with Praat on LibriVox"; "$b/pitch_agreement"
 echo "== speed against Praat"; "$root/bench/pitch_speed.sh"
+echo "== ball-head renderer, one core"; taskset -c 0 "$b/render_bench"
