@@ -30,7 +30,8 @@ struct RenderArgs {
 };
 
 Status ParseSize(const std::string& text, int* width, int* height) {
-  std::vector<std::string_view> parts = Split(ToLower(text), 'x');
+  const std::string lower = ToLower(text);  // Split returns views into it.
+  std::vector<std::string_view> parts = Split(lower, 'x');
   std::optional<long long> w, h;
   if (parts.size() == 2) {
     w = ParseInt(parts[0]);
