@@ -1,5 +1,6 @@
 # One static library per pipeline stage; each depends only on the stages above it:
 #   core -> audio -> pitch -> prosody -> motion -> corpus -> database -> synthesis
+# render (the ball head, videos through ffmpeg, motion figures) depends on motion and prosody.
 # archive (the binary container the database is stored in) depends only on core.
 add_subdirectory(core)
 add_subdirectory(archive)
@@ -10,6 +11,7 @@ add_subdirectory(motion)
 add_subdirectory(corpus)
 add_subdirectory(database)
 add_subdirectory(synthesis)
+add_subdirectory(render)
 
 # The umbrella target: link headmotion::headmotion to get every stage.
 add_library(headmotion INTERFACE)
