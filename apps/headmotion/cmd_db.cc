@@ -49,10 +49,9 @@ int RunBuild(const DbArgs& args) {
       std::fflush(stderr);
     };
   }
+  options.output = args.output;
   Result<database::BuildResult> built = database::BuildDatabase(*manifest, params, options);
   if (!built) return cli::ReportError(built.error());
-  Status saved = built->database.Save(args.output);
-  if (!saved) return cli::ReportError(saved.error());
   if (!args.quiet) {
     for (const std::string& note : built->notes) std::cerr << "headmotion: note: " << note << "\n";
   }

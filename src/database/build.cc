@@ -150,8 +150,20 @@ Result<AnalyzedTake> AnalyzeTake(const corpus::Manifest& manifest, const corpus:
   return analyzed;
 }
 
-Result<Database> AssembleDatabase(const std::vector<const AnalyzedTake*>& inputs,
-                                  const BuildParams& params, const BuildSource& source) {
+namespace {
+
+// Adds a section and releases the vector: large databases are not held twice.
+template <typename T>
+Status AddAndRelease(archive::ArchiveWriter& writer, const char* name, std::vector<T>& values) {
+  Status s = writer.Add(name, std::span<const T>(values));
+  std::vector<T>().swap(values);
+  return s;
+}
+
+// Everything of AssembleDatabase but the last step: the archive, ready to encode or write.
+Result<archive::ArchiveWriter> AssembleWriter(const std::vector<const AnalyzedTake*>& inputs,
+                                              const BuildParams& params,
+                                              const BuildSource& source) {
   HM_RETURN_IF_ERROR(params.Validate());
   if (inputs.empty()) return MakeError(ErrorCode::kData, "no takes to build a database from");
 
@@ -284,28 +296,46 @@ Result<Database> AssembleDatabase(const std::vector<const AnalyzedTake*>& inputs
   archive::ArchiveWriter writer(kMagic, kFormatVersion);
   HM_RETURN_IF_ERROR(writer.AddText(kBuildSection, BuildInfoToJson(build)));
   HM_RETURN_IF_ERROR(writer.AddText(kTakesSection, TakesToJson(takes)));
-  HM_RETURN_IF_ERROR(writer.Add(kTakeRanges, std::span<const int64_t>(take_ranges)));
-  HM_RETURN_IF_ERROR(writer.Add(kTakeTimes, std::span<const double>(take_times)));
-  HM_RETURN_IF_ERROR(writer.Add(kTakeNeutral, std::span<const float>(take_neutral)));
-  HM_RETURN_IF_ERROR(writer.Add(kNormalizer, std::span<const double>(normalizer_values)));
-  HM_RETURN_IF_ERROR(writer.Add(kFrameRotation, std::span<const float>(rotation)));
-  HM_RETURN_IF_ERROR(writer.Add(kFrameTranslation, std::span<const float>(translation)));
-  HM_RETURN_IF_ERROR(writer.Add(kFrameValid, std::span<const uint8_t>(valid)));
-  HM_RETURN_IF_ERROR(writer.Add(kFrameF0, std::span<const float>(f0)));
-  HM_RETURN_IF_ERROR(writer.Add(kFrameIntensity, std::span<const float>(intensity)));
-  HM_RETURN_IF_ERROR(writer.Add(kPhraseTake, std::span<const int64_t>(phrase_take)));
-  HM_RETURN_IF_ERROR(writer.Add(kPhraseRange, std::span<const int64_t>(phrase_range)));
-  HM_RETURN_IF_ERROR(writer.Add(kPhraseFeatures, std::span<const double>(phrase_features)));
-  HM_RETURN_IF_ERROR(writer.Add(kSegmentRange, std::span<const int64_t>(segment_range)));
-  HM_RETURN_IF_ERROR(writer.Add(kSegmentFlags, std::span<const uint8_t>(segment_flags)));
-  HM_RETURN_IF_ERROR(writer.Add(kSegmentContour, std::span<const float>(contour)));
-  HM_RETURN_IF_ERROR(writer.Add(kSegmentBoundary, std::span<const float>(boundary)));
-  const std::string image = writer.Encode();
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kTakeRanges, take_ranges));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kTakeTimes, take_times));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kTakeNeutral, take_neutral));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kNormalizer, normalizer_values));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kFrameRotation, rotation));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kFrameTranslation, translation));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kFrameValid, valid));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kFrameF0, f0));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kFrameIntensity, intensity));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kPhraseTake, phrase_take));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kPhraseRange, phrase_range));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kPhraseFeatures, phrase_features));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kSegmentRange, segment_range));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kSegmentFlags, segment_flags));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kSegmentContour, contour));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kSegmentBoundary, boundary));
+  return writer;
+}
+
+}  // namespace
+
+Result<Database> AssembleDatabase(const std::vector<const AnalyzedTake*>& takes,
+                                  const BuildParams& params, const BuildSource& source) {
+  Result<archive::ArchiveWriter> writer = AssembleWriter(takes, params, source);
+  if (!writer) return writer.error();
+  const std::string image = writer->Encode();
   Result<archive::Archive> a = archive::Archive::FromBytes(
       image, ArchiveFormatOf(),
       "<database built from " + (source.manifest.empty() ? "memory" : source.manifest) + ">");
   if (!a) return a.error();
   return Database::FromArchive(std::move(*a));
+}
+
+Result<Database> AssembleDatabaseFile(const std::vector<const AnalyzedTake*>& takes,
+                                      const BuildParams& params, const BuildSource& source,
+                                      const std::string& path) {
+  Result<archive::ArchiveWriter> writer = AssembleWriter(takes, params, source);
+  if (!writer) return writer.error();
+  HM_RETURN_IF_ERROR(writer->Write(path));
+  return Database::Open(path);
 }
 
 Result<BuildResult> BuildDatabase(const corpus::Manifest& manifest, const BuildParams& params,
@@ -351,8 +381,10 @@ Result<BuildResult> BuildDatabase(const corpus::Manifest& manifest, const BuildP
   }
   std::error_code ec;
   const std::filesystem::path where = std::filesystem::weakly_canonical(manifest.path, ec);
-  Result<Database> db =
-      AssembleDatabase(takes, params, {ec ? manifest.path : where.string(), manifest.name});
+  const BuildSource source{ec ? manifest.path : where.string(), manifest.name};
+  Result<Database> db = options.output.empty()
+                            ? AssembleDatabase(takes, params, source)
+                            : AssembleDatabaseFile(takes, params, source, options.output);
   if (!db) return db.error();
   return BuildResult{std::move(*db), std::move(notes)};
 }

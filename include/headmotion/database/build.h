@@ -55,6 +55,12 @@ struct BuildSource {
 Result<Database> AssembleDatabase(const std::vector<const AnalyzedTake*>& takes,
                                   const BuildParams& params, const BuildSource& source);
 
+// The same, writing the file (atomically) as it is encoded and opening it mapped: for large
+// databases, which are then never held in memory whole.
+Result<Database> AssembleDatabaseFile(const std::vector<const AnalyzedTake*>& takes,
+                                      const BuildParams& params, const BuildSource& source,
+                                      const std::string& path);
+
 struct BuildProgress {
   size_t done = 0;      // Takes analysed so far.
   size_t total = 0;     // Takes to analyse.
@@ -69,6 +75,9 @@ struct BuildOptions {
   std::vector<std::string> exclude;
   // Called after each take is analysed, from the calling thread.
   std::function<void(const BuildProgress&)> progress;
+  // When set, the database is written to this file (atomically) and opened from it, mapped
+  // (AssembleDatabaseFile); otherwise it is built in memory.
+  std::string output;
 };
 
 struct BuildResult {
