@@ -22,9 +22,15 @@ build: deps
 
 demo: build
 	@mkdir -p $(DEMO_OUT)
-	build/release/apps/headmotion/headmotion pitch $(DEMO_WAV) -o $(DEMO_OUT)/pitch.csv
-	@echo "demo: wrote $(DEMO_OUT)/pitch.csv ($$(($$(wc -l < $(DEMO_OUT)/pitch.csv) - 1)) frames at 120 Hz)"
-	@head -n 5 $(DEMO_OUT)/pitch.csv
+	build/release/apps/headmotion/headmotion synth $(DEMO_WAV) -o $(DEMO_OUT)/librivox.bvh \
+	  --explain $(DEMO_OUT)/librivox.explain.json
+	build/release/apps/headmotion/headmotion synth $(DEMO_WAV) -o $(DEMO_OUT)/librivox.glb
+	build/release/apps/headmotion/headmotion plot-motion $(DEMO_OUT)/librivox.bvh --audio $(DEMO_WAV) \
+	  -o $(DEMO_OUT)/librivox.png
+	@echo "demo: head motion for $(DEMO_WAV) on the built-in database:"
+	@echo "  $(DEMO_OUT)/librivox.bvh (Blender, MotionBuilder), $(DEMO_OUT)/librivox.glb (engines, viewer),"
+	@echo "  $(DEMO_OUT)/librivox.png (yaw, pitch and roll over the segmented pitch contour),"
+	@echo "  $(DEMO_OUT)/librivox.explain.json (the database segment and every cost behind each segment)"
 
 test-release: build
 	ctest --preset release -j $(JOBS)

@@ -64,12 +64,67 @@ database::AnalyzedTake Vary(const database::AnalyzedTake& take, int copy) {
   return out;
 }
 
+// The input, decoded once: `path`, or the LibriVox clips concatenated to at least 60 s.
+Status DecodeInput(const std::string& path, audio::Signal* input) {
+  std::vector<std::string> sources;
+  if (!path.empty()) {
+    sources.push_back(path);
+  } else {
+    for (const auto& e :
+         std::filesystem::directory_iterator("/usr/share/pocketsphinx/test/data/librivox")) {
+      if (e.path().extension() == ".wav") sources.push_back(e.path().string());
+    }
+    std::sort(sources.begin(), sources.end());
+  }
+  do {
+    for (const std::string& s : sources) {
+      Result<audio::Signal> sig = audio::DecodeMono(s);
+      if (!sig) return sig.error();
+      input->sample_rate = sig->sample_rate;
+      input->samples.insert(input->samples.end(), sig->samples.begin(), sig->samples.end());
+    }
+  } while (path.empty() && input->duration_s() < 60.0);
+  return Status::Ok();
+}
+
+// Opens the database, analyses and synthesises the input; prints takes, segments, open time,
+// analysis and synthesis seconds per minute of audio, and the resident memory.
+int Measure(const std::string& path, const audio::Signal& input) {
+  const double minutes = input.duration_s() / 60.0;
+  const Clock::time_point open_start = Clock::now();
+  Result<database::Database> db = database::Database::Open(path);
+  const double open_ms = 1000.0 * Since(open_start);
+  if (!db) {
+    std::cerr << db.error().ToString() << "\n";
+    return 1;
+  }
+  const Clock::time_point analysis_start = Clock::now();
+  Result<synthesis::InputAnalysis> in = synthesis::AnalyzeInput(input, *db);
+  const double analysis_s = Since(analysis_start);
+  if (!in) {
+    std::cerr << in.error().ToString() << "\n";
+    return 1;
+  }
+  in->duration_s = input.duration_s();
+  const Clock::time_point synth_start = Clock::now();
+  Result<synthesis::SynthesisResult> r = synthesis::Synthesize(*in, *db, {});
+  const double synth_s = Since(synth_start);
+  if (!r) {
+    std::cerr << r.error().ToString() << "\n";
+    return 1;
+  }
+  std::printf("%7zu %10zu %8.1f %12.3f %12.3f %9.0f\n", db->take_count(), db->segment_count(),
+              open_ms, analysis_s / minutes, synth_s / minutes, ResidentMiB());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<int> factors = {1, 10, 100, 1000};
   std::string audio_path;
   std::string dir = std::filesystem::temp_directory_path().string();
+  std::string measure;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--factors") {
@@ -80,8 +135,16 @@ int main(int argc, char** argv) {
       audio_path = argv[i + 1];
     } else if (flag == "--dir") {
       dir = argv[i + 1];
+    } else if (flag == "--measure") {
+      measure = argv[i + 1];
     }
   }
+  audio::Signal input;
+  if (Status decoded = DecodeInput(audio_path, &input); !decoded) {
+    std::cerr << decoded.error().ToString() << "\n";
+    return 1;
+  }
+  if (!measure.empty()) return Measure(measure, input);
   Result<corpus::Manifest> manifest =
       corpus::ReadManifest(std::string(HEADMOTION_SHARED_DIR) + "/corpus/manifest.json");
   if (!manifest) {
@@ -104,34 +167,9 @@ int main(int argc, char** argv) {
   }
   analyzed.clear();
 
-  // The input: decoded once, at least a minute long.
-  audio::Signal input;
-  std::vector<std::string> sources;
-  if (!audio_path.empty()) {
-    sources.push_back(audio_path);
-  } else {
-    for (const auto& e :
-         std::filesystem::directory_iterator("/usr/share/pocketsphinx/test/data/librivox")) {
-      if (e.path().extension() == ".wav") sources.push_back(e.path().string());
-    }
-    std::sort(sources.begin(), sources.end());
-  }
-  while (input.duration_s() < 60.0) {
-    for (const std::string& s : sources) {
-      Result<audio::Signal> sig = audio::DecodeMono(s);
-      if (!sig) {
-        std::cerr << sig.error().ToString() << "\n";
-        return 1;
-      }
-      input.sample_rate = sig->sample_rate;
-      input.samples.insert(input.samples.end(), sig->samples.begin(), sig->samples.end());
-    }
-    if (!audio_path.empty()) break;
-  }
-  const double minutes = input.duration_s() / 60.0;
   std::printf("input: %.1f s of speech; corpus: %zu takes\n", input.duration_s(), base.size());
-  std::printf("%7s %7s %9s %8s %8s %10s %12s %12s %9s\n", "factor", "takes", "file MiB", "build s",
-              "open ms", "segments", "analysis s/m", "search s/m", "RSS MiB");
+  std::printf("%7s %9s %8s %7s %10s %8s %12s %12s %9s\n", "factor", "file MiB", "build s", "takes",
+              "segments", "open ms", "analysis s/m", "synth s/m", "RSS MiB");
   for (int factor : factors) {
     const std::string path = dir + "/headmotion_scale_" + std::to_string(factor) + ".hmdb";
     const Clock::time_point build_start = Clock::now();
@@ -152,32 +190,20 @@ int main(int argc, char** argv) {
       }
     }
     const double build_s = Since(build_start);
-    const Clock::time_point open_start = Clock::now();
-    Result<database::Database> db = database::Database::Open(path);
-    const double open_ms = 1000.0 * Since(open_start);
-    if (!db) {
-      std::cerr << db.error().ToString() << "\n";
+    // Opening and synthesis run in a fresh process, so that its memory is theirs alone.
+    std::string command = std::string(argv[0]) + " --measure " + path;
+    if (!audio_path.empty()) command += " --audio " + audio_path;
+    FILE* child = popen(command.c_str(), "r");
+    char line[512] = {};
+    const bool got = child != nullptr && std::fgets(line, sizeof line, child) != nullptr;
+    if (child != nullptr) pclose(child);
+    if (!got) {
+      std::cerr << "measurement failed for " << path << "\n";
       return 1;
     }
-    const Clock::time_point analysis_start = Clock::now();
-    Result<synthesis::InputAnalysis> in = synthesis::AnalyzeInput(input, *db);
-    const double analysis_s = Since(analysis_start);
-    if (!in) {
-      std::cerr << in.error().ToString() << "\n";
-      return 1;
-    }
-    in->duration_s = input.duration_s();
-    const Clock::time_point synth_start = Clock::now();
-    Result<synthesis::SynthesisResult> r = synthesis::Synthesize(*in, *db, {});
-    const double synth_s = Since(synth_start);
-    if (!r) {
-      std::cerr << r.error().ToString() << "\n";
-      return 1;
-    }
-    std::printf("%7d %7zu %9.1f %8.1f %8.1f %10zu %12.3f %12.3f %9.0f\n", factor, db->take_count(),
-                static_cast<double>(db->archive().file_size()) / (1024.0 * 1024.0), build_s,
-                open_ms, db->segment_count(), analysis_s / minutes, synth_s / minutes,
-                ResidentMiB());
+    std::printf("%7d %9.1f %8.1f %s", factor,
+                static_cast<double>(std::filesystem::file_size(path)) / (1024.0 * 1024.0), build_s,
+                line);
     std::fflush(stdout);
     std::filesystem::remove(path);
   }

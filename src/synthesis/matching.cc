@@ -34,11 +34,8 @@ Result<InputAnalysis> AnalyzeInput(const audio::Signal& signal, const database::
   return AnalyzeInputPitch(std::move(*track), db);
 }
 
-std::vector<PhraseMatch> NearestPhrases(const database::Database& db,
-                                        const prosody::PhraseFeatures& normalized,
-                                        const MatchParams& params) {
-  std::vector<PhraseMatch> all;
-  all.reserve(db.phrase_count());
+PhraseIndex PhraseIndex::Build(const database::Database& db) {
+  PhraseIndex index;
   for (size_t p = 0; p < db.phrase_count(); ++p) {
     const database::PhraseRecord rec = db.phrase(p);
     bool usable = false;
@@ -46,13 +43,23 @@ std::vector<PhraseMatch> NearestPhrases(const database::Database& db,
       usable = db.segment(static_cast<size_t>(s)).usable();
     }
     if (!usable) continue;
-    const prosody::PhraseFeatures z = db.normalized_phrase_features(p);
+    index.phrases.push_back(static_cast<int64_t>(p));
+    index.features.push_back(db.normalized_phrase_features(p));
+  }
+  return index;
+}
+
+std::vector<PhraseMatch> NearestPhrases(const PhraseIndex& index,
+                                        const prosody::PhraseFeatures& normalized,
+                                        const MatchParams& params) {
+  std::vector<PhraseMatch> all(index.phrases.size());
+  for (size_t i = 0; i < index.phrases.size(); ++i) {
     double d2 = 0.0;
     for (size_t k = 0; k < prosody::kPhraseFeatureCount; ++k) {
-      const double d = z[k] - normalized[k];
+      const double d = index.features[i][k] - normalized[k];
       d2 += d * d;
     }
-    all.push_back({static_cast<int64_t>(p), std::sqrt(d2)});
+    all[i] = {index.phrases[i], d2};
   }
   const auto less = [](const PhraseMatch& a, const PhraseMatch& b) {
     return a.distance < b.distance || (a.distance == b.distance && a.phrase < b.phrase);
@@ -61,7 +68,14 @@ std::vector<PhraseMatch> NearestPhrases(const database::Database& db,
       params.phrases <= 0 ? all.size() : std::min(all.size(), static_cast<size_t>(params.phrases));
   std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(keep), all.end(), less);
   all.resize(keep);
+  for (PhraseMatch& m : all) m.distance = std::sqrt(m.distance);
   return all;
+}
+
+std::vector<PhraseMatch> NearestPhrases(const database::Database& db,
+                                        const prosody::PhraseFeatures& normalized,
+                                        const MatchParams& params) {
+  return NearestPhrases(PhraseIndex::Build(db), normalized, params);
 }
 
 std::vector<std::vector<Candidate>> MatchSegments(const database::Database& db,

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <unordered_map>
 
 #include "headmotion/core/text.h"
@@ -61,13 +62,16 @@ Result<SynthesisResult> Synthesize(const InputAnalysis& input, const database::D
   std::unordered_map<int64_t, double> used;
   std::vector<int64_t> seams;
   const auto& phrases = seg.phrases();
+  std::optional<PhraseIndex> own_index;
+  if (options.index == nullptr && !phrases.empty()) own_index = PhraseIndex::Build(db);
+  const PhraseIndex& index = options.index != nullptr ? *options.index : *own_index;
   for (size_t p = 0; p < phrases.size(); ++p) {
     const prosody::Phrase& ph = phrases[p];
     PhraseChoice pc;
     pc.input_phrase = static_cast<int64_t>(p);
     pc.begin_s = seg.pitch().time_s(ph.begin);
     pc.end_s = seg.pitch().time_s(ph.end - 1) + step;
-    pc.nearest = NearestPhrases(db, input.phrase_features[p], params.match);
+    pc.nearest = NearestPhrases(index, input.phrase_features[p], params.match);
     const std::vector<std::vector<Candidate>> cands =
         MatchSegments(db, input, p, pc.nearest, params);
     bool complete = !cands.empty();

@@ -46,8 +46,20 @@ struct PhraseMatch {
   double distance = 0.0;  // Euclidean distance of the normalised features.
 };
 
+// The database's phrases with at least one usable segment and their normalised features,
+// gathered once per database (stage 1 scans it for every input phrase).
+struct PhraseIndex {
+  std::vector<int64_t> phrases;                   // Database phrase indices.
+  std::vector<prosody::PhraseFeatures> features;  // Normalised, one per entry.
+  static PhraseIndex Build(const database::Database& db);
+};
+
 // Stage 1: the `params.phrases` nearest phrases (all when 0 or more than exist) that have at
 // least one usable segment, nearest first; ties by phrase index.
+std::vector<PhraseMatch> NearestPhrases(const PhraseIndex& index,
+                                        const prosody::PhraseFeatures& normalized,
+                                        const MatchParams& params);
+// The same, building the index on the way (for one query).
 std::vector<PhraseMatch> NearestPhrases(const database::Database& db,
                                         const prosody::PhraseFeatures& normalized,
                                         const MatchParams& params);

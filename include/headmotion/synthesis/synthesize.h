@@ -77,6 +77,9 @@ enum class SearchMode {
 
 struct SynthesisOptions {
   SearchMode search = SearchMode::kViterbi;
+  // Stage 1's index of the database, when the caller keeps one for many inputs; built per
+  // call otherwise. Must come from the same database.
+  const PhraseIndex* index = nullptr;
 };
 
 // Fails on invalid parameters; an input without voiced speech gives idle motion of the right
