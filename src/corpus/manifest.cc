@@ -404,7 +404,11 @@ Result<motion::HeadTrack> ImportTakeMotion(const Manifest& manifest, const Take&
     case MotionFormat::kOpenFaceCsv:
       track = motion::ImportOpenFaceCsv(p, take.options);
       break;
+    case MotionFormat::kHeadTrackCsv:
+    case MotionFormat::kMotionJson:
+    case MotionFormat::kGltf:
     case MotionFormat::kAuto:
+      // take.options.format names the format; the dispatcher takes it from there.
       track = motion::ImportHeadTrack(p, take.options);
       break;
   }

@@ -17,8 +17,9 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr MotionFormat kConcreteFormats[] = {
-    MotionFormat::kBvh,     MotionFormat::kC3d,      MotionFormat::kSmplxNpz,
-    MotionFormat::k3dmmMat, MotionFormat::kArkitCsv, MotionFormat::kOpenFaceCsv,
+    MotionFormat::kBvh,          MotionFormat::kC3d,        MotionFormat::kSmplxNpz,
+    MotionFormat::k3dmmMat,      MotionFormat::kArkitCsv,   MotionFormat::kOpenFaceCsv,
+    MotionFormat::kHeadTrackCsv, MotionFormat::kMotionJson, MotionFormat::kGltf,
 };
 
 // A readable regular file, or a located reason why not.
@@ -59,6 +60,19 @@ std::string_view SkipBomAndSpace(std::string_view text) {
   return text;
 }
 
+// True when `text` holds the key-value pair "format": "headmotion-motion" (any blanks).
+bool NamesMotionJsonFormat(std::string_view text) {
+  for (size_t at = text.find("\"format\""); at != std::string_view::npos;
+       at = text.find("\"format\"", at + 1)) {
+    std::string_view rest = text.substr(at + 8);
+    rest = SkipBomAndSpace(rest);
+    if (rest.empty() || rest.front() != ':') continue;
+    rest = SkipBomAndSpace(rest.substr(1));
+    if (rest.substr(0, 19) == "\"headmotion-motion\"") return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 const char* MotionFormatName(MotionFormat format) {
@@ -77,6 +91,12 @@ const char* MotionFormatName(MotionFormat format) {
       return "arkit-csv";
     case MotionFormat::kOpenFaceCsv:
       return "openface-csv";
+    case MotionFormat::kHeadTrackCsv:
+      return "head-track-csv";
+    case MotionFormat::kMotionJson:
+      return "motion-json";
+    case MotionFormat::kGltf:
+      return "gltf";
   }
   return "unknown";
 }
@@ -115,22 +135,34 @@ Result<MotionFormat> DetectMotionFormat(const std::string& path) {
   std::string_view first_line = text.substr(0, text.find('\n'));
   if (first_line.find("HeadYaw") != std::string_view::npos) return MotionFormat::kArkitCsv;
   if (first_line.find("pose_Rx") != std::string_view::npos) return MotionFormat::kOpenFaceCsv;
-  if (first_line.rfind("time_s,qw,qx,qy,qz", 0) == 0) {
-    return MakeError(ErrorCode::kUnsupported, path, "",
-                     "is a headmotion head-track CSV (already imported), not a capture file");
+  if (first_line.rfind("time_s,", 0) == 0 &&
+      (first_line.find(",qw") != std::string_view::npos ||
+       first_line.find(",yaw_deg") != std::string_view::npos)) {
+    return MotionFormat::kHeadTrackCsv;
+  }
+  if (bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0) return MotionFormat::kGltf;
+  if (!text.empty() && text.front() == '{') {
+    // Both are JSON objects: headmotion's names its format, glTF has an "asset".
+    if (NamesMotionJsonFormat(text)) return MotionFormat::kMotionJson;
+    if (text.find("\"asset\"") != std::string_view::npos || extension == ".gltf") {
+      return MotionFormat::kGltf;
+    }
+    if (extension == ".json") return MotionFormat::kMotionJson;  // Its reader says what is wrong.
   }
   if (extension == ".bvh") return MotionFormat::kBvh;
   if (extension == ".c3d") return MotionFormat::kC3d;
   if (extension == ".npz") return MotionFormat::kSmplxNpz;
   if (extension == ".mat") return MotionFormat::k3dmmMat;
+  if (extension == ".gltf" || extension == ".glb") return MotionFormat::kGltf;
   if (extension == ".csv") {
     return MakeError(ErrorCode::kUnsupported, path, "line 1",
-                     "CSV header has neither HeadYaw (ARKit) nor pose_Rx (OpenFace) columns; "
-                     "give the format with --format");
+                     "CSV header has neither HeadYaw (ARKit), pose_Rx (OpenFace) nor "
+                     "time_s,qw,... (head-track CSV) columns; give the format with --format");
   }
   return MakeError(ErrorCode::kUnsupported, path, "",
                    "cannot tell the motion format from the content or the extension; give it "
-                   "with --format (bvh, c3d, smplx-npz, 3dmm-mat, arkit-csv, openface-csv)");
+                   "with --format (bvh, c3d, smplx-npz, 3dmm-mat, arkit-csv, openface-csv, "
+                   "head-track-csv, motion-json, gltf)");
 }
 
 namespace {
@@ -156,6 +188,12 @@ Result<HeadTrack> Dispatch(MotionFormat format, const std::string& path,
       return ImportArkitCsv(path, options);
     case MotionFormat::kOpenFaceCsv:
       return ImportOpenFaceCsv(path, options);
+    case MotionFormat::kHeadTrackCsv:
+      return ImportHeadTrackCsv(path, options);
+    case MotionFormat::kMotionJson:
+      return ImportMotionJson(path, options);
+    case MotionFormat::kGltf:
+      return ImportGltf(path, options);
     case MotionFormat::kAuto:
       break;
   }
@@ -193,6 +231,12 @@ Result<InspectReport> InspectMotionFile(const std::string& path, const ImportOpt
         return InspectArkitCsv(path, options);
       case MotionFormat::kOpenFaceCsv:
         return InspectOpenFaceCsv(path, options);
+      case MotionFormat::kHeadTrackCsv:
+        return InspectHeadTrackCsv(path, options);
+      case MotionFormat::kMotionJson:
+        return InspectMotionJson(path, options);
+      case MotionFormat::kGltf:
+        return InspectGltf(path, options);
       case MotionFormat::kAuto:
         break;
     }

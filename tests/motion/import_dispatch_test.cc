@@ -16,7 +16,8 @@ using headmotion::testing::WriteFile;
 TEST(MotionFormatTest, NamesRoundTrip) {
   for (MotionFormat f :
        {MotionFormat::kAuto, MotionFormat::kBvh, MotionFormat::kC3d, MotionFormat::kSmplxNpz,
-        MotionFormat::k3dmmMat, MotionFormat::kArkitCsv, MotionFormat::kOpenFaceCsv}) {
+        MotionFormat::k3dmmMat, MotionFormat::kArkitCsv, MotionFormat::kOpenFaceCsv,
+        MotionFormat::kHeadTrackCsv, MotionFormat::kMotionJson, MotionFormat::kGltf}) {
     Result<MotionFormat> parsed = ParseMotionFormat(MotionFormatName(f));
     ASSERT_TRUE(parsed.ok());
     EXPECT_EQ(*parsed, f);
@@ -50,6 +51,15 @@ TEST(MotionFormatTest, DetectsFromContentBeforeExtension) {
       {"x.C3D", "SPAM", MotionFormat::kC3d},     // Byte 2 'P' is C3D only with the extension.
       {"x.npz", "nothing", MotionFormat::kSmplxNpz},
       {"x.mat", "nothing", MotionFormat::k3dmmMat},
+      {"take.csv", "time_s,qw,qx,qy,qz,yaw_deg,pitch_deg,roll_deg\n", MotionFormat::kHeadTrackCsv},
+      {"old.csv", "time_s,yaw_deg,pitch_deg,roll_deg\n", MotionFormat::kHeadTrackCsv},
+      {"m.txt", "{\n  \"format\" :\t\"headmotion-motion\", \"asset\": 1}",
+       MotionFormat::kMotionJson},
+      {"m.json", "{\"asset\": {\"version\": \"2.0\"}}", MotionFormat::kGltf},
+      {"n.json", "{\"frames\": 3}", MotionFormat::kMotionJson},  // Extension fallback.
+      {"n.gltf", "{\"frames\": 3}", MotionFormat::kGltf},
+      {"b.bin", std::string("glTF\x02\0\0\0", 8), MotionFormat::kGltf},
+      {"x.glb", "nothing", MotionFormat::kGltf},
   };
   for (const Case& c : cases) {
     WriteFile(dir / c.name, c.bytes);
@@ -76,7 +86,6 @@ TEST(MotionFormatTest, DetectionFailuresNameTheFileAndTheReason) {
       {(dir / "empty.bvh").string(), ErrorCode::kFormat, "empty"},
       {(dir / "notes.txt").string(), ErrorCode::kUnsupported, "cannot tell the motion format"},
       {(dir / "table.csv").string(), ErrorCode::kUnsupported, "neither HeadYaw"},
-      {(dir / "track.csv").string(), ErrorCode::kUnsupported, "already imported"},
   };
   for (const Case& c : cases) {
     Result<MotionFormat> f = DetectMotionFormat(c.path);
@@ -90,6 +99,14 @@ TEST(MotionFormatTest, DetectionFailuresNameTheFileAndTheReason) {
     EXPECT_EQ(t.error().file, c.path);
     EXPECT_FALSE(InspectMotionFile(c.path, {}).ok());
   }
+  // A head-track CSV is detected and read back; one without rows fails in its reader.
+  Result<MotionFormat> csv = DetectMotionFormat((dir / "track.csv").string());
+  ASSERT_TRUE(csv.ok());
+  EXPECT_EQ(*csv, MotionFormat::kHeadTrackCsv);
+  Result<HeadTrack> empty = ImportHeadTrack((dir / "track.csv").string(), {});
+  ASSERT_FALSE(empty.ok());
+  EXPECT_EQ(empty.error().location, "line 2");
+  EXPECT_NE(empty.error().message.find("no frame rows"), std::string::npos);
   // An explicit format still checks that the file exists.
   ImportOptions bvh;
   bvh.format = MotionFormat::kBvh;

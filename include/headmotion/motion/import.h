@@ -17,9 +17,22 @@
 
 namespace headmotion::motion {
 
-enum class MotionFormat { kAuto, kBvh, kC3d, kSmplxNpz, k3dmmMat, kArkitCsv, kOpenFaceCsv };
+// Capture formats, then the files headmotion writes itself (export.h), which read back too.
+enum class MotionFormat {
+  kAuto,
+  kBvh,
+  kC3d,
+  kSmplxNpz,
+  k3dmmMat,
+  kArkitCsv,
+  kOpenFaceCsv,
+  kHeadTrackCsv,  // head_track_csv.h
+  kMotionJson,    // motion_json.h
+  kGltf,          // gltf.h: .gltf and .glb
+};
 
-// "auto", "bvh", "c3d", "smplx-npz", "3dmm-mat", "arkit-csv", "openface-csv".
+// "auto", "bvh", "c3d", "smplx-npz", "3dmm-mat", "arkit-csv", "openface-csv",
+// "head-track-csv", "motion-json", "gltf".
 const char* MotionFormatName(MotionFormat format);
 Result<MotionFormat> ParseMotionFormat(const std::string& name);
 // Detects the format from content (magic bytes, header row) and falls back on the extension.
@@ -54,6 +67,11 @@ Result<HeadTrack> ImportSmplxNpz(const std::string& path, const ImportOptions& o
 Result<HeadTrack> Import3dmmMat(const std::string& path, const ImportOptions& options);
 Result<HeadTrack> ImportArkitCsv(const std::string& path, const ImportOptions& options);
 Result<HeadTrack> ImportOpenFaceCsv(const std::string& path, const ImportOptions& options);
+// The exported formats. `fps` (or 1 / frame_time_s) replaces the stated rate; glTF takes the
+// node in `head`; markers and reference do not apply and are refused.
+Result<HeadTrack> ImportHeadTrackCsv(const std::string& path, const ImportOptions& options);
+Result<HeadTrack> ImportMotionJson(const std::string& path, const ImportOptions& options);
+Result<HeadTrack> ImportGltf(const std::string& path, const ImportOptions& options);
 
 // What a user needs before importing: printed by `headmotion inspect`.
 struct InspectReport {
@@ -79,5 +97,8 @@ Result<InspectReport> InspectSmplxNpz(const std::string& path, const ImportOptio
 Result<InspectReport> Inspect3dmmMat(const std::string& path, const ImportOptions& options);
 Result<InspectReport> InspectArkitCsv(const std::string& path, const ImportOptions& options);
 Result<InspectReport> InspectOpenFaceCsv(const std::string& path, const ImportOptions& options);
+Result<InspectReport> InspectHeadTrackCsv(const std::string& path, const ImportOptions& options);
+Result<InspectReport> InspectMotionJson(const std::string& path, const ImportOptions& options);
+Result<InspectReport> InspectGltf(const std::string& path, const ImportOptions& options);
 
 }  // namespace headmotion::motion

@@ -1,0 +1,261 @@
+// Output formats: names, Euler orders, option checks and the dispatch by extension.
+#include "headmotion/motion/export.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+
+#include "headmotion/core/atomic_file.h"
+#include "headmotion/core/text.h"
+#include "headmotion/motion/gltf.h"
+#include "headmotion/motion/head_track_csv.h"
+#include "headmotion/motion/motion_json.h"
+
+namespace headmotion::motion {
+namespace {
+
+constexpr OutputFormat kOutputFormats[] = {OutputFormat::kCsv, OutputFormat::kBvh,
+                                           OutputFormat::kJson, OutputFormat::kGltf,
+                                           OutputFormat::kGlb};
+constexpr RotationOrder kRotationOrders[] = {RotationOrder::kXYZ, RotationOrder::kXZY,
+                                             RotationOrder::kYXZ, RotationOrder::kYZX,
+                                             RotationOrder::kZXY, RotationOrder::kZYX};
+
+std::string SupportedExtensions() {
+  std::string out;
+  for (OutputFormat f : kOutputFormats)
+    out += std::string(out.empty() ? "." : ", .") + OutputFormatName(f);
+  return out;
+}
+
+// Axis indices (0 = X) of the three rotations of `order`.
+std::array<int, 3> Axes(RotationOrder order) {
+  const char* name = RotationOrderName(order);
+  return {name[0] - 'X', name[1] - 'X', name[2] - 'X'};
+}
+
+// Well-formed UTF-8 as JSON writers demand it (no overlong forms, surrogates or code points
+// past U+10FFFF): names are checked up front rather than failing inside the writer.
+bool IsUtf8(std::string_view text) {
+  size_t i = 0;
+  while (i < text.size()) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    size_t extra = 0;
+    unsigned char lo = 0x80, hi = 0xBF;  // Range of the first continuation byte.
+    if (c < 0x80) {
+      extra = 0;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      extra = 1;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      extra = 2;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      extra = 3;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
+      return false;
+    }
+    if (text.size() - i <= extra) return false;
+    for (size_t k = 1; k <= extra; ++k) {
+      const auto d = static_cast<unsigned char>(text[i + k]);
+      if (k == 1 ? (d < lo || d > hi) : (d & 0xC0) != 0x80) return false;
+    }
+    i += extra + 1;
+  }
+  return true;
+}
+
+Status CheckName(const std::string& name, const char* field) {
+  auto bad = [&](const std::string& why) {
+    return MakeError(ErrorCode::kInvalidArgument, "", std::string("option ") + field,
+                     "name '" + name.substr(0, 40) + "' " + why);
+  };
+  if (name.empty()) return bad("is empty");
+  if (name.size() > 256) return bad("is longer than 256 bytes");
+  for (char c : name) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) return bad("holds a control character");
+  }
+  if (name.find_first_of("{}") != std::string::npos) return bad("holds a brace");
+  if (name.front() == ' ' || name.back() == ' ') return bad("starts or ends with a blank");
+  if (!IsUtf8(name)) return bad("is not valid UTF-8");
+  return Status::Ok();
+}
+
+}  // namespace
+
+const char* OutputFormatName(OutputFormat format) {
+  switch (format) {
+    case OutputFormat::kCsv:
+      return "csv";
+    case OutputFormat::kBvh:
+      return "bvh";
+    case OutputFormat::kJson:
+      return "json";
+    case OutputFormat::kGltf:
+      return "gltf";
+    case OutputFormat::kGlb:
+      return "glb";
+  }
+  return "unknown";
+}
+
+Result<OutputFormat> OutputFormatFromPath(const std::string& path) {
+  if (path == "-") {
+    return MakeError(ErrorCode::kInvalidArgument, path, "",
+                     "standard output has no extension to choose the format by (supported: " +
+                         SupportedExtensions() + ")");
+  }
+  const std::string extension = ToLower(std::filesystem::path(path).extension().string());
+  for (OutputFormat f : kOutputFormats) {
+    if (extension == std::string(".") + OutputFormatName(f)) return f;
+  }
+  return MakeError(ErrorCode::kInvalidArgument, path, "",
+                   (extension.empty() ? std::string("output has no extension")
+                                      : "unsupported output extension '" + extension + "'") +
+                       " (supported: " + SupportedExtensions() + ")");
+}
+
+bool IsTextFormat(OutputFormat format) { return format != OutputFormat::kGlb; }
+
+const char* RotationOrderName(RotationOrder order) {
+  switch (order) {
+    case RotationOrder::kXYZ:
+      return "XYZ";
+    case RotationOrder::kXZY:
+      return "XZY";
+    case RotationOrder::kYXZ:
+      return "YXZ";
+    case RotationOrder::kYZX:
+      return "YZX";
+    case RotationOrder::kZXY:
+      return "ZXY";
+    case RotationOrder::kZYX:
+      return "ZYX";
+  }
+  return "YXZ";
+}
+
+Result<RotationOrder> ParseRotationOrder(const std::string& name) {
+  std::string upper(Trim(name));
+  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  std::string names;
+  for (RotationOrder order : kRotationOrders) {
+    if (upper == RotationOrderName(order)) return order;
+    names += std::string(names.empty() ? "" : ", ") + RotationOrderName(order);
+  }
+  return MakeError(ErrorCode::kInvalidArgument,
+                   "unknown rotation order '" + name + "' (expected one of: " + names + ")");
+}
+
+Eigen::Vector3d ToEulerAngles(const Eigen::Quaterniond& rotation, RotationOrder order) {
+  const auto [i, j, k] = Axes(order);
+  // Cyclic orders (XYZ, YZX, ZXY) and the others differ only in the signs below.
+  const double s = (j - i + 3) % 3 == 1 ? 1.0 : -1.0;
+  const Eigen::Matrix3d r = rotation.normalized().toRotationMatrix();
+  const double sin_b = std::clamp(s * r(i, k), -1.0, 1.0);
+  Eigen::Vector3d angles;
+  angles[1] = std::asin(sin_b);
+  if (std::abs(sin_b) < 1.0 - 1e-12) {
+    angles[0] = std::atan2(-s * r(j, k), r(k, k));
+    angles[2] = std::atan2(-s * r(i, j), r(i, i));
+  } else {
+    // Gimbal lock: only a + c (or a - c) is defined; put it all in a.
+    angles[0] = std::atan2(s * r(k, j), r(j, j));
+    angles[2] = 0.0;
+  }
+  return angles;
+}
+
+Eigen::Quaterniond FromEulerAngles(const Eigen::Vector3d& angles, RotationOrder order) {
+  const std::array<int, 3> axes = Axes(order);
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  for (int n = 0; n < 3; ++n) {
+    q = q * Eigen::Quaterniond(Eigen::AngleAxisd(angles[n], Eigen::Vector3d::Unit(axes[n])));
+  }
+  return q.normalized();
+}
+
+Status ValidateExportOptions(const ExportOptions& options) {
+  HM_RETURN_IF_ERROR(CheckName(options.joint_name, "joint_name"));
+  HM_RETURN_IF_ERROR(CheckName(options.parent_name, "parent_name"));
+  HM_RETURN_IF_ERROR(CheckName(options.animation_name, "animation_name"));
+  if (ToLower(options.joint_name) == ToLower(options.parent_name)) {
+    return MakeError(ErrorCode::kInvalidArgument, "", "option parent_name",
+                     "the head joint and its parent need different names");
+  }
+  auto positive = [](double v) { return v > 0.0 && std::isfinite(v) && v < 1e6; };
+  if (!positive(options.neck_offset_m)) {
+    return MakeError(ErrorCode::kInvalidArgument, "", "option neck_offset_m",
+                     "neck offset must be a positive length in metres");
+  }
+  if (!positive(options.head_length_m)) {
+    return MakeError(ErrorCode::kInvalidArgument, "", "option head_length_m",
+                     "head length must be a positive length in metres");
+  }
+  if (!positive(options.bvh_metres_per_unit)) {
+    return MakeError(ErrorCode::kInvalidArgument, "", "option bvh_metres_per_unit",
+                     "BVH unit must be a positive size in metres (0.01 for centimetres)");
+  }
+  if (options.bvh_decimals < 1 || options.bvh_decimals > 17) {
+    return MakeError(ErrorCode::kInvalidArgument, "", "option bvh_decimals",
+                     "BVH decimals must be within 1..17");
+  }
+  return Status::Ok();
+}
+
+Result<std::string> FormatHeadTrack(const HeadTrack& track, OutputFormat format,
+                                    const ExportOptions& options) {
+  HM_RETURN_IF_ERROR(ValidateExportOptions(options));
+  switch (format) {
+    case OutputFormat::kCsv: {
+      if (options.translation || !track.has_translation()) return FormatHeadTrackCsv(track);
+      HeadTrack rotation_only = track;
+      rotation_only.translations_m.clear();
+      return FormatHeadTrackCsv(rotation_only);
+    }
+    case OutputFormat::kBvh: {
+      Result<BvhFile> bvh = HeadTrackToBvh(track, options);
+      if (!bvh) return bvh.error();
+      BvhWriteOptions write;
+      write.decimals = options.bvh_decimals;
+      return FormatBvh(*bvh, write);
+    }
+    case OutputFormat::kJson:
+      return FormatMotionJson(track, options);
+    case OutputFormat::kGltf:
+      return FormatGltf(track, options, /*binary=*/false);
+    case OutputFormat::kGlb:
+      return FormatGltf(track, options, /*binary=*/true);
+  }
+  return MakeError(ErrorCode::kInternal, "no writer for the output format");
+}
+
+Status WriteHeadTrack(const HeadTrack& track, const std::string& path, OutputFormat format,
+                      const ExportOptions& options) {
+  if (path == "-" && !IsTextFormat(format)) {
+    return MakeError(ErrorCode::kInvalidArgument, path, "",
+                     std::string("the binary .") + OutputFormatName(format) +
+                         " format is not written to standard output; give a file name");
+  }
+  Result<std::string> bytes = FormatHeadTrack(track, format, options);
+  if (!bytes) {
+    Error error = bytes.error();
+    error.file = path;  // The output is what failed, whatever the source was called.
+    return error;
+  }
+  return WriteFileAtomic(path, *bytes, /*binary=*/!IsTextFormat(format));
+}
+
+Status WriteHeadTrack(const HeadTrack& track, const std::string& path,
+                      const ExportOptions& options) {
+  if (path == "-") return WriteHeadTrack(track, path, OutputFormat::kCsv, options);
+  Result<OutputFormat> format = OutputFormatFromPath(path);
+  if (!format) return format.error();
+  return WriteHeadTrack(track, path, *format, options);
+}
+
+}  // namespace headmotion::motion

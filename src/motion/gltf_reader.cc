@@ -1,0 +1,712 @@
+// glTF 2.0 input: the rotation (and translation) animation of one node as a head track.
+//
+// tinygltf parses the file; before it runs, the container and the JSON are checked here so
+// that malformed input gets a located error (byte offset, line and column) and cannot reach
+// tinygltf's recursive value parser with unbounded nesting. Everything read from the model
+// afterwards (indices, accessor ranges, strides) is checked against the buffers' real sizes.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "headmotion/core/atomic_file.h"
+#include "headmotion/core/text.h"
+#include "headmotion/motion/gltf.h"
+#include "motion/gltf_internal.h"
+
+namespace headmotion::motion {
+namespace {
+
+namespace gltf = headmotion_tinygltf;
+namespace fs = std::filesystem;
+
+// glTF files of real scenes nest a few levels; far deeper nesting is an attack on recursive
+// parsers.
+constexpr int kMaxJsonDepth = 64;
+// External buffers larger than this are refused (a motion file needs kilobytes).
+constexpr uintmax_t kMaxExternalBuffer = uintmax_t{1} << 30;
+
+uint32_t ReadU32(std::string_view bytes, size_t at) {
+  unsigned char b[4];
+  std::memcpy(b, bytes.data() + at, 4);
+  return static_cast<uint32_t>(b[0]) | static_cast<uint32_t>(b[1]) << 8 |
+         static_cast<uint32_t>(b[2]) << 16 | static_cast<uint32_t>(b[3]) << 24;
+}
+
+std::string LineColumn(std::string_view text, size_t offset) {
+  offset = std::min(offset, text.size());
+  size_t line = 1, column = 1;
+  for (size_t i = 0; i < offset; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+struct Container {
+  bool binary = false;
+  std::string_view json;   // The JSON text (whole file, or the GLB's JSON chunk).
+  size_t json_offset = 0;  // Where it starts in the file.
+};
+
+Result<Container> SplitContainer(std::string_view bytes, const std::string& file) {
+  auto fail = [&](size_t at, const std::string& message) {
+    return MakeError(ErrorCode::kFormat, file, "byte " + std::to_string(at), message);
+  };
+  if (bytes.size() > std::numeric_limits<uint32_t>::max()) {
+    return MakeError(ErrorCode::kUnsupported, file, "", "glTF files of 4 GiB or more are not read");
+  }
+  Container c;
+  if (bytes.size() < 4 || bytes.substr(0, 4) != "glTF") {
+    c.json = bytes;
+    return c;
+  }
+  c.binary = true;
+  if (bytes.size() < 20) return fail(bytes.size(), "GLB ends inside its 20-byte header");
+  const uint32_t version = ReadU32(bytes, 4), length = ReadU32(bytes, 8),
+                 json_length = ReadU32(bytes, 12), json_type = ReadU32(bytes, 16);
+  if (version != 2) {
+    return MakeError(ErrorCode::kUnsupported, file, "byte 4",
+                     "GLB version " + std::to_string(version) + " (only version 2 is read)");
+  }
+  if (length > bytes.size()) {
+    return fail(8, "GLB length " + std::to_string(length) + " exceeds the file's " +
+                       std::to_string(bytes.size()) + " bytes (truncated file?)");
+  }
+  if (length < 20) return fail(8, "GLB length " + std::to_string(length) + " is below 20");
+  if (json_type != 0x4E4F534A) return fail(16, "first GLB chunk is not JSON");
+  if (json_length == 0 || json_length > length - 20) {
+    return fail(12, "JSON chunk length " + std::to_string(json_length) +
+                        " does not fit in the GLB length " + std::to_string(length));
+  }
+  if (json_length % 4 != 0) return fail(12, "JSON chunk length is not a multiple of 4");
+  const size_t next = 20 + static_cast<size_t>(json_length);
+  if (next < length) {
+    if (length - next < 8) return fail(next, "GLB ends inside a chunk header");
+    const uint32_t bin_length = ReadU32(bytes, next), bin_type = ReadU32(bytes, next + 4);
+    if (bin_type != 0x004E4942) return fail(next + 4, "second GLB chunk is not BIN");
+    if (bin_length > length - next - 8) {
+      return fail(next, "BIN chunk length " + std::to_string(bin_length) +
+                            " runs past the GLB length " + std::to_string(length));
+    }
+    if (bin_length % 4 != 0) return fail(next, "BIN chunk length is not a multiple of 4");
+  }
+  c.json = bytes.substr(20, json_length);
+  c.json_offset = 20;
+  return c;
+}
+
+// Checks JSON syntax and nesting depth; errors carry the line and column (text) or the byte
+// offset (GLB).
+Status CheckJson(const Container& c, const std::string& file) {
+  auto where = [&](size_t offset) {
+    return c.binary ? "byte " + std::to_string(c.json_offset + offset) : LineColumn(c.json, offset);
+  };
+  int depth = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < c.json.size(); ++i) {
+    const char ch = c.json[i];
+    if (in_string) {
+      if (ch == '\\') {
+        ++i;
+      } else if (ch == '"') {
+        in_string = false;
+      }
+    } else if (ch == '"') {
+      in_string = true;
+    } else if (ch == '{' || ch == '[') {
+      if (++depth > kMaxJsonDepth) {
+        return MakeError(ErrorCode::kFormat, file, where(i),
+                         "JSON nests deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+      }
+    } else if (ch == '}' || ch == ']') {
+      --depth;
+    }
+  }
+  try {
+    // Parsed here for the located syntax error; tinygltf parses again for its model.
+    const nlohmann::json parsed = nlohmann::json::parse(c.json.begin(), c.json.end());
+    (void)parsed;
+  } catch (const nlohmann::json::parse_error& e) {
+    std::string what = e.what();
+    size_t cut = what.find("syntax error");
+    if (cut != std::string::npos) what = what.substr(cut);
+    return MakeError(ErrorCode::kFormat, file, where(e.byte > 0 ? e.byte - 1 : 0),
+                     "glTF JSON " + what);
+  } catch (const std::exception& e) {
+    return MakeError(ErrorCode::kFormat, file, where(0), std::string("glTF JSON: ") + e.what());
+  }
+  return Status::Ok();
+}
+
+// External files for a .gltf: plain names in its own folder only.
+struct FileAccess {
+  fs::path folder;  // Absolute and normal; empty: nothing external is read.
+  std::string refused;
+};
+
+bool Allowed(const std::string& path, const FileAccess& access) {
+  if (access.folder.empty() || path.empty()) return false;
+  std::error_code ec;
+  fs::path candidate = fs::absolute(fs::path(path), ec);
+  if (ec) return false;
+  candidate = candidate.lexically_normal();
+  return candidate.parent_path() == access.folder && fs::is_regular_file(candidate, ec);
+}
+
+bool FileExists(const std::string& path, void* user_data) {
+  auto* access = static_cast<FileAccess*>(user_data);
+  if (Allowed(path, *access)) return true;
+  if (access->refused.empty()) access->refused = path;
+  return false;
+}
+
+std::string ExpandFilePath(const std::string& path, void*) { return path; }
+
+bool ReadWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                   void* user_data) {
+  auto* access = static_cast<FileAccess*>(user_data);
+  if (!Allowed(path, *access)) {
+    if (err) *err = "not read: outside the .gltf's folder";
+    return false;
+  }
+  std::error_code ec;
+  const uintmax_t size = fs::file_size(path, ec);
+  if (ec || size > kMaxExternalBuffer) {
+    if (err) *err = ec ? ec.message() : "larger than 1 GiB";
+    return false;
+  }
+  Result<std::string> bytes = ReadFileBytes(path);
+  if (!bytes) {
+    if (err) *err = bytes.error().message;
+    return false;
+  }
+  out->assign(bytes->begin(), bytes->end());
+  return true;
+}
+
+bool WriteWholeFile(std::string* err, const std::string&, const std::vector<unsigned char>&,
+                    void*) {
+  if (err) *err = "the glTF reader writes no files";
+  return false;
+}
+
+// Images are not decoded: a motion file needs none.
+bool SkipImage(gltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*,
+               int, void*) {
+  return true;
+}
+
+std::string FirstLine(std::string text) {
+  size_t end = text.find_first_of("\r\n");
+  if (end != std::string::npos) {
+    // tinygltf lists several problems one per line; the first is the cause.
+    std::string rest = text.substr(end);
+    text.resize(end);
+    if (rest.find_first_not_of("\r\n ") != std::string::npos) text += " (and more)";
+  }
+  return std::string(Trim(text));
+}
+
+struct Loaded {
+  gltf::Model model;
+  bool binary = false;
+};
+
+Result<Loaded> Load(std::string_view bytes, const std::string& file, const std::string& base_dir) {
+  Result<Container> container = SplitContainer(bytes, file);
+  if (!container) return container.error();
+  HM_RETURN_IF_ERROR(CheckJson(*container, file));
+  FileAccess access;
+  if (!base_dir.empty()) {
+    std::error_code ec;
+    fs::path folder = fs::absolute(fs::path(base_dir), ec);
+    if (!ec) access.folder = (folder / "x").lexically_normal().parent_path();
+  }
+  Loaded loaded;
+  loaded.binary = container->binary;
+  std::string err, warn;
+  bool ok = false;
+  try {
+    gltf::TinyGLTF loader;
+    loader.SetImageLoader(&SkipImage, nullptr);
+    loader.SetFsCallbacks(
+        gltf::FsCallbacks{&FileExists, &ExpandFilePath, &ReadWholeFile, &WriteWholeFile, &access});
+    const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+    const auto size = static_cast<unsigned int>(bytes.size());
+    ok = container->binary
+             ? loader.LoadBinaryFromMemory(&loaded.model, &err, &warn, data, size, base_dir)
+             : loader.LoadASCIIFromString(&loaded.model, &err, &warn, bytes.data(), size, base_dir);
+  } catch (const std::exception& e) {
+    ok = false;
+    err = e.what();
+  }
+  if (!ok) {
+    std::string message = "glTF: " + FirstLine(err.empty() ? "the loader failed" : err);
+    if (!access.refused.empty()) {
+      message += " (external file '" + access.refused +
+                 "' not read: only plain file names next to a .gltf are)";
+    }
+    return MakeError(ErrorCode::kFormat, file,
+                     container->binary ? "GLB JSON chunk" : "JSON content", message);
+  }
+  return loaded;
+}
+
+std::string NodeName(const gltf::Model& m, int node) {
+  const std::string& name = m.nodes[static_cast<size_t>(node)].name;
+  return name.empty() ? "node " + std::to_string(node) : name;
+}
+
+std::string AnimationName(const gltf::Model& m, size_t a) {
+  const std::string& name = m.animations[a].name;
+  return name.empty() ? "animation " + std::to_string(a) : name;
+}
+
+std::string List(const std::vector<std::string>& names) {
+  std::string out;
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (i == 24) return out + ", ...";
+    out += (i ? ", " : "") + names[i];
+  }
+  return out.empty() ? "none" : out;
+}
+
+// A channel of one animation that targets an existing node.
+struct ChannelRef {
+  size_t animation = 0;
+  size_t channel = 0;
+};
+
+std::vector<ChannelRef> Channels(const gltf::Model& m, int node, const char* path) {
+  std::vector<ChannelRef> out;
+  for (size_t a = 0; a < m.animations.size(); ++a) {
+    const auto& channels = m.animations[a].channels;
+    for (size_t c = 0; c < channels.size(); ++c) {
+      if (channels[c].target_node == node && channels[c].target_path == path) out.push_back({a, c});
+    }
+  }
+  return out;
+}
+
+class Extractor {
+ public:
+  Extractor(const gltf::Model& model, const std::string& file) : m_(model), file_(file) {}
+
+  Error Fail(const std::string& where, const std::string& message,
+             ErrorCode code = ErrorCode::kFormat) const {
+    return MakeError(code, file_, where, message);
+  }
+
+  // Values of an accessor as doubles, `type` components per element; integer components
+  // only when normalized (as glTF allows for rotations), mapped to [-1, 1] or [0, 1].
+  Result<std::vector<double>> Read(int index, int type, bool allow_normalized) const {
+    const std::string where = "accessors[" + std::to_string(index) + "]";
+    if (index < 0 || static_cast<size_t>(index) >= m_.accessors.size()) {
+      return Fail(where, "accessor does not exist (the file has " +
+                             std::to_string(m_.accessors.size()) + ")");
+    }
+    const gltf::Accessor& a = m_.accessors[static_cast<size_t>(index)];
+    const int components = type == TINYGLTF_TYPE_SCALAR ? 1 : type == TINYGLTF_TYPE_VEC3 ? 3 : 4;
+    if (a.type != type) {
+      return Fail(where, "element type " + std::to_string(a.type) + " where " +
+                             (components == 1   ? "SCALAR"
+                              : components == 3 ? "VEC3"
+                                                : "VEC4") +
+                             " is needed");
+    }
+    if (a.sparse.isSparse)
+      return Fail(where, "sparse accessors are not read", ErrorCode::kUnsupported);
+    size_t component_size = 0;
+    switch (a.componentType) {
+      case TINYGLTF_COMPONENT_TYPE_FLOAT:
+        component_size = 4;
+        break;
+      case TINYGLTF_COMPONENT_TYPE_BYTE:
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        component_size = 1;
+        break;
+      case TINYGLTF_COMPONENT_TYPE_SHORT:
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+        component_size = 2;
+        break;
+      default:
+        return Fail(where, "component type " + std::to_string(a.componentType) +
+                               " is not allowed for animation data");
+    }
+    const bool is_float = a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
+    if (!is_float && !(allow_normalized && a.normalized)) {
+      return Fail(where, is_float ? "" : "integer components must be normalized rotations");
+    }
+    if (a.count == 0) return Fail(where, "holds no elements");
+    if (a.bufferView < 0 || static_cast<size_t>(a.bufferView) >= m_.bufferViews.size()) {
+      return Fail(where, "has no valid bufferView");
+    }
+    const gltf::BufferView& view = m_.bufferViews[static_cast<size_t>(a.bufferView)];
+    const std::string view_at = "bufferViews[" + std::to_string(a.bufferView) + "]";
+    if (view.buffer < 0 || static_cast<size_t>(view.buffer) >= m_.buffers.size()) {
+      return Fail(view_at, "buffer " + std::to_string(view.buffer) + " does not exist");
+    }
+    const std::vector<unsigned char>& data = m_.buffers[static_cast<size_t>(view.buffer)].data;
+    if (view.byteOffset > data.size() || view.byteLength > data.size() - view.byteOffset) {
+      return Fail(view_at, "bytes " + std::to_string(view.byteOffset) + " + " +
+                               std::to_string(view.byteLength) + " run past the buffer's " +
+                               std::to_string(data.size()));
+    }
+    const size_t element = component_size * static_cast<size_t>(components);
+    const size_t stride = view.byteStride ? view.byteStride : element;
+    if (stride < element) return Fail(view_at, "byteStride is smaller than one element");
+    // count <= byteLength bounds every product below.
+    if (a.count > view.byteLength || a.byteOffset > view.byteLength ||
+        (a.count - 1) > (view.byteLength - a.byteOffset) / stride ||
+        (a.count - 1) * stride + element > view.byteLength - a.byteOffset) {
+      return Fail(where, std::to_string(a.count) + " elements from byte " +
+                             std::to_string(a.byteOffset) + " run past " + view_at + " (" +
+                             std::to_string(view.byteLength) + " bytes)");
+    }
+    std::vector<double> values;
+    values.reserve(a.count * static_cast<size_t>(components));
+    const unsigned char* base = data.data() + view.byteOffset + a.byteOffset;
+    for (size_t i = 0; i < a.count; ++i) {
+      const unsigned char* e = base + i * stride;
+      for (int k = 0; k < components; ++k) {
+        const unsigned char* p = e + static_cast<size_t>(k) * component_size;
+        uint32_t bits = 0;
+        for (size_t b = 0; b < component_size; ++b) bits |= static_cast<uint32_t>(p[b]) << (8 * b);
+        double v = 0.0;
+        switch (a.componentType) {
+          case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+            float f = 0.0f;
+            std::memcpy(&f, &bits, sizeof f);
+            v = f;
+            break;
+          }
+          case TINYGLTF_COMPONENT_TYPE_BYTE:
+            v = std::max(static_cast<int8_t>(bits) / 127.0, -1.0);
+            break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            v = bits / 255.0;
+            break;
+          case TINYGLTF_COMPONENT_TYPE_SHORT:
+            v = std::max(static_cast<int16_t>(bits) / 32767.0, -1.0);
+            break;
+          default:
+            v = bits / 65535.0;
+            break;
+        }
+        if (!std::isfinite(v)) {
+          return Fail(where, "element " + std::to_string(i) + " is not finite");
+        }
+        values.push_back(v);
+      }
+    }
+    return values;
+  }
+
+  struct Sampled {
+    std::vector<double> times;
+    std::vector<double> values;  // One element per time.
+    std::string where;           // "animations[a].samplers[s]".
+    int input = -1;
+  };
+
+  Result<Sampled> Sample(const ChannelRef& ref, int type) const {
+    const gltf::Animation& animation = m_.animations[ref.animation];
+    const gltf::AnimationChannel& channel = animation.channels[ref.channel];
+    const std::string channel_at = "animations[" + std::to_string(ref.animation) + "].channels[" +
+                                   std::to_string(ref.channel) + "]";
+    if (channel.sampler < 0 || static_cast<size_t>(channel.sampler) >= animation.samplers.size()) {
+      return Fail(channel_at, "sampler " + std::to_string(channel.sampler) + " does not exist");
+    }
+    const gltf::AnimationSampler& sampler =
+        animation.samplers[static_cast<size_t>(channel.sampler)];
+    Sampled s;
+    s.where = "animations[" + std::to_string(ref.animation) + "].samplers[" +
+              std::to_string(channel.sampler) + "]";
+    s.input = sampler.input;
+    Result<std::vector<double>> times = Read(sampler.input, TINYGLTF_TYPE_SCALAR, false);
+    if (!times) return times.error();
+    s.times = std::move(*times);
+    for (size_t i = 1; i < s.times.size(); ++i) {
+      if (!(s.times[i] > s.times[i - 1])) {
+        return Fail(s.where, "keyframe " + std::to_string(i) + " at " + FormatDouble(s.times[i]) +
+                                 " s does not follow the previous one");
+      }
+    }
+    Result<std::vector<double>> values =
+        Read(sampler.output, type, /*allow_normalized=*/type == TINYGLTF_TYPE_VEC4);
+    if (!values) return values.error();
+    const size_t width = type == TINYGLTF_TYPE_VEC4 ? 4 : 3;
+    const size_t n = s.times.size(), count = values->size() / width;
+    if (sampler.interpolation == "CUBICSPLINE") {
+      // In-tangent, value, out-tangent per keyframe: the values are exact at the keyframes.
+      if (count != 3 * n) {
+        return Fail(s.where, "CUBICSPLINE output holds " + std::to_string(count) +
+                                 " elements for " + std::to_string(n) +
+                                 " keyframes (needs 3 each)");
+      }
+      for (size_t i = 0; i < n; ++i) {
+        const auto first = values->begin() + static_cast<std::ptrdiff_t>((3 * i + 1) * width);
+        s.values.insert(s.values.end(), first, first + static_cast<std::ptrdiff_t>(width));
+      }
+    } else if (sampler.interpolation == "LINEAR" || sampler.interpolation == "STEP" ||
+               sampler.interpolation.empty()) {
+      if (count != n) {
+        return Fail(s.where, "output holds " + std::to_string(count) + " elements for " +
+                                 std::to_string(n) + " keyframes");
+      }
+      s.values = std::move(*values);
+    } else {
+      return Fail(s.where, "unknown interpolation '" + sampler.interpolation.substr(0, 40) + "'");
+    }
+    return s;
+  }
+
+ private:
+  const gltf::Model& m_;
+  std::string file_;
+};
+
+// The rate and start stated in headmotion's animation extras, when present.
+struct Timeline {
+  std::optional<double> fps, start_time_s;
+};
+
+Result<Timeline> ReadTimeline(const gltf::Model& m, size_t a, const std::string& file) {
+  Timeline t;
+  const gltf::Value& extras = m.animations[a].extras;
+  if (!extras.IsObject() || !extras.Has("headmotion")) return t;
+  const gltf::Value& ours = extras.Get("headmotion");
+  const std::string where = "animations[" + std::to_string(a) + "].extras.headmotion";
+  if (!ours.IsObject()) return MakeError(ErrorCode::kFormat, file, where, "is not an object");
+  for (const char* key : {"fps", "start_time_s"}) {
+    if (!ours.Has(key)) continue;
+    const gltf::Value& v = ours.Get(key);
+    if (!v.IsNumber() || !std::isfinite(v.GetNumberAsDouble())) {
+      return MakeError(ErrorCode::kFormat, file, where + "." + key, "is not a finite number");
+    }
+    (std::string(key) == "fps" ? t.fps : t.start_time_s) = v.GetNumberAsDouble();
+  }
+  if (t.fps && !(*t.fps > 0.0 && *t.fps < 1e6)) {
+    return MakeError(ErrorCode::kFormat, file, where + ".fps", "frame rate must be positive");
+  }
+  return t;
+}
+
+struct Choice {
+  int node = -1;
+  ChannelRef rotation;
+};
+
+Result<Choice> ChooseNode(const gltf::Model& m, const std::string& wanted,
+                          const std::string& file) {
+  std::vector<std::string> names, rotated;
+  for (size_t i = 0; i < m.nodes.size(); ++i) {
+    const int node = static_cast<int>(i);
+    names.push_back(NodeName(m, node));
+    if (!Channels(m, node, "rotation").empty()) rotated.push_back(names.back());
+  }
+  auto rotation_of = [&](int node) { return Channels(m, node, "rotation"); };
+  Choice choice;
+  if (!wanted.empty()) {
+    for (size_t i = 0; i < m.nodes.size() && choice.node < 0; ++i) {
+      if (ToLower(m.nodes[i].name) == ToLower(wanted)) choice.node = static_cast<int>(i);
+    }
+    if (choice.node < 0) {
+      return MakeError(ErrorCode::kNotFound, file, "nodes",
+                       "no node named '" + wanted + "' (nodes: " + List(names) + ")");
+    }
+    if (rotation_of(choice.node).empty()) {
+      return MakeError(
+          ErrorCode::kData, file, "nodes[" + std::to_string(choice.node) + "]",
+          "node '" + wanted + "' has no rotation animation (rotated nodes: " + List(rotated) + ")");
+    }
+  } else {
+    for (size_t i = 0; i < m.nodes.size() && choice.node < 0; ++i) {
+      if (ToLower(m.nodes[i].name) == "head" && !rotation_of(static_cast<int>(i)).empty()) {
+        choice.node = static_cast<int>(i);
+      }
+    }
+    for (size_t a = 0; a < m.animations.size() && choice.node < 0; ++a) {
+      for (const gltf::AnimationChannel& c : m.animations[a].channels) {
+        if (c.target_path == "rotation" && c.target_node >= 0 &&
+            static_cast<size_t>(c.target_node) < m.nodes.size()) {
+          choice.node = c.target_node;
+          break;
+        }
+      }
+    }
+    if (choice.node < 0) {
+      return MakeError(ErrorCode::kData, file, "animations",
+                       "no animation rotates a node (nodes: " + List(names) +
+                           "): the file holds no head motion");
+    }
+  }
+  choice.rotation = rotation_of(choice.node).front();
+  return choice;
+}
+
+Result<HeadTrack> Extract(const gltf::Model& m, const std::string& file,
+                          const GltfReadOptions& options) {
+  Result<Choice> choice = ChooseNode(m, options.node, file);
+  if (!choice) return choice.error();
+  const int node = choice->node;
+  const size_t a = choice->rotation.animation;
+  Extractor x(m, file);
+  Result<Extractor::Sampled> rotation = x.Sample(choice->rotation, TINYGLTF_TYPE_VEC4);
+  if (!rotation) return rotation.error();
+  const std::vector<double>& times = rotation->times;
+  const size_t n = times.size();
+
+  HeadTrack track;
+  track.rotations.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double* v = rotation->values.data() + 4 * i;
+    Eigen::Quaterniond q(v[3], v[0], v[1], v[2]);
+    const double norm = q.norm();
+    // 32-bit floats and 8-bit normalized integers leave the norm near, not at, 1.
+    if (std::abs(norm - 1.0) > 0.01) {
+      return x.Fail(rotation->where, "rotation at keyframe " + std::to_string(i) +
+                                         " is not a unit quaternion (norm " + FormatDouble(norm) +
+                                         ")");
+    }
+    track.rotations.push_back(Eigen::Quaterniond(q.coeffs() / norm));
+  }
+  // Translation from the same animation, on the same keyframes.
+  for (const ChannelRef& ref : Channels(m, node, "translation")) {
+    if (ref.animation != a) continue;
+    Result<Extractor::Sampled> translation = x.Sample(ref, TINYGLTF_TYPE_VEC3);
+    if (!translation) return translation.error();
+    if (translation->times.size() != n) {
+      return x.Fail(translation->where, "translation has " +
+                                            std::to_string(translation->times.size()) +
+                                            " keyframes, the rotation " + std::to_string(n));
+    }
+    for (size_t i = 0; i < n; ++i) {
+      if (std::abs(translation->times[i] - times[i]) > 1e-6 * std::max(1.0, std::abs(times[i]))) {
+        return x.Fail(translation->where, "translation keyframe " + std::to_string(i) +
+                                              " is not at the rotation keyframe's time");
+      }
+      const double* v = translation->values.data() + 3 * i;
+      track.translations_m.emplace_back(v[0], v[1], v[2]);
+    }
+    break;
+  }
+
+  // Timeline: the stated rate, else the keyframe spacing, which must be even.
+  Result<Timeline> stated = ReadTimeline(m, a, file);
+  if (!stated) return stated.error();
+  double fps = 0.0;
+  if (stated->fps) {
+    fps = *stated->fps;
+  } else if (n >= 2) {
+    fps = static_cast<double>(n - 1) / (times.back() - times.front());
+    // 32-bit keyframe times blur integer rates (30 becomes 29.9999996).
+    if (std::abs(fps - std::round(fps)) <= 1e-5 * fps) fps = std::round(fps);
+  } else if (options.fps) {
+    fps = *options.fps;
+  } else {
+    return x.Fail(rotation->where,
+                  "a single keyframe does not give the frame rate; state it (--fps)",
+                  ErrorCode::kData);
+  }
+  double start = times.front();
+  const double frame = 1.0 / fps;
+  auto tolerance = [&](double t) { return 0.01 * frame + 4.0 * std::abs(t) * 0x1p-24; };
+  if (stated->start_time_s) {
+    if (std::abs(*stated->start_time_s - start) > tolerance(start)) {
+      return x.Fail("animations[" + std::to_string(a) + "].extras.headmotion.start_time_s",
+                    "start " + FormatDouble(*stated->start_time_s) +
+                        " s disagrees with the first keyframe at " + FormatDouble(start) + " s");
+    }
+    start = *stated->start_time_s;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const double expected = start + static_cast<double>(i) * frame;
+    if (std::abs(times[i] - expected) > tolerance(expected)) {
+      return x.Fail(rotation->where,
+                    "keyframe " + std::to_string(i) + " at " + FormatDouble(times[i]) +
+                        " s breaks the even spacing (expected " + FormatDouble(expected) +
+                        " s at " + FormatDouble(fps) +
+                        " fps): one keyframe per frame is read; bake the animation at a "
+                        "constant rate before exporting it",
+                    ErrorCode::kData);
+    }
+  }
+  track.fps = fps;
+  if (options.fps) {
+    if (!(*options.fps > 0.0) || !std::isfinite(*options.fps)) {
+      return MakeError(ErrorCode::kInvalidArgument, "frame rate must be positive");
+    }
+    track.fps = *options.fps;
+  }
+  track.start_time_s = start;
+
+  track.info.source_file = file;
+  track.info.format = "gltf";
+  track.info.head = NodeName(m, node);
+  track.info.reference = "world";
+  for (size_t p = 0; p < m.nodes.size(); ++p) {
+    const std::vector<int>& children = m.nodes[p].children;
+    if (std::find(children.begin(), children.end(), node) == children.end()) continue;
+    track.info.reference = NodeName(m, static_cast<int>(p));
+    if (!Channels(m, static_cast<int>(p), "rotation").empty()) {
+      track.info.notes.push_back("parent node '" + track.info.reference +
+                                 "' is animated too; the head rotation is read relative to it");
+    }
+    break;
+  }
+  if (m.animations.size() > 1) {
+    track.info.notes.push_back("the file holds " + std::to_string(m.animations.size()) +
+                               " animations; read '" + AnimationName(m, a) + "'");
+  }
+  return track;
+}
+
+}  // namespace
+
+Result<HeadTrack> ParseGltfHeadTrack(std::string_view bytes, const std::string& file_name,
+                                     const GltfReadOptions& options) {
+  Result<Loaded> loaded = Load(bytes, file_name, options.base_dir);
+  if (!loaded) return loaded.error();
+  Result<HeadTrack> track = Extract(loaded->model, file_name, options);
+  if (!track) return track.error();
+  Status valid = Validate(*track);
+  if (!valid) return valid.error().InFile(file_name);
+  return track;
+}
+
+Result<GltfSummary> SummarizeGltf(std::string_view bytes, const std::string& file_name,
+                                  const std::string& base_dir) {
+  Result<Loaded> loaded = Load(bytes, file_name, base_dir);
+  if (!loaded) return loaded.error();
+  const gltf::Model& m = loaded->model;
+  GltfSummary summary;
+  summary.binary = loaded->binary;
+  for (size_t i = 0; i < m.nodes.size(); ++i) {
+    const int node = static_cast<int>(i);
+    summary.nodes.push_back(NodeName(m, node));
+    if (!Channels(m, node, "rotation").empty()) summary.rotated_nodes.push_back(NodeName(m, node));
+  }
+  for (size_t a = 0; a < m.animations.size(); ++a)
+    summary.animations.push_back(AnimationName(m, a));
+  return summary;
+}
+
+Result<HeadTrack> ReadGltfHeadTrack(const std::string& path, GltfReadOptions options) {
+  Result<std::string> bytes = ReadFileBytes(path);
+  if (!bytes) return bytes.error();
+  if (options.base_dir.empty()) {
+    options.base_dir = fs::path(path).parent_path().string();
+    if (options.base_dir.empty()) options.base_dir = ".";
+  }
+  return ParseGltfHeadTrack(*bytes, path, options);
+}
+
+}  // namespace headmotion::motion
