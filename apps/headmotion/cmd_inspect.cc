@@ -17,6 +17,8 @@ void PrintItems(const motion::InspectReport& report) {
   std::string label = "items";
   if (report.format == "bvh" || report.format == "smplx-npz") label = "joints";
   if (report.format == "c3d") label = "markers";
+  if (report.format == "gltf") label = "nodes";
+  if (report.format == "motion-json") label = "fields";
   if (report.format == "3dmm-mat" || EndsWith(report.format, "csv")) label = "columns";
   label += ":";
   label.resize(std::max<size_t>(label.size() + 1, 10), ' ');

@@ -3,16 +3,20 @@
 namespace headmotion::cli {
 
 void AddMotionOptions(CLI::App* command, MotionArgs* args) {
-  command->add_option("MOTION", args->input, "Capture file (BVH, C3D, SMPL-X .npz, 3DMM .mat, CSV)")
+  command
+      ->add_option("MOTION", args->input,
+                   "Motion file (BVH, C3D, SMPL-X .npz, 3DMM .mat, CSV, motion JSON, glTF/GLB)")
       ->required();
   command
       ->add_option("--format", args->format,
-                   "auto|bvh|c3d|smplx-npz|3dmm-mat|arkit-csv|openface-csv")
+                   "auto|bvh|c3d|smplx-npz|3dmm-mat|arkit-csv|openface-csv|head-track-csv|"
+                   "motion-json|gltf")
       ->capture_default_str();
   command->add_option("--reference", args->reference,
                       "Joint the head orientation is relative to, or 'world' (default: the "
                       "nearest spine/chest joint above the head)");
-  command->add_option("--head", args->head, "Head joint (default: Head or the closest match)");
+  command->add_option("--head", args->head,
+                      "Head joint or glTF node (default: Head or the closest match)");
   command->add_option("--markers", args->markers, "Head markers for C3D, e.g. LFHD,RFHD,LBHD,RBHD")
       ->delimiter(',');
   command->add_option("--frame-time", args->frame_time_s,

@@ -198,10 +198,11 @@ TEST(ImportCliManifestTest, ImportsATakeOfTheSharedCorpus) {
   std::string csv = testing::ReadFile(out);
   EXPECT_EQ(csv.rfind("time_s,qw,qx,qy,qz,yaw_deg,pitch_deg,roll_deg", 0), 0u);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 958);  // Header + 957 frames.
-  auto missing = testing::RunCli({"import", manifest, "--take", "nope", "-o", out + "2"});
+  const std::string out2 = (dir / "take2.csv").string();
+  auto missing = testing::RunCli({"import", manifest, "--take", "nope", "-o", out2});
   EXPECT_NE(missing.exit_code, 0);
   EXPECT_NE(missing.err.find("no take 'nope'"), std::string::npos) << missing.err;
-  EXPECT_FALSE(std::filesystem::exists(out + "2"));
+  EXPECT_FALSE(std::filesystem::exists(out2));
 }
 
 }  // namespace
