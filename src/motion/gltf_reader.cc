@@ -211,6 +211,13 @@ std::string FirstLine(std::string text) {
     text.resize(end);
     if (rest.find_first_not_of("\r\n ") != std::string::npos) text += " (and more)";
   }
+  // Data URIs can be megabytes long: keep their head only.
+  for (size_t at = text.find(";base64,"); at != std::string::npos;
+       at = text.find(";base64,", at + 1)) {
+    const size_t begin = at + 8, stop = std::min(text.find(' ', begin), text.size());
+    if (stop - begin > 16) text.replace(begin + 8, stop - begin - 8, "...");
+  }
+  if (text.size() > 300) text = text.substr(0, 300) + "...";
   return std::string(Trim(text));
 }
 
