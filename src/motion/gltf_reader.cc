@@ -15,6 +15,7 @@
 #include "headmotion/core/text.h"
 #include "headmotion/motion/gltf.h"
 #include "motion/gltf_internal.h"
+#include "motion/json_internal.h"
 
 namespace headmotion::motion {
 namespace {
@@ -33,20 +34,6 @@ uint32_t ReadU32(std::string_view bytes, size_t at) {
   std::memcpy(b, bytes.data() + at, 4);
   return static_cast<uint32_t>(b[0]) | static_cast<uint32_t>(b[1]) << 8 |
          static_cast<uint32_t>(b[2]) << 16 | static_cast<uint32_t>(b[3]) << 24;
-}
-
-std::string LineColumn(std::string_view text, size_t offset) {
-  offset = std::min(offset, text.size());
-  size_t line = 1, column = 1;
-  for (size_t i = 0; i < offset; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return "line " + std::to_string(line) + ", column " + std::to_string(column);
 }
 
 struct Container {
@@ -106,7 +93,8 @@ Result<Container> SplitContainer(std::string_view bytes, const std::string& file
 // offset (GLB).
 Status CheckJson(const Container& c, const std::string& file) {
   auto where = [&](size_t offset) {
-    return c.binary ? "byte " + std::to_string(c.json_offset + offset) : LineColumn(c.json, offset);
+    return c.binary ? "byte " + std::to_string(c.json_offset + offset)
+                    : internal::JsonLineColumn(c.json, offset);
   };
   int depth = 0;
   bool in_string = false;
@@ -140,7 +128,10 @@ Status CheckJson(const Container& c, const std::string& file) {
     return MakeError(ErrorCode::kFormat, file, where(e.byte > 0 ? e.byte - 1 : 0),
                      "glTF JSON " + what);
   } catch (const std::exception& e) {
-    return MakeError(ErrorCode::kFormat, file, where(0), std::string("glTF JSON: ") + e.what());
+    // Numbers out of range come without an offset; their quoted token gives it.
+    const size_t at = internal::JsonTokenOffset(c.json, e.what());
+    return MakeError(ErrorCode::kFormat, file, where(at == std::string::npos ? 0 : at),
+                     std::string("glTF JSON: ") + e.what());
   }
   return Status::Ok();
 }

@@ -169,6 +169,11 @@ Result<std::string> FormatGltf(const HeadTrack& track, const ExportOptions& opti
   float previous_time = 0.0f;
   for (size_t i = 0; i < n; ++i) {
     const auto t = static_cast<float>(track.time_s(static_cast<int64_t>(i)));
+    if (!std::isfinite(t)) {
+      return MakeError(ErrorCode::kData, "", "frame " + std::to_string(i),
+                       "frame time " + FormatDouble(track.time_s(static_cast<int64_t>(i))) +
+                           " s is beyond the range of glTF's 32-bit float times");
+    }
     if (i > 0 && !(t > previous_time)) {
       return MakeError(ErrorCode::kData, "", "frame " + std::to_string(i),
                        "frame times " + FormatDouble(track.time_s(static_cast<int64_t>(i))) +

@@ -9,6 +9,7 @@
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 #include "motion/export_internal.h"
+#include "motion/json_internal.h"
 
 namespace headmotion::motion {
 namespace {
@@ -118,28 +119,13 @@ Result<std::string> FormatMotionJson(const HeadTrack& track, const ExportOptions
 
 namespace {
 
-// Line and column (1-based, bytes) of a byte offset, for JSON syntax errors.
-std::string LineColumn(std::string_view text, size_t offset) {
-  offset = std::min(offset, text.size());
-  size_t line = 1, column = 1;
-  for (size_t i = 0; i < offset; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return "line " + std::to_string(line) + ", column " + std::to_string(column);
-}
-
 class Reader {
  public:
   Reader(const std::string& file_name) : file_(file_name) {}
 
   Error Fail(const std::string& field, const std::string& message,
              ErrorCode code = ErrorCode::kFormat) const {
-    return MakeError(code, file_, field.empty() ? "" : "field " + field, message);
+    return MakeError(code, file_, field.empty() ? "top level" : "field " + field, message);
   }
 
   // A finite number, or nullopt for null when `allow_null`.
@@ -353,10 +339,14 @@ Result<HeadTrack> ParseMotionJson(std::string_view text, const std::string& file
     std::string what = e.what();
     size_t cut = what.find("syntax error");
     if (cut != std::string::npos) what = what.substr(cut);
-    return MakeError(ErrorCode::kFormat, file_name, LineColumn(text, e.byte > 0 ? e.byte - 1 : 0),
-                     "JSON " + what);
+    return MakeError(ErrorCode::kFormat, file_name,
+                     internal::JsonLineColumn(text, e.byte > 0 ? e.byte - 1 : 0), "JSON " + what);
   } catch (const std::exception& e) {
-    return MakeError(ErrorCode::kFormat, file_name, "", std::string("JSON: ") + e.what());
+    // Numbers out of range come without an offset; their quoted token gives it.
+    const size_t at = internal::JsonTokenOffset(text, e.what());
+    return MakeError(ErrorCode::kFormat, file_name,
+                     at == std::string::npos ? "JSON text" : internal::JsonLineColumn(text, at),
+                     std::string("JSON: ") + e.what());
   }
   try {
     Result<HeadTrack> track = ParseDocument(root, reader, options);
@@ -367,7 +357,8 @@ Result<HeadTrack> ParseMotionJson(std::string_view text, const std::string& file
     return track;
   } catch (const std::exception& e) {
     // Every access above is type-checked first; this only guards against a missed case.
-    return MakeError(ErrorCode::kInternal, file_name, "", std::string("JSON: ") + e.what());
+    return MakeError(ErrorCode::kInternal, file_name, "JSON document",
+                     std::string("JSON: ") + e.what());
   }
 }
 

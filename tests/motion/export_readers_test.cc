@@ -427,7 +427,8 @@ TEST(MotionJsonInvalidTest, EveryDefectFailsWithALocatedError) {
     const char* message;
   };
   const std::vector<Case> cases = {
-      {"array root", [](Json& d) { d = Json::array({d}); }, "", "one object"},
+      {"array root", [](Json& d) { d = Json::array({d}); }, "top level", "one object"},
+      {"number root", [](Json& d) { d = 0.071; }, "top level", "one object"},
       {"no format", [](Json& d) { d.erase("format"); }, "field format", "missing"},
       {"other format", [](Json& d) { d["format"] = "gltf"; }, "field format",
        "not 'headmotion-motion'"},
@@ -511,6 +512,15 @@ TEST(MotionJsonInvalidTest, EveryDefectFailsWithALocatedError) {
       ParseMotionJson("{\n  \"format\": \"headmotion-motion\",\n  ]", "m.json");
   ASSERT_FALSE(syntax.ok());
   EXPECT_EQ(syntax.error().location, "line 3, column 3") << syntax.error().ToString();
+  // A number beyond double range is located by its token.
+  Result<HeadTrack> overflow =
+      ParseMotionJson("{\"format\": \"headmotion-motion\",\n \"fps\": 2e999}", "m.json");
+  ASSERT_FALSE(overflow.ok());
+  EXPECT_EQ(overflow.error().location, "line 2, column 9") << overflow.error().ToString();
+  Result<HeadTrack> gltf_overflow = ParseGltfHeadTrack("{\"asset\": 1e999}", "o.gltf");
+  ASSERT_FALSE(gltf_overflow.ok());
+  EXPECT_EQ(gltf_overflow.error().location, "line 1, column 11")
+      << gltf_overflow.error().ToString();
   Result<HeadTrack> newer = ParseMotionJson("{\"format\": \"headmotion-motion\", \"version\": 9}");
   ASSERT_FALSE(newer.ok());
   EXPECT_EQ(newer.error().code, ErrorCode::kUnsupported);
