@@ -340,7 +340,7 @@ class Extractor {
     }
     const bool is_float = a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
     if (!is_float && !(allow_normalized && a.normalized)) {
-      return Fail(where, is_float ? "" : "integer components must be normalized rotations");
+      return Fail(where, "integer components must be normalized rotations");
     }
     if (a.count == 0) return Fail(where, "holds no elements");
     if (a.bufferView < 0 || static_cast<size_t>(a.bufferView) >= m_.bufferViews.size()) {
