@@ -17,6 +17,7 @@
 #include <set>
 
 #include "command.h"
+#include "export_options.h"
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/parallel.h"
 #include "headmotion/core/text.h"
@@ -40,7 +41,7 @@ struct SynthArgs {
   int variants = 1;
   double intensity = 1.0;
   bool still = false;
-  bool no_translation = false;
+  cli::ExportArgs export_args;
   bool quiet = false;
   int jobs = 0;
 };
@@ -153,7 +154,9 @@ int Run(const SynthArgs& args) {
   params.output.fps = args.fps;
   params.output.intensity = args.intensity;
   params.output.still = args.still;
-  params.output.translation = !args.no_translation;
+  params.output.translation = !args.export_args.no_translation;
+  Result<motion::ExportOptions> export_options = cli::ToExportOptions(args.export_args);
+  if (!export_options) return cli::ReportError(export_options.error());
   if (Status valid = params.Validate(); !valid) return cli::ReportError(valid.error());
 
   std::vector<std::optional<Error>> errors(jobs->size());
@@ -171,7 +174,7 @@ int Run(const SynthArgs& args) {
           errors[i] = r.error();
           return;
         }
-        Status written = cli::WriteMotion(r->motion, job.output, p.output.translation);
+        Status written = cli::WriteMotion(r->motion, job.output, *export_options);
         if (written && !job.explain.empty()) {
           written = WriteFileAtomic(job.explain, synthesis::ExplanationToJson(r->explanation));
           if (!written) {
@@ -228,7 +231,7 @@ HM_REGISTER_COMMAND(synth, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   sub->add_option("--intensity", args->intensity, "Scale the motion around the neutral pose")
       ->capture_default_str();
   sub->add_flag("--still", args->still, "Write a still head");
-  sub->add_flag("--no-translation", args->no_translation, "Rotation only, no head translation");
+  headmotion::cli::AddExportOptions(sub, &args->export_args);
   sub->add_option("--explain", args->explain,
                   "Write the chosen path with every cost term (JSON; a folder in batch mode)");
   sub->add_option("--format", args->format,

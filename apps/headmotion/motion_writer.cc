@@ -1,7 +1,5 @@
 #include "motion_writer.h"
 
-#include "headmotion/motion/export.h"
-
 namespace headmotion::cli {
 
 Status CheckMotionOutput(const std::string& path) {
@@ -9,9 +7,8 @@ Status CheckMotionOutput(const std::string& path) {
   return format ? Status::Ok() : Status(format.error());
 }
 
-Status WriteMotion(const motion::HeadTrack& track, const std::string& path, bool translation) {
-  motion::ExportOptions options;
-  options.translation = translation;
+Status WriteMotion(const motion::HeadTrack& track, const std::string& path,
+                   const motion::ExportOptions& options) {
   return motion::WriteHeadTrack(track, path, options);
 }
 

@@ -1,0 +1,197 @@
+// The `headmotion synth` contract (the main job), through the built binary and the built-in
+// default database.
+#include <gtest/gtest.h>
+#include <sndfile.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "headmotion/archive/archive.h"
+#include "headmotion/database/database.h"
+#include "headmotion/motion/import.h"
+#include "support/test_audio.h"
+#include "support/test_support.h"
+
+namespace headmotion {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ReadFile;
+using testing::RunCli;
+using testing::TempDir;
+
+const char* kLibriVox =
+    "/usr/share/pocketsphinx/test/data/librivox/sense_and_sensibility_01_austen_64kb-0870.wav";
+
+class SynthCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(HEADMOTION_DEFAULT_DB_FILE)) GTEST_SKIP() << "default database not built";
+    if (!fs::exists(kLibriVox)) GTEST_SKIP() << "pocketsphinx-testdata not installed";
+    dir_ = TempDir();
+  }
+  double AudioSeconds(const std::string& path) {
+    SF_INFO info{};
+    SNDFILE* f = sf_open(path.c_str(), SFM_READ, &info);
+    EXPECT_NE(f, nullptr);
+    sf_close(f);
+    return static_cast<double>(info.frames) / info.samplerate;
+  }
+  fs::path dir_;
+};
+
+TEST_F(SynthCliTest, WritesEveryFormatCoveringTheAudio) {
+  const double audio_s = AudioSeconds(kLibriVox);
+  for (const char* ext : {"bvh", "csv", "json", "gltf", "glb"}) {
+    const std::string out = (dir_ / (std::string("out.") + ext)).string();
+    testing::CommandResult r = RunCli({"synth", kLibriVox, "-o", out});
+    ASSERT_EQ(r.exit_code, 0) << ext << ": " << r.err;
+    Result<motion::HeadTrack> back = motion::ImportHeadTrack(out, {});
+    ASSERT_TRUE(back.ok()) << ext << ": " << back.error().ToString();
+    EXPECT_NEAR(back->fps, 30.0, 1e-9) << ext;
+    EXPECT_NEAR(back->duration_s(), audio_s, 1.0 / 30.0) << ext;
+    double max_angle = 0.0;
+    for (const auto& q : back->rotations) {
+      ASSERT_NEAR(q.norm(), 1.0, 1e-6);
+      max_angle = std::max(max_angle, 2.0 * std::acos(std::min(1.0, std::abs(q.w()))));
+    }
+    EXPECT_GT(max_angle, 0.01) << ext;  // It moves,
+    EXPECT_LT(max_angle, 0.8) << ext;   // within a head's range.
+  }
+  const std::string csv = ReadFile(dir_ / "out.csv");
+  EXPECT_EQ(csv.rfind("time_s,qw,qx,qy,qz,yaw_deg,pitch_deg,roll_deg", 0), 0u);
+}
+
+TEST_F(SynthCliTest, SameSeedSameBytesOtherSeedOtherMotion) {
+  auto run = [&](const std::string& name, const std::string& seed) {
+    const std::string out = (dir_ / name).string();
+    testing::CommandResult r = RunCli({"synth", kLibriVox, "-o", out, "--seed", seed});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return ReadFile(out);
+  };
+  const std::string a = run("a.bvh", "3"), b = run("b.bvh", "3"), c = run("c.bvh", "4");
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  // --variants K: K files in the output folder, the first being seed S.
+  const fs::path variants = dir_ / "variants";
+  testing::CommandResult r =
+      RunCli({"synth", kLibriVox, "-o", variants.string(), "--seed", "3", "--variants", "3"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string stem = fs::path(kLibriVox).stem().string();
+  for (int k = 1; k <= 3; ++k) {
+    EXPECT_TRUE(fs::exists(variants / (stem + "-" + std::to_string(k) + ".bvh"))) << k;
+  }
+  EXPECT_EQ(ReadFile(variants / (stem + "-1.bvh")), a);
+}
+
+TEST_F(SynthCliTest, StillIntensityAndNoTranslation) {
+  const std::string still = (dir_ / "still.csv").string();
+  ASSERT_EQ(RunCli({"synth", kLibriVox, "-o", still, "--still"}).exit_code, 0);
+  Result<motion::HeadTrack> s = motion::ImportHeadTrack(still, {});
+  ASSERT_TRUE(s.ok());
+  for (const auto& q : s->rotations) ASSERT_EQ(q.coeffs(), Eigen::Quaterniond::Identity().coeffs());
+  const std::string one = (dir_ / "one.csv").string(), two = (dir_ / "two.csv").string();
+  ASSERT_EQ(RunCli({"synth", kLibriVox, "-o", one}).exit_code, 0);
+  ASSERT_EQ(
+      RunCli({"synth", kLibriVox, "-o", two, "--intensity", "2", "--no-translation"}).exit_code, 0);
+  Result<motion::HeadTrack> a = motion::ImportHeadTrack(one, {});
+  Result<motion::HeadTrack> b = motion::ImportHeadTrack(two, {});
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_FALSE(b->has_translation());
+  ASSERT_EQ(a->size(), b->size());
+  for (int64_t i = 0; i < a->size(); i += 7) {
+    const Eigen::AngleAxisd x(a->rotations[i]), y(b->rotations[i]);
+    EXPECT_NEAR(y.angle(), std::min(2.0 * x.angle(), 2.0 * M_PI - 2.0 * x.angle()), 1e-6);
+  }
+}
+
+TEST_F(SynthCliTest, ExplainNamesTheDatabaseSegmentsAndCosts) {
+  const std::string out = (dir_ / "e.bvh").string(), explain = (dir_ / "e.json").string();
+  testing::CommandResult r = RunCli({"synth", kLibriVox, "-o", out, "--explain", explain});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  nlohmann::json doc = nlohmann::json::parse(ReadFile(explain));
+  EXPECT_EQ(doc["format"], "headmotion-explanation");
+  ASSERT_GT(doc["segments"].size(), 5u);
+  for (const auto& s : doc["segments"]) {
+    EXPECT_FALSE(s["database"]["take"].get<std::string>().empty());
+    EXPECT_LT(s["database"]["begin_s"].get<double>(), s["database"]["end_s"].get<double>());
+    EXPECT_TRUE(s["segment_cost"].contains("pdist"));
+    EXPECT_TRUE(s["transition_cost"].contains("consecutive"));
+  }
+  EXPECT_NE(doc["database"].get<std::string>().find("default.hmdb"), std::string::npos);
+}
+
+TEST_F(SynthCliTest, BatchSkipsABadFileAndKeepsTheOthers) {
+  const fs::path in = dir_ / "in";
+  fs::create_directories(in);
+  fs::copy_file(kLibriVox, in / "a.wav");
+  fs::copy_file(kLibriVox, in / "b.wav");
+  testing::WriteFile(in / "broken.wav", "RIFF this is not a wave file");
+  const fs::path out = dir_ / "out";
+  testing::CommandResult r = RunCli({"synth", in.string(), "-o", out.string(), "--format", "glb",
+                                     "--explain", (dir_ / "why").string(), "-j", "2"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(fs::exists(out / "a.glb"));
+  EXPECT_TRUE(fs::exists(out / "b.glb"));
+  EXPECT_TRUE(fs::exists(dir_ / "why" / "a.explain.json"));
+  EXPECT_FALSE(fs::exists(out / "broken.glb"));
+  EXPECT_NE(r.err.find("broken.wav"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.out.find("wrote 2 of 3"), std::string::npos) << r.out;
+}
+
+TEST_F(SynthCliTest, SilenceAndShortAudio) {
+  // Silence: idle motion of the right length, with a warning.
+  const std::string silence = (dir_ / "silence.wav").string();
+  ASSERT_TRUE(testing::WriteAudio(silence, std::vector<float>(16000 * 3, 0.0F), 16000, 1,
+                                  SF_FORMAT_WAV | SF_FORMAT_PCM_16));
+  const std::string out = (dir_ / "silence.csv").string();
+  testing::CommandResult r = RunCli({"synth", silence, "-o", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("no voiced speech"), std::string::npos) << r.err;
+  Result<motion::HeadTrack> t = motion::ImportHeadTrack(out, {});
+  ASSERT_TRUE(t.ok());
+  EXPECT_NEAR(t->duration_s(), 3.0, 1.0 / 30.0);
+  // 10 ms: too short to analyse: one line, no file.
+  const std::string tiny = (dir_ / "tiny.wav").string();
+  ASSERT_TRUE(testing::WriteAudio(tiny, std::vector<float>(160, 0.1F), 16000, 1,
+                                  SF_FORMAT_WAV | SF_FORMAT_PCM_16));
+  testing::CommandResult s = RunCli({"synth", tiny, "-o", (dir_ / "tiny.bvh").string()});
+  EXPECT_NE(s.exit_code, 0);
+  EXPECT_NE(s.err.find("tiny.wav"), std::string::npos) << s.err;
+  EXPECT_EQ(std::count(s.err.begin(), s.err.end(), '\n'), 1) << s.err;
+  EXPECT_FALSE(fs::exists(dir_ / "tiny.bvh"));
+}
+
+TEST_F(SynthCliTest, BadOutputsAndDatabasesGiveOneLineAndNoFile) {
+  struct Case {
+    std::vector<std::string> args;
+    const char* expected;
+  };
+  const std::string newer = (dir_ / "newer.hmdb").string();
+  archive::ArchiveWriter w(database::kMagic, database::kFormatVersion + 1);
+  ASSERT_TRUE(w.AddText("build", "{}").ok());
+  ASSERT_TRUE(w.Write(newer).ok());
+  testing::WriteFile(dir_ / "junk.hmdb", "not a database");
+  const std::vector<Case> cases = {
+      {{"synth", kLibriVox, "-o", (dir_ / "x.mp3").string()}, ".mp3"},
+      {{"synth", kLibriVox, "-o", (dir_ / "no" / "such" / "x.bvh").string()}, "x.bvh"},
+      {{"synth", kLibriVox, "-o", (dir_ / "x.bvh").string(), "--db", newer}, "version"},
+      {{"synth", kLibriVox, "-o", (dir_ / "x.bvh").string(), "--db", (dir_ / "junk.hmdb").string()},
+       "junk.hmdb"},
+      {{"synth", (dir_ / "missing.wav").string(), "-o", (dir_ / "x.bvh").string()}, "missing.wav"},
+      {{"synth", kLibriVox, "-o", (dir_ / "x.bvh").string(), "--fps", "0"}, "fps"},
+      {{"synth", kLibriVox, "-o", (dir_ / "x.bvh").string(), "--intensity", "-1"}, "intensity"},
+  };
+  for (const Case& c : cases) {
+    testing::CommandResult r = RunCli(c.args);
+    EXPECT_NE(r.exit_code, 0) << c.expected;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "x.bvh"));
+  EXPECT_FALSE(fs::exists(dir_ / "x.mp3"));
+}
+
+}  // namespace
+}  // namespace headmotion
