@@ -7,3 +7,6 @@ echo "== pitch accuracy on FDA-UE (with Praat as peer)"; "$b/pitch_accuracy" --p
 echo "== agreement with Praat on LibriVox"; "$b/pitch_agreement"
 echo "== speed against Praat"; "$root/bench/pitch_speed.sh"
 echo "== ball-head renderer, one core"; taskset -c 0 "$b/render_bench"
+echo "== synth end to end, 8-minute recording, one core"; "$root/bench/synth_speed.sh"
+echo "== synthesis against 1x - 1000x the corpus"; "$b/synthesis_scale"
+echo "== default database load time"; "$b/database_bench"
