@@ -1,6 +1,7 @@
 # One static library per pipeline stage; each depends only on the stages above it:
 #   core -> audio -> pitch -> prosody -> motion -> corpus -> database -> synthesis
 # render (the ball head, videos through ffmpeg, motion figures) depends on motion and prosody.
+# evaluation (held-out takes, baselines, metrics, reports) depends on synthesis and prosody.
 # archive (the binary container the database is stored in) depends only on core.
 add_subdirectory(core)
 add_subdirectory(archive)
@@ -12,6 +13,7 @@ add_subdirectory(corpus)
 add_subdirectory(database)
 add_subdirectory(synthesis)
 add_subdirectory(render)
+add_subdirectory(evaluation)
 
 # The umbrella target: link headmotion::headmotion to get every stage.
 add_library(headmotion INTERFACE)

@@ -1,0 +1,93 @@
+// `headmotion eval MANIFEST [--holdout ID...] [--leave-one-out] [--db-manifest M] [--seeds N]
+//                  [--write-motion DIR] [--jobs N] -o REPORT_DIR`
+// Scores headmotion and the baselines against the recorded motion of held-out takes and
+// writes REPORT_DIR/report.json, report.md and figures (docs/evaluation.md).
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "command.h"
+#include "headmotion/core/text.h"
+#include "headmotion/evaluation/evaluate.h"
+
+namespace {
+
+using namespace headmotion;
+
+struct EvalArgs {
+  evaluation::EvalRequest request;
+  std::string output;
+  int seeds = 3;
+  int jobs = 0;
+  bool quiet = false;
+};
+
+// The report folder is checked before the (long) evaluation runs.
+Status PrepareFolder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    return MakeError(ErrorCode::kIo, dir, "",
+                     "cannot create the report folder: " + (ec ? ec.message() : "not a folder"));
+  }
+  if (access(dir.c_str(), W_OK) != 0) {
+    return MakeError(ErrorCode::kIo, dir, "", "the report folder is not writable");
+  }
+  return Status::Ok();
+}
+
+int Run(const EvalArgs& args) {
+  Status ready = PrepareFolder(args.output);
+  if (!ready) return cli::ReportError(ready.error());
+  evaluation::EvalParams params;
+  params.seeds = args.seeds;
+  params.jobs = args.jobs;
+  const bool terminal = isatty(STDERR_FILENO) != 0 && !args.quiet;
+  std::function<void(const evaluation::EvalProgress&)> progress;
+  if (terminal) {
+    progress = [](const evaluation::EvalProgress& p) {
+      std::fprintf(stderr, "\r\033[K[%s %zu/%zu] %s", p.stage.c_str(), p.done, p.total,
+                   p.take_id.c_str());
+      if (p.done == p.total) std::fputs("\r\033[K", stderr);
+      std::fflush(stderr);
+    };
+  }
+  Result<evaluation::EvalReport> report = evaluation::RunEvaluation(args.request, params, progress);
+  if (!report) return cli::ReportError(report.error());
+  Status written = evaluation::WriteReport(*report, args.output);
+  if (!written) return cli::ReportError(written.error());
+  if (!args.quiet) {
+    std::cout << "evaluated " << report->takes.size() << " held-out take(s) in "
+              << FormatDouble(report->runtime_s, 3)
+              << " s: " << (std::filesystem::path(args.output) / "report.md").string() << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+HM_REGISTER_COMMAND(eval, [](CLI::App& app) -> headmotion::cli::CommandRunner {
+  auto args = std::make_shared<EvalArgs>();
+  auto* sub = app.add_subcommand(
+      "eval", "Score headmotion and baselines against held-out recorded head motion");
+  sub->add_option("MANIFEST", args->request.manifest, "Corpus manifest of the held-out takes")
+      ->required();
+  sub->add_option("--holdout", args->request.holdout, "Take ids to hold out (one run each)");
+  sub->add_flag("--leave-one-out", args->request.leave_one_out,
+                "Hold out every primary take in turn");
+  sub->add_option("--db-manifest", args->request.db_manifest,
+                  "Build the databases from this manifest's takes (default: MANIFEST)");
+  sub->add_option("--seeds", args->seeds, "Seeds per random system and headmotion variant")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  sub->add_option("--write-motion", args->request.write_motion_dir,
+                  "Write every system's motion as head-track CSV to DIR/<take>/<system>.csv");
+  sub->add_option("-j,--jobs", args->jobs, "Threads over held-out takes (0 = one per core)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("-o,--output", args->output, "Report folder")->required();
+  sub->add_flag("-q,--quiet", args->quiet, "No progress and no summary line");
+  return [args] { return Run(*args); };
+});

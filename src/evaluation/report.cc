@@ -1,0 +1,279 @@
+// report.json, report.md and the figures of an evaluation.
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "headmotion/core/atomic_file.h"
+#include "headmotion/core/text.h"
+#include "headmotion/evaluation/evaluate.h"
+#include "headmotion/prosody/plot.h"
+
+namespace headmotion::evaluation {
+namespace {
+
+using Json = nlohmann::ordered_json;
+constexpr double kDeg = 180.0 / M_PI;
+
+Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+Json ScoresJson(const std::vector<MetricValue>& metrics) {
+  Json out = Json::object();
+  for (size_t m = 0; m < metrics.size(); ++m) {
+    out[MetricNames()[m]] = {{"mean", Number(metrics[m].mean)}, {"std", Number(metrics[m].std)}};
+  }
+  return out;
+}
+
+std::string Cell(const MetricValue& v, int digits) {
+  if (!std::isfinite(v.mean)) return "—";
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v.mean;
+  if (std::isfinite(v.std)) s << " ± " << v.std;
+  return s.str();
+}
+
+size_t MetricIndex(const std::string& name) {
+  const auto& names = MetricNames();
+  return static_cast<size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
+std::string Table(const EvalReport& report, const std::vector<std::string>& metrics) {
+  std::string out = "| system |";
+  for (const std::string& m : metrics) out += " " + m + " |";
+  out += "\n|---|";
+  for (size_t i = 0; i < metrics.size(); ++i) out += "---|";
+  out += "\n";
+  for (size_t s = 0; s < SystemNames().size(); ++s) {
+    out += "| " + SystemNames()[s] + " |";
+    for (const std::string& m : metrics) {
+      out += " " + Cell(report.summary[s][MetricIndex(m)], 3) + " |";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+// File-name form of a take id.
+std::string Slug(const std::string& id) {
+  std::string s = id;
+  for (char& c : s) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  }
+  return s;
+}
+
+// The systems drawn in the figures, with their colours.
+struct Drawn {
+  size_t system;
+  prosody::PlotColor color;
+};
+const std::vector<Drawn>& DrawnSystems() {
+  static const std::vector<Drawn> drawn = {{0, {0.0, 0.0, 0.0}},
+                                           {5, {0.85, 0.1, 0.1}},
+                                           {3, {0.15, 0.35, 0.85}},
+                                           {4, {0.1, 0.6, 0.2}},
+                                           {2, {0.55, 0.55, 0.55}}};
+  return drawn;
+}
+
+void Polyline(cairo_t* cr, const prosody::PlotArea& area, const std::vector<double>& x,
+              const std::vector<double>& y, const std::vector<uint8_t>* valid) {
+  bool pen = false;
+  for (size_t i = 0; i < x.size(); ++i) {
+    if (valid != nullptr && (*valid)[i] == 0) {
+      pen = false;
+      continue;
+    }
+    const double v = std::clamp(y[i], area.v0, area.v1);
+    if (pen) {
+      cairo_line_to(cr, area.X(x[i]), area.Y(v));
+    } else {
+      cairo_move_to(cr, area.X(x[i]), area.Y(v));
+      pen = true;
+    }
+  }
+  cairo_stroke(cr);
+}
+
+void Legend(cairo_t* cr, double right, double y) {
+  for (auto it = DrawnSystems().rbegin(); it != DrawnSystems().rend(); ++it) {
+    prosody::DrawLegendItem(cr, &right, y, SystemNames()[it->system], it->color,
+                            prosody::LegendSwatch::kLine);
+  }
+}
+
+const char* const kAxes[3] = {"yaw", "pitch", "roll"};
+
+Result<std::string> AngleFigure(const TakeEvaluation& take, prosody::ImageFormat format) {
+  const int width = std::clamp(static_cast<int>(take.duration_s * 40.0) + 160, 900, 3200);
+  const int height = 3 * 240 + 80;
+  return prosody::RenderFigure(format, width, height, [&](cairo_t* cr) {
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    for (int axis = 0; axis < 3; ++axis) {
+      double limit = 1.0;
+      for (const AngleSeries& c : take.curves) {
+        for (size_t i = 0; i < c.ypr.size(); ++i) {
+          if (c.valid[i] != 0) limit = std::max(limit, std::abs(c.ypr[i](axis)) * kDeg);
+        }
+      }
+      prosody::PlotArea area{80.0, 50.0 + axis * 240.0, width - 110.0, 170.0,
+                             0.0,  take.duration_s,     -limit,        limit};
+      prosody::DrawPlotAxes(cr, area, axis == 0 ? take.take_id + ": head angles" : "",
+                            std::string(kAxes[axis]) + " (deg)", axis == 2);
+      for (const Drawn& d : DrawnSystems()) {
+        const AngleSeries& c = take.curves[d.system];
+        std::vector<double> t(c.ypr.size()), y(c.ypr.size());
+        for (size_t i = 0; i < c.ypr.size(); ++i) {
+          t[i] = static_cast<double>(i) / c.fps;
+          y[i] = c.ypr[i](axis) * kDeg;
+        }
+        cairo_set_source_rgb(cr, d.color.r, d.color.g, d.color.b);
+        cairo_set_line_width(cr, d.system == 0 ? 2.0 : 1.2);
+        Polyline(cr, area, t, y, &c.valid);
+      }
+    }
+    Legend(cr, width - 30.0, 30.0);
+  });
+}
+
+// Histogram densities of angular velocity per axis (shared bins per axis).
+Result<std::string> KinematicsFigure(const TakeEvaluation& take, prosody::ImageFormat format) {
+  const int width = 1400;
+  const int height = 420;
+  const int bins = 41;
+  return prosody::RenderFigure(format, width, height, [&](cairo_t* cr) {
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    const double panel = (width - 120.0) / 3.0;
+    for (int axis = 0; axis < 3; ++axis) {
+      std::vector<std::vector<double>> velocity(take.curves.size());
+      for (size_t s = 0; s < take.curves.size(); ++s) {
+        const AngleSeries& c = take.curves[s];
+        for (size_t i = 1; i + 1 < c.ypr.size(); ++i) {
+          if (c.valid[i - 1] == 0 || c.valid[i + 1] == 0) continue;
+          velocity[s].push_back((c.ypr[i + 1](axis) - c.ypr[i - 1](axis)) * 0.5 * c.fps * kDeg);
+        }
+      }
+      std::vector<double> abs_real;
+      for (double v : velocity[0]) abs_real.push_back(std::abs(v));
+      double limit = Percentile(abs_real, 99.0);
+      if (!(limit > 0.0)) limit = 1.0;
+      std::vector<std::vector<double>> density;
+      double top = 1e-9;
+      for (const Drawn& d : DrawnSystems()) {
+        std::vector<double> h = Histogram(velocity[d.system], -limit, limit, bins);
+        double sum = 0.0;
+        for (double v : h) sum += v;
+        const double width_bin = 2.0 * limit / bins;
+        for (double& v : h) v = sum > 0.0 ? v / (sum * width_bin) : 0.0;
+        for (double v : h) top = std::max(top, v);
+        density.push_back(std::move(h));
+      }
+      prosody::PlotArea area{
+          70.0 + axis * (panel + 20.0), 50.0, panel - 40.0, 300.0, -limit, limit, 0.0, top * 1.05};
+      prosody::DrawPlotAxes(cr, area, std::string(kAxes[axis]) + " angular velocity",
+                            "density (s/deg)", false);
+      prosody::DrawPlotText(cr, area.x + area.width / 2, area.y + area.height + 36.0, "deg/s", 0.5,
+                            12.0);
+      for (size_t j = 0; j < DrawnSystems().size(); ++j) {
+        const Drawn& d = DrawnSystems()[j];
+        std::vector<double> x(bins);
+        for (int b = 0; b < bins; ++b)
+          x[static_cast<size_t>(b)] = -limit + (b + 0.5) * 2.0 * limit / bins;
+        cairo_set_source_rgb(cr, d.color.r, d.color.g, d.color.b);
+        cairo_set_line_width(cr, d.system == 0 ? 2.0 : 1.2);
+        Polyline(cr, area, x, density[j], nullptr);
+      }
+    }
+    Legend(cr, width - 30.0, 30.0);
+  });
+}
+
+}  // namespace
+
+std::string ReportToJson(const EvalReport& report) {
+  Json takes = Json::array();
+  for (const TakeEvaluation& t : report.takes) {
+    Json systems = Json::object();
+    for (const SystemScores& s : t.systems) systems[s.system] = ScoresJson(s.metrics);
+    takes.push_back({{"id", t.take_id},
+                     {"duration_s", t.duration_s},
+                     {"frames", t.frames},
+                     {"database_takes", t.database_takes},
+                     {"mismatched_sources", t.mismatched_sources},
+                     {"systems", systems}});
+  }
+  Json summary = Json::object();
+  for (size_t s = 0; s < report.summary.size(); ++s) {
+    summary[SystemNames()[s]] = ScoresJson(report.summary[s]);
+  }
+  Json out = {{"takes", takes}, {"summary", summary}};
+  return out.dump(2) + "\n";
+}
+
+std::string ReportToMarkdown(const EvalReport& report) {
+  const EvalParams& p = report.params;
+  std::ostringstream md;
+  md << "# headmotion evaluation\n\n";
+  md << "Held-out takes of `" << report.manifest << "` (" << report.takes.size()
+     << "), databases from `" << report.db_manifest << "` without each held-out take, its "
+     << "duplicate_of twin and their mirrors. Timeline " << FormatDouble(p.fps, 4) << " fps; "
+     << p.seeds << " seed(s) per random system and headmotion variant; " << p.null_shifts
+     << " time-shifted pairings per null. Values: mean ± sample std over "
+     << "the held-out takes of each take's mean over seeds (definitions: docs/evaluation.md). "
+     << "Runtime " << FormatDouble(report.runtime_s, 3) << " s.\n\n";
+  md << "## Speech-motion coupling\n\n"
+     << Table(report,
+              {"cca", "cca_null", "coupling_gain", "beat_consistency", "beat_consistency_null"})
+     << "\n## Kinematic realism, seams, repetition\n\n"
+     << Table(report, {"hellinger_velocity", "hellinger_acceleration", "amplitude_ratio",
+                       "seam_jerk_p95_ratio", "max_segment_share", "segments_per_minute",
+                       "variant_distance"});
+  md << "\n## First canonical correlation per take\n\n| take | s |";
+  for (const std::string& s : SystemNames()) md << " " << s << " |";
+  md << "\n|---|---|";
+  for (size_t i = 0; i < SystemNames().size(); ++i) md << "---|";
+  md << "\n";
+  for (const TakeEvaluation& t : report.takes) {
+    md << "| " << t.take_id << " | " << FormatDouble(t.duration_s, 3) << " |";
+    for (const SystemScores& s : t.systems) md << " " << Cell({s.metrics[0].mean, NAN}, 3) << " |";
+    md << "\n";
+  }
+  md << "\n## Figures\n\n";
+  for (const TakeEvaluation& t : report.takes) {
+    md << "### " << t.take_id << "\n\n![angles](angles_" << Slug(t.take_id) << ".png)\n\n"
+       << "![kinematics](kinematics_" << Slug(t.take_id) << ".png)\n\n";
+  }
+  return md.str();
+}
+
+Status WriteReport(const EvalReport& report, const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    return MakeError(ErrorCode::kIo, dir, "",
+                     "cannot create the report folder: " + (ec ? ec.message() : "not a folder"));
+  }
+  const std::filesystem::path base(dir);
+  HM_RETURN_IF_ERROR(WriteFileAtomic((base / "report.json").string(), ReportToJson(report)));
+  for (const TakeEvaluation& t : report.takes) {
+    Result<std::string> angles = AngleFigure(t, prosody::ImageFormat::kPng);
+    if (!angles) return angles.error();
+    HM_RETURN_IF_ERROR(
+        WriteFileAtomic((base / ("angles_" + Slug(t.take_id) + ".png")).string(), *angles, true));
+    Result<std::string> kin = KinematicsFigure(t, prosody::ImageFormat::kPng);
+    if (!kin) return kin.error();
+    HM_RETURN_IF_ERROR(
+        WriteFileAtomic((base / ("kinematics_" + Slug(t.take_id) + ".png")).string(), *kin, true));
+  }
+  return WriteFileAtomic((base / "report.md").string(), ReportToMarkdown(report));
+}
+
+}  // namespace headmotion::evaluation
