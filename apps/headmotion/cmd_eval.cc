@@ -22,6 +22,7 @@ struct EvalArgs {
   std::string output;
   int seeds = 3;
   int jobs = 0;
+  std::vector<std::string> synthesis_params;
   bool quiet = false;
 };
 
@@ -45,6 +46,10 @@ int Run(const EvalArgs& args) {
   evaluation::EvalParams params;
   params.seeds = args.seeds;
   params.jobs = args.jobs;
+  for (const std::string& assignment : args.synthesis_params) {
+    Status set = evaluation::SetSynthesisParam(&params.synthesis, assignment);
+    if (!set) return cli::ReportError(set.error());
+  }
   const bool terminal = isatty(STDERR_FILENO) != 0 && !args.quiet;
   std::function<void(const evaluation::EvalProgress&)> progress;
   if (terminal) {
@@ -85,6 +90,8 @@ HM_REGISTER_COMMAND(eval, [](CLI::App& app) -> headmotion::cli::CommandRunner {
       ->capture_default_str();
   sub->add_option("--write-motion", args->request.write_motion_dir,
                   "Write every system's motion as head-track CSV to DIR/<take>/<system>.csv");
+  sub->add_option("--synthesis-param", args->synthesis_params,
+                  "Override a synthesis default, NAME=VALUE (e.g. match.phrases=0); repeatable");
   sub->add_option("-j,--jobs", args->jobs, "Threads over held-out takes (0 = one per core)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("-o,--output", args->output, "Report folder")->required();

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "headmotion/core/parallel.h"
+#include "headmotion/core/text.h"
 #include "headmotion/corpus/manifest.h"
 #include "headmotion/database/build.h"
 #include "headmotion/motion/head_track_csv.h"
@@ -47,6 +48,7 @@ enum Metric : size_t {
   kMaxSegmentShare,
   kSegmentsPerMinute,
   kVariantDistance,
+  kCouplingGainPooled,
   kMetricCount
 };
 
@@ -343,6 +345,7 @@ Result<TakeEvaluation> EvaluateTake(const corpus::Take& held,
                                     const EvalRequest& request, const EvalParams& params) {
   TakeEvaluation out;
   out.take_id = held.id;
+  out.audio = held.audio_path;
   const int64_t n = TimelineFrames(analysed, params.fps);
   if (n < 8) {
     return MakeError(ErrorCode::kData, held.audio_path, "",
@@ -450,7 +453,10 @@ Result<TakeEvaluation> EvaluateTake(const corpus::Take& held,
   const double cca_real = mean_of(kReal, kCca);
   const double cca_chance = mean_of(kMismatched, kCca);
   for (size_t s = 0; s < kSystemCount; ++s) {
-    for (auto& r : values[s]) r[kCouplingGain] = CouplingGain(r[kCca], cca_chance, cca_real);
+    for (auto& r : values[s]) {
+      r[kCouplingGain] = CouplingGain(r[kCca], cca_chance, cca_real);
+      r[kCouplingGainPooled] = r[kCouplingGain];
+    }
   }
   for (size_t s = 0; s < kSystemCount; ++s) {
     SystemScores scores;
@@ -491,6 +497,69 @@ Result<TakeEvaluation> EvaluateTake(const corpus::Take& held,
 
 }  // namespace
 
+namespace {
+
+// The tunable synthesis fields by name.
+std::vector<std::pair<std::string, std::function<void(synthesis::SynthesisParams&, double)>>>
+ParamSetters() {
+  using P = synthesis::SynthesisParams;
+  return {
+      {"match.phrases", [](P& p, double v) { p.match.phrases = static_cast<int>(v); }},
+      {"match.candidates", [](P& p, double v) { p.match.candidates = static_cast<int>(v); }},
+      {"match.f0_level_weight", [](P& p, double v) { p.match.f0_level_weight = v; }},
+      {"match.c", [](P& p, double v) { p.match.c = v; }},
+      {"path.alpha", [](P& p, double v) { p.path.alpha = v; }},
+      {"path.beta", [](P& p, double v) { p.path.beta = v; }},
+      {"path.tail_weight", [](P& p, double v) { p.path.tail_weight = v; }},
+      {"path.position_weight", [](P& p, double v) { p.path.position_weight = v; }},
+      {"path.position_scale_rad", [](P& p, double v) { p.path.position_scale_rad = v; }},
+      {"path.velocity_weight", [](P& p, double v) { p.path.velocity_weight = v; }},
+      {"path.velocity_scale_rad_s", [](P& p, double v) { p.path.velocity_scale_rad_s = v; }},
+      {"path.consecutive_bonus", [](P& p, double v) { p.path.consecutive_bonus = v; }},
+      {"path.repeat_penalty", [](P& p, double v) { p.path.repeat_penalty = v; }},
+      {"path.repeat_window_s", [](P& p, double v) { p.path.repeat_window_s = v; }},
+      {"path.repeat_passes", [](P& p, double v) { p.path.repeat_passes = static_cast<int>(v); }},
+      {"path.variation", [](P& p, double v) { p.path.variation = v; }},
+      {"join.drift_time_s", [](P& p, double v) { p.join.drift_time_s = v; }},
+      {"join.seam_smooth_s", [](P& p, double v) { p.join.seam_smooth_s = v; }},
+      {"join.idle_sigma_s", [](P& p, double v) { p.join.idle_sigma_s = v; }},
+      {"join.idle_amplitude", [](P& p, double v) { p.join.idle_amplitude = v; }},
+      {"join.idle_blend_s", [](P& p, double v) { p.join.idle_blend_s = v; }},
+      {"join.idle_piece_s", [](P& p, double v) { p.join.idle_piece_s = v; }},
+      {"output.intensity", [](P& p, double v) { p.output.intensity = v; }},
+  };
+}
+
+}  // namespace
+
+std::vector<std::string> SynthesisParamNames() {
+  std::vector<std::string> names;
+  for (const auto& [name, setter] : ParamSetters()) names.push_back(name);
+  return names;
+}
+
+Status SetSynthesisParam(synthesis::SynthesisParams* params, std::string_view assignment) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string_view::npos) {
+    return MakeError(ErrorCode::kInvalidArgument, "--synthesis-param", std::string(assignment),
+                     "expected NAME=VALUE");
+  }
+  const std::string name(Trim(assignment.substr(0, eq)));
+  const std::optional<double> value = ParseDouble(Trim(assignment.substr(eq + 1)));
+  if (!value || !std::isfinite(*value)) {
+    return MakeError(ErrorCode::kInvalidArgument, "--synthesis-param", name,
+                     "the value is not a number");
+  }
+  for (const auto& [field, setter] : ParamSetters()) {
+    if (field == name) {
+      setter(*params, *value);
+      return params->Validate();
+    }
+  }
+  return MakeError(ErrorCode::kInvalidArgument, "--synthesis-param", name,
+                   "unknown synthesis parameter");
+}
+
 const std::vector<std::string>& SystemNames() {
   static const std::vector<std::string> names = {"real",
                                                  "still",
@@ -500,6 +569,7 @@ const std::vector<std::string>& SystemNames() {
                                                  "headmotion",
                                                  "headmotion-greedy",
                                                  "headmotion-no-stage1"};
+  HM_ASSERT(names.size() == kSystemCount);
   return names;
 }
 
@@ -515,7 +585,9 @@ const std::vector<std::string>& MetricNames() {
                                                  "coupling_gain",
                                                  "max_segment_share",
                                                  "segments_per_minute",
-                                                 "variant_distance"};
+                                                 "variant_distance",
+                                                 "coupling_gain_pooled"};
+  HM_ASSERT(names.size() == kMetricCount);
   return names;
 }
 
@@ -614,6 +686,14 @@ Result<EvalReport> RunEvaluation(const EvalRequest& request, const EvalParams& p
       for (const TakeEvaluation& t : report.takes) v.push_back(t.systems[s].metrics[m].mean);
       report.summary[s][m] = Aggregate(v);
     }
+  }
+  // The pooled gain: the same ratio of the mean CCAs over the takes, steadier than the mean of
+  // per-take ratios when a short take's real motion is barely above chance.
+  for (size_t s = 0; s < kSystemCount; ++s) {
+    report.summary[s][kCouplingGainPooled] = {
+        CouplingGain(report.summary[s][kCca].mean, report.summary[kMismatched][kCca].mean,
+                     report.summary[kReal][kCca].mean),
+        kNaN};
   }
   report.runtime_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -196,6 +196,79 @@ Result<std::string> KinematicsFigure(const TakeEvaluation& take, prosody::ImageF
   });
 }
 
+double SummaryMean(const EvalReport& report, size_t system, const std::string& metric) {
+  return report.summary[system][MetricIndex(metric)].mean;
+}
+
+std::string F3(double v) {
+  return std::isfinite(v) ? FormatDouble(std::round(v * 1000.0) / 1000.0, 6) : "—";
+}
+
+// A plain reading of the summary: where headmotion stands against each baseline.
+std::string Reading(const EvalReport& report) {
+  const auto& names = SystemNames();
+  auto index = [&](const std::string& n) {
+    return static_cast<size_t>(std::find(names.begin(), names.end(), n) - names.begin());
+  };
+  const size_t hm = index("headmotion");
+  std::ostringstream out;
+  const double cca = SummaryMean(report, hm, "cca");
+  out << "- Coupling: headmotion's first canonical correlation is " << F3(cca) << " (real "
+      << F3(SummaryMean(report, index("real"), "cca")) << ", its own time-shifted null "
+      << F3(SummaryMean(report, hm, "cca_null")) << ").";
+  std::vector<std::string> beaten, not_beaten;
+  for (const std::string b : {"still", "noise", "mismatched", "procedural"}) {
+    const double v = SummaryMean(report, index(b), "cca");
+    (cca > v ? beaten : not_beaten).push_back(b + " " + F3(v));
+  }
+  auto join = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+    return s;
+  };
+  if (!beaten.empty()) out << " It is above " << join(beaten) << ".";
+  if (!not_beaten.empty()) out << " It is NOT above " << join(not_beaten) << ".";
+  out << " Pooled coupling gain " << F3(SummaryMean(report, hm, "coupling_gain_pooled"))
+      << " (0 = chance, 1 = the recorded motion; procedural "
+      << F3(SummaryMean(report, index("procedural"), "coupling_gain_pooled")) << ", no stage 1 "
+      << F3(SummaryMean(report, index("headmotion-no-stage1"), "coupling_gain_pooled"))
+      << ", greedy " << F3(SummaryMean(report, index("headmotion-greedy"), "coupling_gain_pooled"))
+      << ").\n";
+  const double beat_real = SummaryMean(report, index("real"), "beat_consistency");
+  const double beat_null = SummaryMean(report, index("real"), "beat_consistency_null");
+  out << "- Beats: the recorded motion scores " << F3(beat_real) << " against a null of "
+      << F3(beat_null) << "; headmotion " << F3(SummaryMean(report, hm, "beat_consistency"))
+      << " against " << F3(SummaryMean(report, hm, "beat_consistency_null")) << "."
+      << (std::abs(beat_real - beat_null) < 0.1
+              ? " Segment onsets are so dense that the score lies close to its null for every "
+                "moving system: it separates little on this corpus."
+              : "")
+      << "\n";
+  out << "- Kinematics: Hellinger distance of angular velocity "
+      << F3(SummaryMean(report, hm, "hellinger_velocity")) << " and acceleration "
+      << F3(SummaryMean(report, hm, "hellinger_acceleration")) << " (mismatched real motion "
+      << F3(SummaryMean(report, index("mismatched"), "hellinger_velocity")) << " / "
+      << F3(SummaryMean(report, index("mismatched"), "hellinger_acceleration")) << ", noise "
+      << F3(SummaryMean(report, index("noise"), "hellinger_velocity")) << ", procedural "
+      << F3(SummaryMean(report, index("procedural"), "hellinger_velocity")) << ", still "
+      << F3(SummaryMean(report, index("still"), "hellinger_velocity")) << "); amplitude ratio "
+      << F3(SummaryMean(report, hm, "amplitude_ratio"))
+      << " (the database mixes speakers who move more or less than the held-out one).\n";
+  const double seam = SummaryMean(report, hm, "seam_jerk_p95_ratio");
+  out << "- Seams: the 95th percentile of jerk at segment joins is " << F3(seam)
+      << " times the recorded motion's 95th percentile of jerk"
+      << (seam <= 1.0 ? " (joins no jerkier than the recorded motion's jerkiest 5 %)"
+                      : " (joins jerkier than the recorded motion's jerkiest 5 %)")
+      << "; without the Viterbi search "
+      << F3(SummaryMean(report, index("headmotion-greedy"), "seam_jerk_p95_ratio")) << ".\n";
+  out << "- Repetition: the most used database segment covers "
+      << F3(SummaryMean(report, hm, "max_segment_share")) << " of the output; "
+      << F3(SummaryMean(report, hm, "segments_per_minute"))
+      << " distinct segments per minute; variants of different seeds differ by "
+      << F3(SummaryMean(report, hm, "variant_distance")) << " deg RMS.\n";
+  return out.str();
+}
+
 }  // namespace
 
 std::string ReportToJson(const EvalReport& report) {
@@ -204,6 +277,7 @@ std::string ReportToJson(const EvalReport& report) {
     Json systems = Json::object();
     for (const SystemScores& s : t.systems) systems[s.system] = ScoresJson(s.metrics);
     takes.push_back({{"id", t.take_id},
+                     {"audio", t.audio},
                      {"duration_s", t.duration_s},
                      {"frames", t.frames},
                      {"database_takes", t.database_takes},
@@ -230,12 +304,13 @@ std::string ReportToMarkdown(const EvalReport& report) {
      << "the held-out takes of each take's mean over seeds (definitions: docs/evaluation.md). "
      << "Runtime " << FormatDouble(report.runtime_s, 3) << " s.\n\n";
   md << "## Speech-motion coupling\n\n"
-     << Table(report,
-              {"cca", "cca_null", "coupling_gain", "beat_consistency", "beat_consistency_null"})
+     << Table(report, {"cca", "cca_null", "coupling_gain", "coupling_gain_pooled",
+                       "beat_consistency", "beat_consistency_null"})
      << "\n## Kinematic realism, seams, repetition\n\n"
      << Table(report, {"hellinger_velocity", "hellinger_acceleration", "amplitude_ratio",
                        "seam_jerk_p95_ratio", "max_segment_share", "segments_per_minute",
                        "variant_distance"});
+  md << "\n## Reading\n\n" << Reading(report);
   md << "\n## First canonical correlation per take\n\n| take | s |";
   for (const std::string& s : SystemNames()) md << " " << s << " |";
   md << "\n|---|---|";

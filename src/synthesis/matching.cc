@@ -49,8 +49,9 @@ std::vector<PhraseMatch> NearestPhrases(const database::Database& db,
     const prosody::PhraseFeatures z = db.normalized_phrase_features(p);
     double d2 = 0.0;
     for (size_t k = 0; k < prosody::kPhraseFeatureCount; ++k) {
+      const bool level = k == prosody::kF0Min || k == prosody::kF0Max || k == prosody::kF0Mean;
       const double d = z[k] - normalized[k];
-      d2 += d * d;
+      d2 += (level ? params.f0_level_weight : 1.0) * d * d;
     }
     all.push_back({static_cast<int64_t>(p), std::sqrt(d2)});
   }

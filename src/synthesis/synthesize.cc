@@ -16,6 +16,7 @@ Status SynthesisParams::Validate() const {
   if (match.phrases < 0) return bad("stage-1 phrase count must be >= 0");
   if (match.candidates < 1) return bad("stage-2 candidate count must be >= 1");
   if (!(match.c >= 0.0 && match.c <= 1.0)) return bad("c must lie in [0, 1]");
+  if (!finite_nonneg(match.f0_level_weight)) return bad("f0 level weight must be finite and >= 0");
   for (double v :
        {path.alpha, path.beta, path.tail_weight, path.position_weight, path.velocity_weight,
         path.consecutive_bonus, path.repeat_penalty, path.repeat_window_s, path.variation}) {
@@ -207,7 +208,10 @@ std::string ExplanationToJson(const Explanation& ex) {
   const SynthesisParams& p = ex.params;
   json params = {
       {"match",
-       {{"phrases", p.match.phrases}, {"candidates", p.match.candidates}, {"c", p.match.c}}},
+       {{"phrases", p.match.phrases},
+        {"candidates", p.match.candidates},
+        {"c", p.match.c},
+        {"f0_level_weight", p.match.f0_level_weight}}},
       {"path",
        {{"alpha", p.path.alpha},
         {"beta", p.path.beta},

@@ -8,9 +8,9 @@
 
 namespace {
 
-using headmotion::test::RunCli;
-using headmotion::test::SharedPath;
-using headmotion::test::TempDir;
+using headmotion::testing::RunCli;
+using headmotion::testing::SharedPath;
+using headmotion::testing::TempDir;
 
 int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
@@ -23,7 +23,7 @@ TEST(EvalCli, MissingManifestIsOneLine) {
 }
 
 TEST(EvalCli, UnknownHoldoutIsOneLine) {
-  if (!headmotion::test::HaveShared()) GTEST_SKIP() << "no shared corpus";
+  if (!headmotion::testing::HaveShared()) GTEST_SKIP() << "no shared corpus";
   const auto r = RunCli({"eval", SharedPath("corpus/manifest.json"), "--holdout", "no-such-take",
                          "-o", (TempDir() / "eval_cli_unknown").string()});
   EXPECT_NE(r.exit_code, 0);
@@ -32,9 +32,9 @@ TEST(EvalCli, UnknownHoldoutIsOneLine) {
 }
 
 TEST(EvalCli, UnwritableReportFolderIsOneLine) {
-  if (!headmotion::test::HaveShared()) GTEST_SKIP() << "no shared corpus";
+  if (!headmotion::testing::HaveShared()) GTEST_SKIP() << "no shared corpus";
   const auto file = TempDir() / "eval_cli_plain_file";
-  headmotion::test::WriteFile(file, "x");
+  headmotion::testing::WriteFile(file, "x");
   const auto r = RunCli({"eval", SharedPath("corpus/manifest.json"), "--holdout",
                          "styletalk-feifeili-clip1", "-o", (file / "report").string()});
   EXPECT_NE(r.exit_code, 0);
@@ -43,7 +43,7 @@ TEST(EvalCli, UnwritableReportFolderIsOneLine) {
 }
 
 TEST(EvalCli, NoHoldoutIsOneLine) {
-  if (!headmotion::test::HaveShared()) GTEST_SKIP() << "no shared corpus";
+  if (!headmotion::testing::HaveShared()) GTEST_SKIP() << "no shared corpus";
   const auto r = RunCli(
       {"eval", SharedPath("corpus/manifest.json"), "-o", (TempDir() / "eval_cli_none").string()});
   EXPECT_NE(r.exit_code, 0);
@@ -51,12 +51,12 @@ TEST(EvalCli, NoHoldoutIsOneLine) {
 }
 
 TEST(EvalCli, HoldoutWritesTheReport) {
-  if (!headmotion::test::HaveShared()) GTEST_SKIP() << "no shared corpus";
+  if (!headmotion::testing::HaveShared()) GTEST_SKIP() << "no shared corpus";
   const auto dir = TempDir() / "eval_cli_report";
   const auto r = RunCli({"eval", SharedPath("corpus/manifest.json"), "--holdout",
                          "styletalk-feifeili-clip1", "--seeds", "1", "-o", dir.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string json = headmotion::test::ReadFile(dir / "report.json");
+  const std::string json = headmotion::testing::ReadFile(dir / "report.json");
   EXPECT_NE(json.find("\"summary\""), std::string::npos);
   EXPECT_NE(json.find("\"headmotion-no-stage1\""), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir / "report.md"));

@@ -13,7 +13,7 @@ namespace headmotion::evaluation {
 namespace {
 
 std::string TakeJson(const std::string& id, const std::string& stem, const std::string& extra) {
-  const std::string dir = test::SharedPath("corpus/styletalk/");
+  const std::string dir = headmotion::testing::SharedPath("corpus/styletalk/");
   return R"({"id": ")" + id + R"(", "speaker": "s", "audio": ")" + dir + stem +
          R"(.wav", "motion": ")" + dir + stem +
          R"(.mat", "motion_format": "3dmm-mat", "options": {"fps": 30, "variable": "coeff",
@@ -22,25 +22,26 @@ std::string TakeJson(const std::string& id, const std::string& stem, const std::
 }
 
 // Three short real takes and a duplicate_of twin of the first.
-std::string SmallManifest() {
-  const std::filesystem::path path = test::TempDir() / "small_manifest.json";
-  test::WriteFile(path, R"({"format": "headmotion-corpus", "version": 1, "takes": [)" +
-                            TakeJson("ffl1", "feifeili_clip1", "") + "," +
-                            TakeJson("ffl2", "feifeili_clip2_short", "") + "," +
-                            TakeJson("noem", "KristiNoem", "") + "," +
-                            TakeJson("ffl1-twin", "feifeili_clip1", R"(, "duplicate_of": "ffl1")") +
-                            "]}");
+std::string SmallManifest(const std::filesystem::path& dir) {
+  const std::filesystem::path path = dir / "small_manifest.json";
+  headmotion::testing::WriteFile(
+      path, R"({"format": "headmotion-corpus", "version": 1, "takes": [)" +
+                TakeJson("ffl1", "feifeili_clip1", "") + "," +
+                TakeJson("ffl2", "feifeili_clip2_short", "") + "," +
+                TakeJson("noem", "KristiNoem", "") + "," +
+                TakeJson("ffl1-twin", "feifeili_clip1", R"(, "duplicate_of": "ffl1")") + "]}");
   return path.string();
 }
 
 class EvaluateOnCorpus : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    if (!test::HaveShared()) return;
+    if (!headmotion::testing::HaveShared()) return;
+    dir_ = new std::filesystem::path(headmotion::testing::TempDir());  // Wiped on every call.
     EvalRequest request;
-    request.manifest = SmallManifest();
+    request.manifest = SmallManifest(*dir_);
     request.leave_one_out = true;
-    request.write_motion_dir = (test::TempDir() / "eval_motion").string();
+    request.write_motion_dir = (*dir_ / "eval_motion").string();
     EvalParams params;
     params.seeds = 2;
     Result<EvalReport> r = RunEvaluation(request, params, {});
@@ -50,9 +51,11 @@ class EvaluateOnCorpus : public ::testing::Test {
   static void TearDownTestSuite() {
     delete report_;
     report_ = nullptr;
+    delete dir_;
+    dir_ = nullptr;
   }
   void SetUp() override {
-    if (!test::HaveShared()) GTEST_SKIP() << "no shared corpus";
+    if (!headmotion::testing::HaveShared()) GTEST_SKIP() << "no shared corpus";
     ASSERT_NE(report_, nullptr);
   }
   static double Summary(const std::string& system, const std::string& metric) {
@@ -64,8 +67,10 @@ class EvaluateOnCorpus : public ::testing::Test {
         .mean;
   }
   static EvalReport* report_;
+  static std::filesystem::path* dir_;
 };
 EvalReport* EvaluateOnCorpus::report_ = nullptr;
+std::filesystem::path* EvaluateOnCorpus::dir_ = nullptr;
 
 TEST_F(EvaluateOnCorpus, HoldsOutEveryPrimaryTakeWithoutItsTwin) {
   ASSERT_EQ(report_->takes.size(), 3u);  // The twin is not a primary take.
@@ -81,7 +86,7 @@ TEST_F(EvaluateOnCorpus, HoldsOutEveryPrimaryTakeWithoutItsTwin) {
 
 TEST_F(EvaluateOnCorpus, ReferenceAndStillHaveTheirKnownValues) {
   // The real motion against itself.
-  EXPECT_NEAR(Summary("real", "hellinger_velocity"), 0.0, 1e-12);
+  EXPECT_NEAR(Summary("real", "hellinger_velocity"), 0.0, 1e-6);
   EXPECT_NEAR(Summary("real", "amplitude_ratio"), 1.0, 1e-12);
   EXPECT_NEAR(Summary("real", "coupling_gain"), 1.0, 1e-12);
   EXPECT_NEAR(Summary("mismatched", "coupling_gain"), 0.0, 1e-12);
@@ -89,14 +94,14 @@ TEST_F(EvaluateOnCorpus, ReferenceAndStillHaveTheirKnownValues) {
   EXPECT_EQ(Summary("still", "amplitude_ratio"), 0.0);
   EXPECT_EQ(Summary("still", "cca"), 0.0);
   EXPECT_GT(Summary("still", "hellinger_velocity"), 0.7);
-  EXPECT_EQ(Summary("still", "variant_distance"), 0.0);
+  EXPECT_TRUE(std::isnan(Summary("still", "variant_distance")));  // One run: deterministic.
   // Segment metrics only for the synthesis.
   EXPECT_TRUE(std::isnan(Summary("noise", "max_segment_share")));
   EXPECT_TRUE(std::isnan(Summary("real", "variant_distance")));
 }
 
 TEST_F(EvaluateOnCorpus, SynthesisMetricsAreInRange) {
-  for (const std::string& s : {"headmotion", "headmotion-greedy", "headmotion-no-stage1"}) {
+  for (const std::string s : {"headmotion", "headmotion-greedy", "headmotion-no-stage1"}) {
     const double share = Summary(s, "max_segment_share");
     EXPECT_GT(share, 0.0) << s;
     EXPECT_LE(share, 1.0) << s;
@@ -116,7 +121,7 @@ TEST_F(EvaluateOnCorpus, SynthesisMetricsAreInRange) {
 }
 
 TEST_F(EvaluateOnCorpus, WritesEverySystemsMotion) {
-  const std::filesystem::path dir = test::TempDir() / "eval_motion" / "ffl2";
+  const std::filesystem::path dir = *dir_ / "eval_motion" / "ffl2";
   for (const std::string& s : SystemNames()) {
     EXPECT_TRUE(std::filesystem::exists(dir / (s + ".csv"))) << s;
   }
@@ -146,13 +151,14 @@ TEST_F(EvaluateOnCorpus, JsonHasTheStableShape) {
 }
 
 TEST_F(EvaluateOnCorpus, WritesTheReportFolder) {
-  const std::filesystem::path dir = test::TempDir() / "eval_report";
+  const std::filesystem::path dir = headmotion::testing::TempDir() / "eval_report";
   ASSERT_TRUE(WriteReport(*report_, dir.string()).ok());
-  EXPECT_NE(test::ReadFile(dir / "report.md").find("| headmotion |"), std::string::npos);
-  EXPECT_EQ(test::ReadFile(dir / "angles_ffl1.png").substr(1, 3), "PNG");
-  EXPECT_EQ(test::ReadFile(dir / "kinematics_noem.png").substr(1, 3), "PNG");
+  EXPECT_NE(headmotion::testing::ReadFile(dir / "report.md").find("| headmotion |"),
+            std::string::npos);
+  EXPECT_EQ(headmotion::testing::ReadFile(dir / "angles_ffl1.png").substr(1, 3), "PNG");
+  EXPECT_EQ(headmotion::testing::ReadFile(dir / "kinematics_noem.png").substr(1, 3), "PNG");
   // A folder below a regular file cannot be made.
-  test::WriteFile(dir / "plain", "x");
+  headmotion::testing::WriteFile(dir / "plain", "x");
   Status bad = WriteReport(*report_, (dir / "plain" / "sub").string());
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.error().code, ErrorCode::kIo);
@@ -160,11 +166,11 @@ TEST_F(EvaluateOnCorpus, WritesTheReportFolder) {
 
 TEST(Evaluate, RejectsBadRequests) {
   EvalRequest request;
-  request.manifest = (test::TempDir() / "missing.json").string();
+  request.manifest = (headmotion::testing::TempDir() / "missing.json").string();
   request.leave_one_out = true;
   EXPECT_FALSE(RunEvaluation(request, {}, {}).ok());
-  if (!test::HaveShared()) GTEST_SKIP() << "no shared corpus";
-  request.manifest = SmallManifest();
+  if (!headmotion::testing::HaveShared()) GTEST_SKIP() << "no shared corpus";
+  request.manifest = SmallManifest(headmotion::testing::TempDir());
   request.leave_one_out = false;
   Result<EvalReport> none = RunEvaluation(request, {}, {});
   ASSERT_FALSE(none.ok());

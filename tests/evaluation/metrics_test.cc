@@ -183,7 +183,11 @@ TEST(Baselines, NoiseMatchesStdAndSmoothness) {
 }
 
 TEST(Baselines, MismatchedIsAStretchOfTheOtherTake) {
-  const AngleSeries other = Sine(30.0, 100, 1.0, 0.2);
+  AngleSeries other;  // A ramp: every frame distinct.
+  for (int i = 0; i < 100; ++i) {
+    other.ypr.emplace_back(0.01 * i, -0.005 * i, 0.001 * i);
+    other.valid.push_back(1);
+  }
   Result<AngleSeries> m = MismatchedMotion({&other}, 250, 1.0, 3);
   ASSERT_TRUE(m.ok());
   ASSERT_EQ(m->size(), 250);

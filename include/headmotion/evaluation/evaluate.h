@@ -16,6 +16,7 @@
 
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "headmotion/core/result.h"
@@ -74,6 +75,7 @@ struct SystemScores {
 
 struct TakeEvaluation {
   std::string take_id;
+  std::string audio;  // The take's audio file (resolved path).
   double duration_s = 0.0;
   int64_t frames = 0;
   std::vector<std::string> database_takes;      // Source take ids the database was built from.
@@ -92,6 +94,13 @@ struct EvalReport {
   std::vector<std::vector<MetricValue>> summary;
   double runtime_s = 0.0;
 };
+
+// Sets one synthesis parameter from "NAME=VALUE", NAME a field path of SynthesisParams such
+// as "match.phrases" or "path.repeat_penalty" (the list: SynthesisParamNames()), so that
+// a change of costs or weights can be scored without rebuilding. Fails on an unknown name or
+// a value that is not a number.
+Status SetSynthesisParam(synthesis::SynthesisParams* params, std::string_view assignment);
+std::vector<std::string> SynthesisParamNames();
 
 // Fails on an unreadable manifest, an unknown --holdout id, no held-out take, or a take
 // whose files cannot be read (the error names them).

@@ -12,7 +12,12 @@ namespace headmotion::synthesis {
 struct MatchParams {
   // Stage 1: the M database phrases nearest to an input phrase by Euclidean distance of the
   // normalised phrase features. 0 = every phrase (stage 1 off).
-  int phrases = 24;
+  int phrases = 48;
+  // Weight of the F0 level features (minimum, maximum, mean) in the stage-1 distance; the
+  // others (speaking rate, voiced and unvoiced lengths, F0 spread) always weigh 1. In a
+  // database of several speakers the level mostly tells voices apart rather than phrases,
+  // so lowering it lets stage 1 pick phrases of a similar delivery from any speaker.
+  double f0_level_weight = 0.0;
   // Stage 2: the N best segments per input segment among those phrases' segments.
   int candidates = 12;
   // Dtotal = c * Pdist + (1 - c) * Ldist. Pdist: RMS difference of the length-normalised
