@@ -146,7 +146,7 @@ Result<std::string> AngleFigure(const TakeEvaluation& take, prosody::ImageFormat
 // Histogram densities of angular velocity per axis (shared bins per axis).
 Result<std::string> KinematicsFigure(const TakeEvaluation& take, prosody::ImageFormat format) {
   const int width = 1400;
-  const int height = 420;
+  const int height = 440;
   const int bins = 41;
   return prosody::RenderFigure(format, width, height, [&](cairo_t* cr) {
     cairo_set_source_rgb(cr, 1, 1, 1);
@@ -177,7 +177,7 @@ Result<std::string> KinematicsFigure(const TakeEvaluation& take, prosody::ImageF
         density.push_back(std::move(h));
       }
       prosody::PlotArea area{
-          70.0 + axis * (panel + 20.0), 50.0, panel - 40.0, 300.0, -limit, limit, 0.0, top * 1.05};
+          70.0 + axis * (panel + 20.0), 70.0, panel - 40.0, 300.0, -limit, limit, 0.0, top * 1.05};
       prosody::DrawPlotAxes(cr, area, std::string(kAxes[axis]) + " angular velocity",
                             "density (s/deg)", false);
       prosody::DrawPlotText(cr, area.x + area.width / 2, area.y + area.height + 36.0, "deg/s", 0.5,
