@@ -56,8 +56,9 @@ std::vector<PhraseMatch> NearestPhrases(const PhraseIndex& index,
   for (size_t i = 0; i < index.phrases.size(); ++i) {
     double d2 = 0.0;
     for (size_t k = 0; k < prosody::kPhraseFeatureCount; ++k) {
+      const bool level = k == prosody::kF0Min || k == prosody::kF0Max || k == prosody::kF0Mean;
       const double d = index.features[i][k] - normalized[k];
-      d2 += d * d;
+      d2 += (level ? params.f0_level_weight : 1.0) * d * d;
     }
     all[i] = {index.phrases[i], d2};
   }
