@@ -9,12 +9,16 @@ WERROR    := $(if $(filter true 1 yes,$(CI)),ON,OFF)
 DEMO_WAV  ?= /usr/share/pocketsphinx/test/data/librivox/sense_and_sensibility_01_austen_64kb-0870.wav
 DEMO_OUT  := build/demo
 
-.PHONY: all deps build demo test test-release test-asan test-fuzz bench clean
+.PHONY: all deps viewer-deps build demo test test-release test-asan test-fuzz bench clean
 
 all: build
 
 deps:
 	@scripts/install-deps.sh
+
+# npm packages of the browser viewer (viewer/): three, and playwright-core for its test.
+viewer-deps:
+	@scripts/viewer-deps.sh
 
 build: deps
 	cmake --preset release -DHEADMOTION_WERROR=$(WERROR)
@@ -32,10 +36,10 @@ demo: build
 	@echo "  $(DEMO_OUT)/librivox.png (yaw, pitch and roll over the segmented pitch contour),"
 	@echo "  $(DEMO_OUT)/librivox.explain.json (the database segment and every cost behind each segment)"
 
-test-release: build
+test-release: build viewer-deps
 	ctest --preset release -j $(JOBS)
 
-test-asan: deps
+test-asan: deps viewer-deps
 	cmake --preset asan -DHEADMOTION_WERROR=$(WERROR)
 	cmake --build --preset asan -j $(JOBS)
 	ctest --preset asan -j $(JOBS)

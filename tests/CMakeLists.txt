@@ -28,3 +28,17 @@ foreach(test_source ${cli_tests})
   add_dependencies(cli_${test_name} headmotion_cli)
   target_link_libraries(cli_${test_name} PRIVATE PkgConfig::SNDFILE)
 endforeach()
+
+# The browser viewer's end-to-end test (viewer/test/viewer.test.mjs): headless Chromium driven
+# by playwright-core (npm ci --prefix viewer, `make viewer-deps`). It exits 77, a skip, when the
+# npm modules, Chromium or the LibriVox recording are missing; without node it skips here.
+find_program(HEADMOTION_NODE node)
+if(HEADMOTION_NODE)
+  add_test(NAME viewer_e2e
+           COMMAND ${HEADMOTION_NODE} ${PROJECT_SOURCE_DIR}/viewer/test/viewer.test.mjs
+                   --cli $<TARGET_FILE:headmotion_cli> --out ${CMAKE_CURRENT_BINARY_DIR}/viewer)
+else()
+  add_test(NAME viewer_e2e COMMAND sh -c "echo 'SKIP: node not found'; exit 77")
+endif()
+set_tests_properties(viewer_e2e PROPERTIES LABELS viewer SKIP_RETURN_CODE 77 TIMEOUT 300
+                     RESOURCE_LOCK viewer_browser)

@@ -11,9 +11,10 @@
 
 import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
-import http from 'node:http';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+
+import { startServer } from '../serve.mjs';
 
 const SKIP = 77;
 const here = path.dirname(fileURLToPath(import.meta.url));
@@ -142,62 +143,10 @@ function yawPitchRoll([x, y, z, w]) {
   };
 }
 
-// ---------------------------------------------------------------------------------------------
-// A static server: the repository at /, the synthesised files at /data/, the audio at
-// /audio.wav. Byte ranges are served so that the browser can seek in the audio.
-
-const types = {
-  '.html': 'text/html; charset=utf-8', '.js': 'text/javascript', '.mjs': 'text/javascript',
-  '.css': 'text/css', '.json': 'application/json', '.wav': 'audio/wav', '.bvh': 'text/plain',
-  '.glb': 'model/gltf-binary', '.gltf': 'model/gltf+json', '.csv': 'text/csv',
-};
-
-function resolveRequest(urlPath) {
-  const decoded = decodeURIComponent(urlPath.split('?')[0]);
-  if (decoded === '/audio.wav') return audioPath;
-  const [base, rest] = decoded.startsWith('/data/')
-    ? [dataDir, decoded.slice('/data/'.length)] : [repoRoot, decoded.slice(1)];
-  const file = path.resolve(base, rest);
-  return file === base || file.startsWith(base + path.sep) ? file : null;
-}
-
-const server = http.createServer((request, response) => {
-  const file = resolveRequest(request.url);
-  let stat = null;
-  try {
-    stat = file ? fs.statSync(file) : null;
-  } catch {
-    stat = null;
-  }
-  if (!stat || !stat.isFile()) {
-    response.writeHead(404).end('not found');
-    return;
-  }
-  const headers = {
-    'Content-Type': types[path.extname(file).toLowerCase()] || 'application/octet-stream',
-    'Accept-Ranges': 'bytes',
-    'Cache-Control': 'no-store',
-  };
-  const range = /^bytes=(\d*)-(\d*)$/.exec(request.headers.range || '');
-  if (range && (range[1] || range[2])) {
-    let start = range[1] ? Number(range[1]) : stat.size - Number(range[2]);
-    let end = range[1] && range[2] ? Number(range[2]) : stat.size - 1;
-    start = Math.max(0, start);
-    end = Math.min(end, stat.size - 1);
-    if (start > end) {
-      response.writeHead(416, { 'Content-Range': `bytes */${stat.size}` }).end();
-      return;
-    }
-    response.writeHead(206, { ...headers, 'Content-Range': `bytes ${start}-${end}/${stat.size}`,
-                              'Content-Length': end - start + 1 });
-    fs.createReadStream(file, { start, end }).pipe(response);
-    return;
-  }
-  response.writeHead(200, { ...headers, 'Content-Length': stat.size });
-  fs.createReadStream(file).pipe(response);
+// The repository at /, the synthesised files at /data/, the audio at /audio.wav.
+const { server, origin } = await startServer({
+  root: repoRoot, mounts: { '/data/': dataDir, '/audio.wav': audioPath },
 });
-await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
-const origin = `http://127.0.0.1:${server.address().port}`;
 
 // ---------------------------------------------------------------------------------------------
 // The browser.
