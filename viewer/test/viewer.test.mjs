@@ -274,16 +274,42 @@ async function checkFormat(kind, motionFile) {
   screenshots.push(shot);
 
   check(consoleErrors.length === 0, `${label}: console errors: ${consoleErrors.join(' | ')}`);
-  console.log(`${label}: ${info.frames} frames; worst seek error ${worstSeek.toFixed(5)} deg, ` +
-              `worst playback error ${worstPlay.toFixed(5)} deg over ${samples.length} samples, ` +
+  console.log(`${label}: ${info.frames} frames; worst seek error ${worstSeek.toExponential(1)} deg, ` +
+              `worst playback error ${worstPlay.toExponential(1)} deg over ${samples.length} samples, ` +
               `${advanced.toFixed(2)} s played in ${wallSeconds.toFixed(2)} s, head turned ` +
               `${maxMove.toFixed(2)} deg (file ${fileMove.toFixed(2)} deg)`);
+  await page.close();
+}
+
+// The file pickers: the same BVH and audio chosen in the page instead of linked.
+async function checkFilePickers() {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  await page.goto(`${origin}/viewer/index.html`);
+  await page.setInputFiles('#motion-file', files.bvh);
+  await page.setInputFiles('#audio-file', audioPath);
+  await page.waitForFunction(
+    () => window.headmotionViewer.error ||
+          (window.headmotionViewer.ready && window.headmotionViewer.audioReady),
+    null, { timeout: 30000 });
+  const i = Math.floor(reference.length / 3);
+  const s = await page.evaluate((time) => {
+    const v = window.headmotionViewer;
+    v.seek(time);
+    return { error: v.error, frames: v.frames, duration: v.duration, ...v.sample() };
+  }, i / fps);
+  check(!s.error, `file pickers: viewer error ${s.error}`);
+  check(s.frames === reference.length, `file pickers: ${s.frames} frames`);
+  const error = angleDeg(s.quaternion, referenceAt(s.time + startTime));
+  check(error < SEEK_TOLERANCE_DEG, `file pickers: frame ${i} ${error.toFixed(4)} deg from the file`);
+  console.log(`file pickers: ${s.frames} frames, ${s.duration.toFixed(2)} s, frame ${i} ` +
+              `${error.toExponential(1)} deg from the file`);
   await page.close();
 }
 
 try {
   await checkFormat('bvh', files.bvh);
   await checkFormat('glb', files.glb);
+  await checkFilePickers();
 } finally {
   await browser.close();
   server.close();
