@@ -85,11 +85,10 @@ function buildBody() {
   body.name = 'body';
   const shoulders = shaded(new THREE.CapsuleGeometry(0.075, 0.26, 8, 24), cloth);
   shoulders.rotation.z = Math.PI / 2;
-  shoulders.scale.set(1, 1, 0.75);
-  shoulders.position.set(0, -0.055, -0.01);
+  shoulders.position.set(0, -0.045, -0.01);
   body.add(shoulders);
-  const chest = shaded(new THREE.CylinderGeometry(0.16, 0.13, 0.3, 32), cloth);
-  chest.scale.set(1, 1, 0.6);
+  const chest = shaded(new THREE.CylinderGeometry(0.15, 0.13, 0.3, 32), cloth);
+  chest.scale.set(1, 1, 0.48);
   chest.position.set(0, -0.2, -0.01);
   body.add(chest);
   const neck = shaded(new THREE.CylinderGeometry(0.05, 0.058, 0.15, 24), skin);
@@ -122,9 +121,10 @@ function buildHead() {
   cap.position.set(0, 0.125, -0.008);
   head.add(cap);
 
-  const nose = shaded(new THREE.ConeGeometry(0.017, 0.05, 24), skin);
-  nose.rotation.x = Math.PI / 2;
-  nose.position.set(0, 0.103, 0.11);
+  const nose = shaded(new THREE.SphereGeometry(0.02, 24, 16), skin);
+  nose.scale.set(0.75, 1.1, 1.0);
+  nose.rotation.x = 0.35;
+  nose.position.set(0, 0.103, 0.1);
   head.add(nose);
 
   for (const side of [-1, 1]) {
