@@ -240,8 +240,9 @@ function loadBvh(text) {
   return { root, head, clip: result.clip, format: 'bvh' };
 }
 
-async function loadGltf(data) {
-  const gltf = await new GLTFLoader().parseAsync(data, '');
+// basePath: where a .gltf's external buffers are (headmotion embeds them, others may not).
+async function loadGltf(data, basePath) {
+  const gltf = await new GLTFLoader().parseAsync(data, basePath);
   const root = gltf.scene;
   let head = null;
   root.traverse((o) => {
@@ -265,7 +266,7 @@ async function loadGltf(data) {
   return { root, head, clip, format: 'gltf' };
 }
 
-async function loadMotion(name, fetchBody) {
+async function loadMotion(name, fetchBody, basePath = '') {
   clearMotion();
   setStatus(`Loading ${name}…`);
   const ext = extensionOf(name);
@@ -273,7 +274,7 @@ async function loadMotion(name, fetchBody) {
   if (ext === 'bvh') {
     loaded = loadBvh(await fetchBody('text'));
   } else if (ext === 'glb' || ext === 'gltf') {
-    loaded = await loadGltf(await fetchBody('arraybuffer'));
+    loaded = await loadGltf(await fetchBody('arraybuffer'), basePath);
   } else {
     throw new Error(`${name}: not a .bvh, .glb or .gltf file`);
   }
@@ -501,5 +502,6 @@ const query = new URLSearchParams(window.location.search);
 if (query.get('audio')) setAudio(query.get('audio'), query.get('audio'));
 if (query.get('motion')) {
   const url = query.get('motion');
-  loadMotion(url, fetchUrl(url)).catch(fail);
+  const base = new URL(url, window.location.href);
+  loadMotion(url, fetchUrl(url), base.href.slice(0, base.href.lastIndexOf('/') + 1)).catch(fail);
 }
