@@ -35,6 +35,7 @@ demo: build
 	@echo "  $(DEMO_OUT)/librivox.bvh (Blender, MotionBuilder), $(DEMO_OUT)/librivox.glb (engines, viewer),"
 	@echo "  $(DEMO_OUT)/librivox.png (yaw, pitch and roll over the segmented pitch contour),"
 	@echo "  $(DEMO_OUT)/librivox.explain.json (the database segment and every cost behind each segment)"
+	@echo "  play them with the audio in the browser: make viewer-deps && node viewer/serve.mjs (docs/viewer.md)"
 
 test-release: build viewer-deps
 	ctest --preset release -j $(JOBS)
