@@ -174,6 +174,10 @@ int Run(const SynthArgs& args) {
           errors[i] = r.error();
           return;
         }
+        // Synthesised translation is an offset from the neutral head position; written files
+        // hold the head's position relative to its parent joint, so the neck's rest offset is
+        // added (as a captured take's translation would be).
+        for (Eigen::Vector3d& t : r->motion.translations_m) t.y() += export_options->neck_offset_m;
         Status written = cli::WriteMotion(r->motion, job.output, *export_options);
         if (written && !job.explain.empty()) {
           written = WriteFileAtomic(job.explain, synthesis::ExplanationToJson(r->explanation));
