@@ -22,11 +22,11 @@
 
 #include "headmotion/audio/decode.h"
 #include "headmotion/core/parallel.h"
+#include "headmotion/core/random.h"
 #include "headmotion/core/text.h"
 #include "headmotion/corpus/manifest.h"
 #include "headmotion/database/build.h"
 #include "headmotion/synthesis/synthesize.h"
-#include "synthesis/random.h"
 #include "synthesis/rotation.h"
 
 namespace {
@@ -51,7 +51,7 @@ double ResidentMiB() {
 database::AnalyzedTake Vary(const database::AnalyzedTake& take, int copy) {
   database::AnalyzedTake out = take;
   out.info.id = take.info.id + "#" + std::to_string(copy);
-  synthesis::SplitMix64 rng(static_cast<uint64_t>(copy) * 7919 + 17);
+  SplitMix64 rng(static_cast<uint64_t>(copy) * 7919 + 17);
   const Eigen::Quaterniond turn = motion::FromYawPitchRoll(
       {(rng.Uniform() - 0.5) * 0.2, (rng.Uniform() - 0.5) * 0.14, (rng.Uniform() - 0.5) * 0.1});
   const double scale = 0.8 + 0.4 * rng.Uniform();

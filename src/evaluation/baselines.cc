@@ -5,33 +5,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "headmotion/core/random.h"
 #include "headmotion/evaluation/metrics.h"
 
 namespace headmotion::evaluation {
 namespace {
 
-// A seeded generator with the same sequence everywhere (std distributions differ between
-// standard libraries), so that a seed reproduces a report.
-class Rng {
- public:
-  explicit Rng(uint64_t seed) : state_(seed * 0x2545f4914f6cdd1dULL + 0x9e3779b97f4a7c15ULL) {}
-  uint64_t Next() {
-    uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  double Uniform() { return (static_cast<double>(Next() >> 11) + 0.5) * 0x1.0p-53; }
-  uint64_t Below(uint64_t n) { return n <= 1 ? 0 : Next() % n; }
-  double Gaussian() {  // Box-Muller.
-    const double u = Uniform();
-    const double v = Uniform();
-    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
-  }
-
- private:
-  uint64_t state_;
-};
+// The report's random systems: SplitMix64 (core/random.h) from a mixed seed.
+SplitMix64 Rng(uint64_t seed) {
+  return SplitMix64(seed * 0x2545f4914f6cdd1dULL + 0x9e3779b97f4a7c15ULL);
+}
 
 Eigen::Quaterniond MeanRotation(const motion::HeadTrack& track) {
   Eigen::Vector4d sum = Eigen::Vector4d::Zero();
@@ -166,7 +149,7 @@ AngleSeries NoiseMotion(const NoiseModel& model, int64_t frames, double start_ti
   const auto n = static_cast<size_t>(std::max<int64_t>(0, frames));
   out.ypr.assign(n, Eigen::Vector3d::Zero());
   out.valid.assign(n, 1);
-  Rng rng(seed);
+  SplitMix64 rng = Rng(seed);
   for (size_t axis = 0; axis < 3; ++axis) {
     const std::vector<double>& a = model.coefficients[axis];
     const size_t burn = 20 * a.size() + 300;
@@ -197,7 +180,7 @@ Result<AngleSeries> MismatchedMotion(const std::vector<const AngleSeries*>& othe
   if (usable.empty()) {
     return MakeError(ErrorCode::kInvalidArgument, "mismatched motion: no other take with motion");
   }
-  Rng rng(seed);
+  SplitMix64 rng = Rng(seed);
   const AngleSeries& source = usable[rng.Below(usable.size())];
   const auto m = static_cast<uint64_t>(source.size());
   const uint64_t offset = rng.Below(m);
@@ -243,7 +226,7 @@ AngleSeries ProceduralMotion(const std::vector<double>& intensity_db, double fps
     }
   }
   // Sway: first-order low-passed Gaussian noise, scaled per axis.
-  Rng rng(seed);
+  SplitMix64 rng = Rng(seed);
   const double alpha = std::exp(-1.0 / (params.sway_time_s * fps));
   for (int axis = 0; axis < 3; ++axis) {
     std::vector<double> x(n);

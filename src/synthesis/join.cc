@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "synthesis/random.h"
+#include "headmotion/core/random.h"
 #include "synthesis/rotation.h"
 
 namespace headmotion::synthesis {

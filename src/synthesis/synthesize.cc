@@ -5,9 +5,9 @@
 #include <optional>
 #include <unordered_map>
 
+#include "headmotion/core/random.h"
 #include "headmotion/core/text.h"
 #include "headmotion/synthesis/join.h"
-#include "synthesis/random.h"
 
 namespace headmotion::synthesis {
 

@@ -1,11 +1,16 @@
-// A small seeded generator whose sequence is the same on every platform and standard library
-// (std::uniform_*_distribution is not), so that a seed gives byte-identical output.
+// headmotion core: a small seeded generator whose sequence is the same on every platform and
+// standard library (std::uniform_*_distribution is not), so that a seed gives byte-identical
+// output (synthesis variants, evaluation baselines).
+//
+//   SplitMix64 rng(seed);
+//   double u = rng.Uniform();   // (0, 1)
+//   double g = rng.Gaussian();  // standard normal
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 
-namespace headmotion::synthesis {
+namespace headmotion {
 
 class SplitMix64 {
  public:
@@ -22,9 +27,15 @@ class SplitMix64 {
   uint64_t Below(uint64_t n) { return n <= 1 ? 0 : Next() % n; }
   // Standard Gumbel: -log(-log(U)).
   double Gumbel() { return -std::log(-std::log(Uniform())); }
+  // Standard normal (Box-Muller, one of the pair).
+  double Gaussian() {
+    const double u = Uniform();
+    const double v = Uniform();
+    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
+  }
 
  private:
   uint64_t state_;
 };
 
-}  // namespace headmotion::synthesis
+}  // namespace headmotion
