@@ -7,6 +7,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "support/lsan_fontconfig.h"
 #include "support/test_support.h"
 
 namespace headmotion::evaluation {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "lsan_fontconfig.h"
+#include "support/lsan_fontconfig.h"
 
 namespace headmotion::render {
 namespace {

@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "headmotion/pitch/tracker.h"
-#include "lsan_fontconfig.h"
+#include "support/lsan_fontconfig.h"
 #include "support/test_audio.h"
 #include "support/test_support.h"
 

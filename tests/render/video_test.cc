@@ -14,7 +14,7 @@
 #include <filesystem>
 #include <map>
 
-#include "lsan_fontconfig.h"
+#include "support/lsan_fontconfig.h"
 #include "support/test_audio.h"
 #include "support/test_support.h"
 

@@ -1,4 +1,4 @@
-// Leak-check exceptions for the sanitizer builds of the render tests, which draw text with
+// Leak-check exceptions for the sanitizer builds of the tests that draw, which draw text with
 // cairo: fontconfig keeps its configuration and font patterns in process-wide caches that it
 // never frees (the CLI has the same exceptions, apps/headmotion/sanitizer_options.cc).
 // Include in exactly one source file of a test executable.
