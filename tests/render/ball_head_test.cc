@@ -9,7 +9,7 @@
 #include <cstring>
 
 #include "headmotion/motion/head_track.h"
-#include "lsan_fontconfig.h"
+#include "support/lsan_fontconfig.h"
 
 namespace headmotion::render {
 namespace {
