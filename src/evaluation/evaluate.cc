@@ -521,6 +521,8 @@ ParamSetters() {
       {"path.repeat_passes", [](P& p, double v) { p.path.repeat_passes = static_cast<int>(v); }},
       {"path.variation", [](P& p, double v) { p.path.variation = v; }},
       {"join.drift_time_s", [](P& p, double v) { p.join.drift_time_s = v; }},
+      {"join.lead_in_s", [](P& p, double v) { p.join.lead_in_s = v; }},
+      {"join.lead_out_s", [](P& p, double v) { p.join.lead_out_s = v; }},
       {"join.seam_smooth_s", [](P& p, double v) { p.join.seam_smooth_s = v; }},
       {"join.idle_sigma_s", [](P& p, double v) { p.join.idle_sigma_s = v; }},
       {"join.idle_amplitude", [](P& p, double v) { p.join.idle_amplitude = v; }},

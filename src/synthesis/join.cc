@@ -39,16 +39,28 @@ void GaussianLowPass(std::vector<Eigen::Vector3d>& v, double sigma) {
 
 }  // namespace
 
-MotionCurve SegmentMotion(const database::Database& db, int64_t segment, int64_t length) {
+Placement SegmentPlacement(const database::Database& db, int64_t segment, int64_t begin,
+                           int64_t end) {
   const database::SegmentRecord rec = db.segment(static_cast<size_t>(segment));
-  const auto t = static_cast<size_t>(rec.take);
-  const database::TakeInfo& take = db.take(t);
-  const Eigen::Quaterniond neutral = take.neutral.rotation.cast<double>();
-  const Eigen::Vector3d neutral_pos = take.neutral.translation.cast<double>();
+  return {.begin = begin,
+          .end = end,
+          .segment = segment,
+          .take = rec.take,
+          .source_begin = rec.begin,
+          .source_end = rec.end};
+}
+
+MotionCurve RecordedMotion(const database::Database& db, int64_t take, int64_t source_begin,
+                           int64_t source_end, int64_t length) {
+  HM_ASSERT(source_end > source_begin && length >= 1);
+  const auto t = static_cast<size_t>(take);
+  const database::TakeInfo& info = db.take(t);
+  const Eigen::Quaterniond neutral = info.neutral.rotation.cast<double>();
+  const Eigen::Vector3d neutral_pos = info.neutral.translation.cast<double>();
   MotionCurve m;
   m.step_s = db.build().params.pitch.time_step_s;
-  m.first_time_s = db.time_s(t, rec.begin);
-  const int64_t src_len = rec.length();
+  m.first_time_s = db.time_s(t, source_begin);
+  const int64_t src_len = source_end - source_begin;
   m.phi.resize(static_cast<size_t>(length));
   m.position.resize(static_cast<size_t>(length));
   for (int64_t i = 0; i < length; ++i) {
@@ -58,17 +70,35 @@ MotionCurve SegmentMotion(const database::Database& db, int64_t segment, int64_t
     const auto i0 = std::min<int64_t>(static_cast<int64_t>(std::floor(src)), src_len - 1);
     const int64_t i1 = std::min<int64_t>(i0 + 1, src_len - 1);
     const double u = src - static_cast<double>(i0);
-    const database::Pose a = db.pose(t, rec.begin + i0);
-    const database::Pose b = db.pose(t, rec.begin + i1);
+    const database::Pose a = db.pose(t, source_begin + i0);
+    const database::Pose b = db.pose(t, source_begin + i1);
     const Eigen::Quaterniond q =
         a.rotation.cast<double>().slerp(u, b.rotation.cast<double>()).normalized();
     m.phi[static_cast<size_t>(i)] = RelativeTo(q, neutral);
     m.position[static_cast<size_t>(i)] =
-        take.has_translation ? Eigen::Vector3d((1.0 - u) * a.translation.cast<double>() +
+        info.has_translation ? Eigen::Vector3d((1.0 - u) * a.translation.cast<double>() +
                                                u * b.translation.cast<double>() - neutral_pos)
                              : Eigen::Vector3d::Zero();
   }
   return m;
+}
+
+MotionCurve SegmentMotion(const database::Database& db, int64_t segment, int64_t length) {
+  const Placement p = SegmentPlacement(db, segment, 0, length);
+  return RecordedMotion(db, p.take, p.source_begin, p.source_end, length);
+}
+
+int64_t RecordedRun(const database::Database& db, int64_t take, int64_t frame, int direction,
+                    int64_t limit) {
+  const auto t = static_cast<size_t>(take);
+  const int64_t frames = db.take(t).frame_count;
+  int64_t n = 0;
+  for (int64_t f = direction < 0 ? frame - 1 : frame; n < limit && f >= 0 && f < frames;
+       f += direction < 0 ? -1 : 1) {
+    if (!db.has_motion(t, f)) break;
+    ++n;
+  }
+  return n;
 }
 
 MotionCurve IdleMotion(const database::Database& db, int64_t frames, double first_time_s,
@@ -161,10 +191,11 @@ void PlacePhrase(const database::Database& db, const std::vector<Placement>& pla
   HM_ASSERT(placements.front().begin >= 0 && end <= curve.size());
   const Eigen::Vector3d before_phi = curve.phi[static_cast<size_t>(end - 1)];
   const Eigen::Vector3d before_pos = curve.position[static_cast<size_t>(end - 1)];
+  const Placement* previous = nullptr;
   for (const Placement& pl : placements) {
     const int64_t length = pl.end - pl.begin;
     HM_ASSERT(length >= 1);
-    const MotionCurve m = SegmentMotion(db, pl.segment, length);
+    const MotionCurve m = RecordedMotion(db, pl.take, pl.source_begin, pl.source_end, length);
     Eigen::Vector3d d_phi = Eigen::Vector3d::Zero(), d_pos = Eigen::Vector3d::Zero();
     if (pl.begin > 0) {
       const auto prev = static_cast<size_t>(pl.begin - 1);
@@ -181,7 +212,10 @@ void PlacePhrase(const database::Database& db, const std::vector<Placement>& pla
       curve.phi[k] = m.phi[static_cast<size_t>(i)] + g * d_phi;
       curve.position[k] = m.position[static_cast<size_t>(i)] + g * d_pos;
     }
-    if (seams != nullptr) seams->push_back(pl.begin);
+    const bool continues =
+        previous != nullptr && previous->take == pl.take && previous->source_end == pl.source_begin;
+    if (seams != nullptr && !continues) seams->push_back(pl.begin);
+    previous = &pl;
   }
   // Fade back into what the curve held after the phrase.
   const Eigen::Vector3d d_phi = curve.phi[static_cast<size_t>(end - 1)] - before_phi;

@@ -28,8 +28,8 @@ Status SynthesisParams::Validate() const {
     return bad("position and velocity scales must be positive");
   }
   if (path.repeat_passes < 0 || path.repeat_passes > 100) return bad("repeat passes in [0, 100]");
-  for (double v : {join.drift_time_s, join.seam_smooth_s, join.idle_sigma_s, join.idle_amplitude,
-                   join.idle_blend_s}) {
+  for (double v : {join.drift_time_s, join.lead_in_s, join.lead_out_s, join.seam_smooth_s,
+                   join.idle_sigma_s, join.idle_amplitude, join.idle_blend_s}) {
     if (!finite_nonneg(v)) return bad("joining times and amplitudes must be finite and >= 0");
   }
   if (!(join.idle_piece_s >= 0.1) || !std::isfinite(join.idle_piece_s)) {
@@ -166,12 +166,41 @@ Result<SynthesisResult> Synthesize(const InputAnalysis& input, const database::D
       cost += params.path.alpha * c.cost + params.path.beta * sc.transition.total() + sc.extra_cost;
       sc.path_cost = cost;
       ex.segments.push_back(sc);
-      placements.push_back({in.begin, in.end, c.segment});
+      placements.push_back(SegmentPlacement(db, c.segment, in.begin, in.end));
       used[ends[k][i].source] = sc.begin_s;
     }
     pc.path_cost = cost;
     ex.phrases.push_back(std::move(pc));
     const int64_t fade_limit = p + 1 < phrases.size() ? phrases[p + 1].begin : frames;
+    // Lead-in and lead-out: each takes at most half of a pause between phrases, all of the
+    // silence before the first phrase or after the last.
+    const int64_t room_before = p == 0 ? ph.begin : (ph.begin - phrases[p - 1].end) / 2;
+    const int64_t room_after = p + 1 < phrases.size() ? (fade_limit - ph.end) / 2 : frames - ph.end;
+    const Placement first = placements.front(), last = placements.back();
+    const int64_t lead_in =
+        RecordedRun(db, first.take, first.source_begin, -1,
+                    std::min<int64_t>(room_before, std::llround(params.join.lead_in_s / step)));
+    const int64_t lead_out =
+        RecordedRun(db, last.take, last.source_end, +1,
+                    std::min<int64_t>(room_after, std::llround(params.join.lead_out_s / step)));
+    if (lead_in > 0) {
+      placements.insert(placements.begin(), Placement{.begin = first.begin - lead_in,
+                                                      .end = first.begin,
+                                                      .segment = -1,
+                                                      .take = first.take,
+                                                      .source_begin = first.source_begin - lead_in,
+                                                      .source_end = first.source_begin});
+    }
+    if (lead_out > 0) {
+      placements.push_back({.begin = last.end,
+                            .end = last.end + lead_out,
+                            .segment = -1,
+                            .take = last.take,
+                            .source_begin = last.source_end,
+                            .source_end = last.source_end + lead_out});
+    }
+    ex.phrases.back().lead_in_s = static_cast<double>(lead_in) * step;
+    ex.phrases.back().lead_out_s = static_cast<double>(lead_out) * step;
     PlacePhrase(db, placements, params.join, fade_limit, curve, &seams);
   }
   SmoothSeams(seams, params.join, curve);
@@ -231,6 +260,8 @@ std::string ExplanationToJson(const Explanation& ex) {
         {"variation", p.path.variation}}},
       {"join",
        {{"drift_time_s", p.join.drift_time_s},
+        {"lead_in_s", p.join.lead_in_s},
+        {"lead_out_s", p.join.lead_out_s},
         {"seam_smooth_s", p.join.seam_smooth_s},
         {"idle_sigma_s", p.join.idle_sigma_s},
         {"idle_amplitude", p.join.idle_amplitude},
@@ -254,6 +285,8 @@ std::string ExplanationToJson(const Explanation& ex) {
                        {"end_s", pc.end_s},
                        {"path_cost", pc.path_cost},
                        {"search_passes", pc.search_passes},
+                       {"lead_in_s", pc.lead_in_s},
+                       {"lead_out_s", pc.lead_out_s},
                        {"nearest_phrases", nearest}});
   }
   json segments = json::array();

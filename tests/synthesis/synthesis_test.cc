@@ -289,6 +289,75 @@ TEST(Synthesize, LongSpeechDoesNotDrift) {
   EXPECT_GT(last_minute_max, 0.05);
 }
 
+TEST(Join, RecordedRunStopsAtTheLimitAndTheTakeEnds) {
+  const database::Database& db = SyntheticDb();
+  const int64_t frames = db.take(0).frame_count;
+  EXPECT_EQ(RecordedRun(db, 0, 0, -1, 50), 0);
+  EXPECT_EQ(RecordedRun(db, 0, frames, +1, 50), 0);
+  EXPECT_EQ(RecordedRun(db, 0, frames - 10, +1, 50), 10);
+  EXPECT_EQ(RecordedRun(db, 0, 10, -1, 50), 10);
+  EXPECT_EQ(RecordedRun(db, 0, 100, +1, 7), 7);
+}
+
+TEST(Synthesize, PausesPlayTheRecordedMotionAroundTheChosenSegments) {
+  // Speech with two long pauses (the synthetic rhythm alone pauses no longer than a tail).
+  database::AnalyzedTake speech = SyntheticTake("input", 20.0, 3);
+  for (pitch::PitchFrame& f : speech.pitch.frames) {
+    if ((f.time_s > 5.0 && f.time_s < 7.5) || (f.time_s > 12.0 && f.time_s < 14.0)) {
+      f.f0_hz = 0.0;
+      f.strength = 0.2;
+      f.intensity_db = 40.0;
+    }
+  }
+  Result<InputAnalysis> analysed = AnalyzeInputPitch(std::move(speech.pitch), SyntheticDb());
+  ASSERT_TRUE(analysed.ok());
+  InputAnalysis in = std::move(*analysed);
+  in.duration_s = 20.0;
+  const database::Database& db = SyntheticDb();
+  SynthesisParams params;
+  params.output.fps = 120.0;
+  Result<SynthesisResult> r = Synthesize(in, db, params);
+  ASSERT_TRUE(r.ok());
+  const Explanation& ex = r->explanation;
+  const double step = db.build().params.pitch.time_step_s;
+  int checked = 0;
+  for (const PhraseChoice& pc : ex.phrases) {
+    EXPECT_LE(pc.lead_in_s, params.join.lead_in_s + 1e-9);
+    EXPECT_LE(pc.lead_out_s, params.join.lead_out_s + 1e-9);
+    // The phrase's last segment, and the recorded motion after it in its take.
+    const SegmentChoice* last = nullptr;
+    for (const SegmentChoice& s : ex.segments) {
+      if (s.input_phrase == pc.input_phrase) last = &s;
+    }
+    ASSERT_NE(last, nullptr);
+    const int64_t take = db.FindTake(last->take);
+    const auto t = static_cast<size_t>(take);
+    const Eigen::Quaterniond neutral = db.take(t).neutral.rotation.cast<double>();
+    // Inside the lead-out, past what is left of the segment's own offset and before the
+    // smoothing at the phrase end, the output is the recording.
+    const double from = std::max(last->end_s, last->begin_s + params.join.drift_time_s) + 0.02;
+    const double to = last->end_s + pc.lead_out_s - 3.0 * params.join.seam_smooth_s;
+    for (double time = from; time < to; time += 0.05) {
+      const double take_time = last->take_end_s + (time - last->end_s);
+      const auto f = std::llround((take_time - db.time_s(t, 0)) / step);
+      const Eigen::Quaterniond recorded =
+          ExpRotation(RelativeTo(db.pose(t, f).rotation.cast<double>(), neutral));
+      const auto k = static_cast<size_t>(std::llround(time * params.output.fps));
+      EXPECT_LT(AngleOf(recorded.inverse() * r->motion.rotations[k]), 0.01) << time;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 5);  // The synthetic speech has pauses long enough to show it.
+  // Without lead-ins and lead-outs the pauses hold idle sway only.
+  params.join.lead_in_s = params.join.lead_out_s = 0.0;
+  Result<SynthesisResult> idle = Synthesize(in, db, params);
+  ASSERT_TRUE(idle.ok());
+  for (const PhraseChoice& pc : idle->explanation.phrases) {
+    EXPECT_EQ(pc.lead_in_s, 0.0);
+    EXPECT_EQ(pc.lead_out_s, 0.0);
+  }
+}
+
 TEST(Synthesize, SilenceGivesIdleMotionWithAWarning) {
   database::AnalyzedTake t = SyntheticTake("silent", 6.0, 0);
   for (pitch::PitchFrame& f : t.pitch.frames) f.f0_hz = 0.0;

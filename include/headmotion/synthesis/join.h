@@ -30,16 +30,34 @@ struct MotionCurve {
   int64_t size() const { return static_cast<int64_t>(phi.size()); }
 };
 
-// One chosen database segment laid onto input frames [begin, end).
+// Recorded motion laid onto input frames [begin, end): take frames [source_begin,
+// source_end) resampled to end - begin frames. Either a chosen database segment, or the
+// recorded motion just before or after one (segment = -1): what the speaker did before
+// starting and after ending a phrase, laid into the pause around an input phrase.
 struct Placement {
   int64_t begin = 0;
   int64_t end = 0;
-  int64_t segment = 0;
+  int64_t segment = -1;  // Database segment; -1 for a lead-in or lead-out.
+  int64_t take = 0;
+  int64_t source_begin = 0;
+  int64_t source_end = 0;
 };
 
-// The frames of a database segment resampled to `length` >= 1 frames (slerp; first and last
-// frame kept), relative to its take's neutral pose.
+// The placement of database segment `segment` onto [begin, end).
+Placement SegmentPlacement(const database::Database& db, int64_t segment, int64_t begin,
+                           int64_t end);
+
+// Take frames [source_begin, source_end) (at least one) resampled to `length` >= 1 frames
+// (slerp; first and last frame kept), relative to the take's neutral pose.
+MotionCurve RecordedMotion(const database::Database& db, int64_t take, int64_t source_begin,
+                           int64_t source_end, int64_t length);
+// The same for a database segment's frames.
 MotionCurve SegmentMotion(const database::Database& db, int64_t segment, int64_t length);
+
+// How many frames of recorded motion (at most `limit`) lie just before take frame `frame`
+// (direction -1) or from it on (+1) without a gap: the room for a lead-in or lead-out.
+int64_t RecordedRun(const database::Database& db, int64_t take, int64_t frame, int direction,
+                    int64_t limit);
 
 // `frames` of idle sway (deterministic for a seed): pieces of recorded database motion,
 // low-passed (Gaussian, idle_sigma_s), scaled by idle_amplitude and joined end to start.
@@ -48,9 +66,11 @@ MotionCurve IdleMotion(const database::Database& db, int64_t frames, double firs
 
 // Lays a phrase's placements (contiguous, in order) onto `curve`, which holds the motion
 // before them (idle or earlier phrases): each starts one frame of its own motion after the
-// previous frame, its offset decaying over drift_time_s; after the phrase the curve fades
-// back into what it held over idle_blend_s, but not past `fade_limit` (the next phrase's
-// first frame). Appends each placement's first frame and the phrase end to `seams`.
+// previous frame, its offset decaying over drift_time_s (a placement that continues the
+// previous one's recording needs no offset beyond what is left of it); after the phrase the
+// curve fades back into what it held over idle_blend_s, but not past `fade_limit` (the next
+// phrase's first frame). Appends to `seams` the first frame of every placement that does not
+// continue its predecessor's recording, and the phrase end.
 void PlacePhrase(const database::Database& db, const std::vector<Placement>& placements,
                  const JoinParams& params, int64_t fade_limit, MotionCurve& curve,
                  std::vector<int64_t>* seams);

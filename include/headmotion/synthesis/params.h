@@ -58,11 +58,19 @@ struct JoinParams {
   // Each segment starts where the previous one ended; the offset this needs decays to zero
   // over drift_time_s (raised cosine), so the head returns to the recorded segment's own pose
   // relative to its take's neutral instead of drifting (the paper split long sequences by
-  // hand to the same end).
-  double drift_time_s = 0.8;
+  // hand to the same end). That pose carries much of how the speaker's head went with the
+  // speech: a short return keeps it (docs/evaluation.md, "Tuning").
+  double drift_time_s = 0.3;
   // Seams are smoothed over +-seam_smooth_s: a Gaussian-smoothed copy (sigma = half of it) is
   // blended in with a triangular weight, making the velocity continuous.
   double seam_smooth_s = 0.06;
+  // Around each phrase: the recorded motion that preceded the first chosen segment in its
+  // take is played into the pause before the phrase (up to lead_in_s), and the motion that
+  // followed the last chosen segment into the pause after it (up to lead_out_s); each takes
+  // at most half of a pause between two phrases. Speakers raise the head while pausing and
+  // before speaking and lower it toward a phrase end; the idle sway alone does not.
+  double lead_in_s = 0.5;
+  double lead_out_s = 1.0;
   // Pauses and silence: low-amplitude sway made from the database's motion, low-passed with
   // this Gaussian sigma and scaled by idle_amplitude; speech motion fades into and out of it
   // over idle_blend_s.

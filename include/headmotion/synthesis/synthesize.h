@@ -53,6 +53,10 @@ struct PhraseChoice {
   std::vector<PhraseMatch> nearest;  // Stage 1.
   double path_cost = 0.0;
   int search_passes = 1;  // Viterbi runs (more when reuse was penalised).
+  // Recorded motion played before the first and after the last segment (JoinParams::lead_in_s,
+  // lead_out_s), from the same takes as those segments.
+  double lead_in_s = 0.0;
+  double lead_out_s = 0.0;
 };
 
 struct Explanation {
