@@ -21,9 +21,7 @@ int Run(const PitchArgs& args) {
   using namespace headmotion;
   auto format = pitch::ParsePitchFormat(args.format);
   if (!format) return cli::ReportError(format.error());
-  auto signal = audio::DecodeMono(args.audio);
-  if (!signal) return cli::ReportError(signal.error());
-  auto track = pitch::TrackPitch(*signal, args.params);
+  auto track = pitch::TrackPitchFile(args.audio, args.params);
   if (!track) return cli::ReportError(track.error().InFile(args.audio));
   if (track->voiced_count() == 0) {
     cli::ReportWarning(args.audio + ": no voiced speech found; every frame is unvoiced");

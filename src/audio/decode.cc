@@ -116,77 +116,6 @@ AudioInfo MakeInfo(const SF_INFO& info, const std::string& name) {
   return a;
 }
 
-// The shared decoding loop over an open file.
-Result<Signal> DecodeOpen(SNDFILE* file, const SF_INFO& info, const std::string& name,
-                          const DecodeOptions& options, uint64_t byte_size) {
-  HM_RETURN_IF_ERROR(CheckInfo(info, name));
-  if (options.target_rate_hz < 0.0 || !std::isfinite(options.target_rate_hz)) {
-    return MakeError(ErrorCode::kInvalidArgument, "target sample rate must be >= 0");
-  }
-  Signal signal;
-  signal.source = MakeInfo(info, name);
-  bool resample = options.target_rate_hz > 0.0 && options.target_rate_hz != info.samplerate;
-  signal.sample_rate = resample ? options.target_rate_hz : info.samplerate;
-
-  std::optional<StreamResampler> resampler;
-  if (resample) {
-    auto r = StreamResampler::Create(info.samplerate, options.target_rate_hz);
-    if (!r) return r.error();
-    resampler.emplace(std::move(*r));
-  }
-  // The header's frame count is only a hint: never reserve more than the bytes could hold
-  // at any plausible compression.
-  auto hint = static_cast<uint64_t>(info.frames);
-  hint = std::min<uint64_t>(hint, byte_size * 16 + 1024);
-  if (resample)
-    hint = static_cast<uint64_t>(static_cast<double>(hint) * signal.sample_rate / info.samplerate) +
-           1024;
-  signal.samples.reserve(static_cast<size_t>(hint));
-
-  const int channels = info.channels;
-  const int64_t block = std::max<int64_t>(options.block_frames, 1);
-  std::vector<float> interleaved(static_cast<size_t>(block * channels));
-  std::vector<float> mono(static_cast<size_t>(block));
-  int64_t total = 0;
-  const float scale = 1.0f / static_cast<float>(channels);
-  while (true) {
-    sf_count_t got = sf_readf_float(file, interleaved.data(), block);
-    if (got <= 0) break;
-    for (sf_count_t i = 0; i < got; ++i) {
-      float sum = 0.0f;
-      const float* frame = interleaved.data() + i * channels;
-      for (int c = 0; c < channels; ++c) sum += frame[c];
-      float v = channels == 1 ? sum : sum * scale;
-      if (!std::isfinite(v)) {
-        double t = static_cast<double>(total + i) / info.samplerate;
-        return AudioError(ErrorCode::kData, name,
-                          "sample " + std::to_string(total + i) + " (at " + std::to_string(t) +
-                              " s) is not a finite number (NaN or infinity)");
-      }
-      mono[static_cast<size_t>(i)] = v;
-    }
-    if (resampler) {
-      HM_RETURN_IF_ERROR(resampler->Push(mono.data(), static_cast<size_t>(got), signal.samples));
-    } else {
-      signal.samples.insert(signal.samples.end(), mono.begin(), mono.begin() + got);
-    }
-    total += got;
-  }
-  if (int err = sf_error(file); err != SF_ERR_NO_ERROR) {
-    return AudioError(ErrorCode::kFormat, name,
-                      std::string("decoding failed: ") + sf_error_number(err));
-  }
-  if (total == 0) return AudioError(ErrorCode::kData, name, "contains no audio samples");
-  if (total < info.frames) {
-    return AudioError(ErrorCode::kFormat, name,
-                      "truncated: the header declares " + std::to_string(info.frames) +
-                          " samples but only " + std::to_string(total) + " could be decoded");
-  }
-  if (resampler) HM_RETURN_IF_ERROR(resampler->Flush(signal.samples));
-  signal.source.frames = total;
-  return signal;
-}
-
 // libsndfile accepts some files whose header claims more data than the file holds and
 // silently shortens them; its log says so. Such a file is reported, not half-read.
 Status CheckLog(SNDFILE* file, const std::string& name) {
@@ -257,6 +186,122 @@ Result<SndfilePtr> OpenFile(const std::string& path, SF_INFO& info) {
 
 }  // namespace
 
+struct MonoStream::State {
+  SndfilePtr file;
+  SF_INFO info{};
+  MemoryFile memory;  // Backs `file` when opened from memory.
+  AudioInfo source;
+  double rate = 0.0;
+  std::optional<StreamResampler> resampler;
+  std::vector<float> interleaved;
+  std::vector<float> mono;
+  int64_t block = 0;
+  int64_t total = 0;
+  bool done = false;
+};
+
+MonoStream::MonoStream() = default;
+MonoStream::MonoStream(MonoStream&&) noexcept = default;
+MonoStream& MonoStream::operator=(MonoStream&&) noexcept = default;
+MonoStream::~MonoStream() = default;
+
+const AudioInfo& MonoStream::source() const { return state_->source; }
+double MonoStream::sample_rate() const { return state_->rate; }
+
+Result<MonoStream> MonoStream::Start(std::unique_ptr<State> state, const DecodeOptions& options) {
+  const std::string& name = state->source.path;
+  HM_RETURN_IF_ERROR(CheckLog(state->file.get(), name));
+  HM_RETURN_IF_ERROR(CheckInfo(state->info, name));
+  if (options.target_rate_hz < 0.0 || !std::isfinite(options.target_rate_hz)) {
+    return MakeError(ErrorCode::kInvalidArgument, "target sample rate must be >= 0");
+  }
+  state->source = MakeInfo(state->info, name);
+  const bool resample =
+      options.target_rate_hz > 0.0 && options.target_rate_hz != state->info.samplerate;
+  state->rate = resample ? options.target_rate_hz : state->info.samplerate;
+  if (resample) {
+    auto r = StreamResampler::Create(state->info.samplerate, options.target_rate_hz);
+    if (!r) return r.error();
+    state->resampler.emplace(std::move(*r));
+  }
+  state->block = std::max<int64_t>(options.block_frames, 1);
+  state->interleaved.resize(static_cast<size_t>(state->block * state->info.channels));
+  state->mono.resize(static_cast<size_t>(state->block));
+  MonoStream stream;
+  stream.state_ = std::move(state);
+  return stream;
+}
+
+Result<MonoStream> MonoStream::Open(const std::string& path, const DecodeOptions& options) {
+  auto state = std::make_unique<State>();
+  auto file = OpenFile(path, state->info);
+  if (!file) return file.error();
+  state->file = std::move(*file);
+  state->source.path = path;
+  return Start(std::move(state), options);
+}
+
+Result<MonoStream> MonoStream::OpenMemory(std::span<const uint8_t> bytes, const std::string& name,
+                                          const DecodeOptions& options) {
+  auto state = std::make_unique<State>();
+  state->memory = MemoryFile{bytes, 0};
+  SF_VIRTUAL_IO io{MemLength, MemSeek, MemRead, MemWrite, MemTell};
+  SNDFILE* f = sf_open_virtual(&io, SFM_READ, &state->info, &state->memory);
+  if (!f) {
+    std::string why = sf_strerror(nullptr);
+    return AudioError(ErrorCode::kFormat, name, "not a readable audio file (" + why + ")");
+  }
+  state->file.reset(f);
+  state->source.path = name;
+  return Start(std::move(state), options);
+}
+
+Result<bool> MonoStream::Read(std::vector<float>& out) {
+  State& s = *state_;
+  if (s.done) return false;
+  const std::string& name = s.source.path;
+  const int channels = s.info.channels;
+  const sf_count_t got = sf_readf_float(s.file.get(), s.interleaved.data(), s.block);
+  if (got > 0) {
+    const float scale = 1.0f / static_cast<float>(channels);
+    for (sf_count_t i = 0; i < got; ++i) {
+      float sum = 0.0f;
+      const float* frame = s.interleaved.data() + i * channels;
+      for (int c = 0; c < channels; ++c) sum += frame[c];
+      const float v = channels == 1 ? sum : sum * scale;
+      if (!std::isfinite(v)) {
+        const double t = static_cast<double>(s.total + i) / s.info.samplerate;
+        return AudioError(ErrorCode::kData, name,
+                          "sample " + std::to_string(s.total + i) + " (at " + std::to_string(t) +
+                              " s) is not a finite number (NaN or infinity)");
+      }
+      s.mono[static_cast<size_t>(i)] = v;
+    }
+    if (s.resampler) {
+      HM_RETURN_IF_ERROR(s.resampler->Push(s.mono.data(), static_cast<size_t>(got), out));
+    } else {
+      out.insert(out.end(), s.mono.begin(), s.mono.begin() + got);
+    }
+    s.total += got;
+    return true;
+  }
+  // The end: report a decoding failure or a short file rather than return part of it.
+  s.done = true;
+  if (int err = sf_error(s.file.get()); err != SF_ERR_NO_ERROR) {
+    return AudioError(ErrorCode::kFormat, name,
+                      std::string("decoding failed: ") + sf_error_number(err));
+  }
+  if (s.total == 0) return AudioError(ErrorCode::kData, name, "contains no audio samples");
+  if (s.total < s.info.frames) {
+    return AudioError(ErrorCode::kFormat, name,
+                      "truncated: the header declares " + std::to_string(s.info.frames) +
+                          " samples but only " + std::to_string(s.total) + " could be decoded");
+  }
+  if (s.resampler) HM_RETURN_IF_ERROR(s.resampler->Flush(out));
+  s.source.frames = s.total;
+  return true;
+}
+
 Result<AudioInfo> Probe(const std::string& path) {
   SF_INFO info{};
   auto file = OpenFile(path, info);
@@ -265,30 +310,44 @@ Result<AudioInfo> Probe(const std::string& path) {
   return MakeInfo(info, path);
 }
 
+namespace {
+
+// Reads a whole stream into one signal.
+Result<Signal> DecodeAll(MonoStream stream, uint64_t byte_size) {
+  Signal signal;
+  signal.sample_rate = stream.sample_rate();
+  // The header's frame count is only a hint: never reserve more than the bytes could hold
+  // at any plausible compression.
+  const AudioInfo& info = stream.source();
+  auto hint = std::min<uint64_t>(static_cast<uint64_t>(info.frames), byte_size * 16 + 1024);
+  hint = static_cast<uint64_t>(static_cast<double>(hint) * signal.sample_rate / info.sample_rate) +
+         1024;
+  signal.samples.reserve(static_cast<size_t>(hint));
+  while (true) {
+    Result<bool> more = stream.Read(signal.samples);
+    if (!more) return more.error();
+    if (!*more) break;
+  }
+  signal.source = stream.source();
+  return signal;
+}
+
+}  // namespace
+
 Result<Signal> DecodeMono(const std::string& path, const DecodeOptions& options) {
-  SF_INFO info{};
-  auto file = OpenFile(path, info);
-  if (!file) return file.error();
-  HM_RETURN_IF_ERROR(CheckLog(file->get(), path));
+  Result<MonoStream> stream = MonoStream::Open(path, options);
+  if (!stream) return stream.error();
   std::error_code ec;
   uint64_t size = fs::file_size(path, ec);
   if (ec) size = 0;
-  return DecodeOpen(file->get(), info, path, options, size);
+  return DecodeAll(std::move(*stream), size);
 }
 
 Result<Signal> DecodeMonoFromMemory(std::span<const uint8_t> bytes, const std::string& name,
                                     const DecodeOptions& options) {
-  MemoryFile memory{bytes, 0};
-  SF_VIRTUAL_IO io{MemLength, MemSeek, MemRead, MemWrite, MemTell};
-  SF_INFO info{};
-  SNDFILE* f = sf_open_virtual(&io, SFM_READ, &info, &memory);
-  if (!f) {
-    std::string why = sf_strerror(nullptr);
-    return AudioError(ErrorCode::kFormat, name, "not a readable audio file (" + why + ")");
-  }
-  SndfilePtr file(f);
-  HM_RETURN_IF_ERROR(CheckLog(file.get(), name));
-  return DecodeOpen(file.get(), info, name, options, bytes.size());
+  Result<MonoStream> stream = MonoStream::OpenMemory(bytes, name, options);
+  if (!stream) return stream.error();
+  return DecodeAll(std::move(*stream), bytes.size());
 }
 
 Result<Signal> Resample(const Signal& signal, double target_rate_hz) {

@@ -92,9 +92,7 @@ TakeInfo InfoOf(const corpus::Take& take) {
 Result<AnalyzedTake> AnalyzeRecording(const std::string& audio_path, const motion::HeadTrack& track,
                                       TakeInfo info, const BuildParams& params) {
   HM_RETURN_IF_ERROR(params.Validate());
-  Result<audio::Signal> signal = audio::DecodeMono(audio_path);
-  if (!signal) return signal.error();
-  Result<pitch::PitchTrack> pitch = pitch::TrackPitch(*signal, params.pitch);
+  Result<pitch::PitchTrack> pitch = pitch::TrackPitchFile(audio_path, params.pitch);
   if (!pitch) return pitch.error().InFile(audio_path);
   Result<prosody::Segmentation> seg = prosody::SegmentPitch(*pitch, params.segmentation);
   if (!seg) return seg.error().InFile(audio_path);
@@ -105,7 +103,7 @@ Result<AnalyzedTake> AnalyzeRecording(const std::string& audio_path, const motio
                    .segmentation = std::move(*seg),
                    .motion = {},
                    .notes = {}};
-  out.info.audio_duration_s = signal->duration_s();
+  out.info.audio_duration_s = out.pitch.duration_s;
   out.info.first_frame_time_s = out.pitch.grid.first_time_s;
   out.info.frame_step_s = out.pitch.grid.step_s;
   out.info.has_translation = track.has_translation();

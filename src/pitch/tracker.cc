@@ -253,16 +253,33 @@ class FrameCorrelator {
   std::vector<Rotation> rotation_;
 };
 
+// Samples [offset, offset + size) of a signal of `total` samples: all of it, or the part of a
+// streamed file held in memory.
+struct SampleSpan {
+  const float* data = nullptr;
+  int64_t offset = 0;
+  int64_t size = 0;
+  int64_t total = 0;
+};
+
 // Gives a pointer to `length` samples starting at `start`, with `extra` readable samples on
-// both sides, zero-padding through `scratch` near the ends of the signal.
-const float* FrameSamples(const std::vector<float>& x, int64_t start, int length, int extra,
+// both sides, zero-padding through `scratch` near the ends of the signal. The span holds
+// every sample of the signal that the range needs.
+const float* FrameSamples(const SampleSpan& x, int64_t start, int length, int extra,
                           std::vector<float>& scratch) {
-  const auto n = static_cast<int64_t>(x.size());
-  if (start - extra >= 0 && start + length + extra <= n) return x.data() + start;
+  if (start - extra >= 0 && start + length + extra <= x.total) {
+    HM_ASSERT(start - extra >= x.offset && start + length + extra <= x.offset + x.size);
+    return x.data + (start - x.offset);
+  }
   scratch.resize(static_cast<size_t>(length + 2 * extra));
   for (int i = 0; i < length + 2 * extra; ++i) {
-    int64_t j = start - extra + i;
-    scratch[i] = (j >= 0 && j < n) ? x[j] : 0.0f;
+    const int64_t j = start - extra + i;
+    if (j < 0 || j >= x.total) {
+      scratch[i] = 0.0f;
+      continue;
+    }
+    HM_ASSERT(j >= x.offset && j < x.offset + x.size);
+    scratch[i] = x.data[j - x.offset];
   }
   return scratch.data() + extra;
 }
@@ -328,50 +345,106 @@ int64_t PitchTrack::voiced_count() const {
                        [](const PitchFrame& f) { return f.f0_hz > 0.0; });
 }
 
+namespace {
+
+Error TooShort(double duration_s, const PitchParams& params) {
+  return MakeError(ErrorCode::kData, "audio is " + std::to_string(duration_s) +
+                                         " s long, shorter than one pitch analysis window (" +
+                                         std::to_string(params.window_s()) + " s)");
+}
+
+// Frames [k0, k1) of `grid`; `global_peak` is the peak of |x - mean| over the whole signal.
+class RangeAnalyzer {
+ public:
+  RangeAnalyzer(const PitchParams& params, double fs)
+      : params_(params), fs_(fs), levels_(params, fs), correlator_(params, fs, levels_.shape()) {}
+
+  // The samples frames [k0, k1) read: [first, last) clipped to the signal.
+  std::pair<int64_t, int64_t> Needs(const FrameGrid& grid, int64_t k0, int64_t k1,
+                                    int64_t total) const {
+    const WindowShape& ls = levels_.shape();
+    const int64_t first = WindowStart(grid.time_s(k0), fs_, ls.half) - ls.extra();
+    const int64_t last = WindowStart(grid.time_s(k1 - 1), fs_, ls.half) + ls.n + ls.extra();
+    return {std::clamp<int64_t>(first, 0, total), std::clamp<int64_t>(last, 0, total)};
+  }
+
+  void Analyze(const SampleSpan& x, double global_peak, const FrameGrid& grid, int64_t k0,
+               int64_t k1, std::vector<FrameAnalysis>& frames) {
+    const WindowShape& ls = levels_.shape();
+    // A frame whose unvoiced strength beats the best possible voiced score by more than two
+    // voicing switches is unvoiced on every path, so its autocorrelation is not needed.
+    const double vt = params_.voicing_threshold;
+    const double switch_cost = params_.voiced_unvoiced_cost * 0.01 / params_.time_step_s;
+    const double sure_unvoiced = 1.0 + 2.0 * switch_cost;
+    frames.assign(static_cast<size_t>(k1 - k0), FrameAnalysis{});
+    for (int64_t k = k0; k < k1; ++k) {
+      FrameAnalysis& out = frames[static_cast<size_t>(k - k0)];
+      const double t = grid.time_s(k);
+      out.time_s = t;
+      const float* xs = FrameSamples(x, WindowStart(t, fs_, ls.half), ls.n, ls.extra(), scratch_);
+      const double local_mean = levels_.Measure(xs, global_peak, out);
+      double unvoiced = params_.silence_threshold > 0.0
+                            ? 2.0 - out.local_peak / (params_.silence_threshold / (1.0 + vt))
+                            : 0.0;
+      unvoiced = vt + std::max(0.0, unvoiced);
+      out.candidates.push_back({0.0f, static_cast<float>(unvoiced)});
+      if (out.local_peak <= 0.0f || unvoiced > sure_unvoiced) continue;
+      correlator_.Correlate(xs, local_mean, out);
+    }
+  }
+
+ private:
+  const PitchParams& params_;
+  double fs_;
+  FrameLevels levels_;
+  FrameCorrelator correlator_;
+  std::vector<float> scratch_;
+};
+
+// Peak of |x - mean| from the extremes: max(max - mean, mean - min).
+double GlobalPeak(double mean, float lo, float hi) {
+  return std::max(static_cast<double>(hi) - mean, mean - static_cast<double>(lo));
+}
+
+// The chosen candidates of `analysis` as pitch frames appended to `out`, frames [from, to).
+void AppendChosen(const std::vector<FrameAnalysis>& analysis, const std::vector<int>& chosen,
+                  size_t from, size_t to, std::vector<PitchFrame>& out) {
+  for (size_t k = from; k < to; ++k) {
+    const FrameAnalysis& a = analysis[k];
+    const Candidate& c = a.candidates[static_cast<size_t>(chosen[k])];
+    PitchFrame f;
+    f.time_s = a.time_s;
+    f.f0_hz = c.frequency_hz;
+    f.strength = c.frequency_hz > 0.0f ? c.strength : a.periodicity;
+    f.intensity_db = a.intensity_db;
+    out.push_back(f);
+  }
+}
+
+std::vector<int> ChoosePath(const std::vector<FrameAnalysis>& analysis, const PitchParams& params) {
+  return Backtrack(RunForward(BuildLattice(analysis, params)));
+}
+
+}  // namespace
+
 Result<std::vector<FrameAnalysis>> AnalyzeFrames(const audio::Signal& signal,
                                                  const PitchParams& params, FrameGrid* grid_out) {
   HM_RETURN_IF_ERROR(params.Validate(signal.sample_rate));
-  const double fs = signal.sample_rate;
   const auto n = static_cast<int64_t>(signal.samples.size());
   FrameGrid grid = MakeFrameGrid(signal.duration_s(), params.window_s(), params.time_step_s);
-  if (grid.count == 0) {
-    return MakeError(ErrorCode::kData, "audio is " + std::to_string(signal.duration_s()) +
-                                           " s long, shorter than one pitch analysis window (" +
-                                           std::to_string(params.window_s()) + " s)");
-  }
+  if (grid.count == 0) return TooShort(signal.duration_s(), params);
   double mean = 0.0;
   for (float v : signal.samples) mean += v;
   mean /= static_cast<double>(std::max<int64_t>(n, 1));
-  double global_peak = 0.0;
-  for (float v : signal.samples) global_peak = std::max(global_peak, std::abs(v - mean));
-
-  FrameLevels levels(params, fs);
-  const WindowShape& ls = levels.shape();
-  FrameCorrelator correlator(params, fs, ls);
-
-  // A frame whose unvoiced strength beats the best possible voiced score by more than two
-  // voicing switches is unvoiced on every path, so its autocorrelation is not needed.
-  const double vt = params.voicing_threshold;
-  const double switch_cost = params.voiced_unvoiced_cost * 0.01 / params.time_step_s;
-  const double sure_unvoiced = 1.0 + 2.0 * switch_cost;
-
-  std::vector<float> scratch;
-  std::vector<FrameAnalysis> frames(grid.count);
-  for (int64_t k = 0; k < grid.count; ++k) {
-    FrameAnalysis& out = frames[k];
-    const double t = grid.time_s(k);
-    out.time_s = t;
-    const float* x =
-        FrameSamples(signal.samples, WindowStart(t, fs, ls.half), ls.n, ls.extra(), scratch);
-    const double local_mean = levels.Measure(x, global_peak, out);
-    double unvoiced = params.silence_threshold > 0.0
-                          ? 2.0 - out.local_peak / (params.silence_threshold / (1.0 + vt))
-                          : 0.0;
-    unvoiced = vt + std::max(0.0, unvoiced);
-    out.candidates.push_back({0.0f, static_cast<float>(unvoiced)});
-    if (out.local_peak <= 0.0f || unvoiced > sure_unvoiced) continue;
-    correlator.Correlate(x, local_mean, out);
+  float lo = n > 0 ? signal.samples[0] : 0.0f, hi = lo;
+  for (float v : signal.samples) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
   }
+  RangeAnalyzer analyzer(params, signal.sample_rate);
+  std::vector<FrameAnalysis> frames;
+  analyzer.Analyze({signal.samples.data(), 0, n, n}, GlobalPeak(mean, lo, hi), grid, 0, grid.count,
+                   frames);
   if (grid_out) *grid_out = grid;
   return frames;
 }
@@ -384,22 +457,93 @@ Result<PitchTrack> TrackPitch(const audio::Signal& signal, const PitchParams& pa
   track.params = params;
   track.sample_rate = signal.sample_rate;
   track.duration_s = signal.duration_s();
-
-  PathLattice lattice = BuildLattice(*analysis, params);
-  ForwardPass pass = RunForward(lattice);
-  std::vector<int> chosen = Backtrack(pass);
-
-  track.frames.resize(analysis->size());
-  for (size_t k = 0; k < analysis->size(); ++k) {
-    const FrameAnalysis& a = (*analysis)[k];
-    const Candidate& c = a.candidates[static_cast<size_t>(chosen[k])];
-    PitchFrame& f = track.frames[k];
-    f.time_s = a.time_s;
-    f.f0_hz = c.frequency_hz;
-    f.strength = c.frequency_hz > 0.0f ? c.strength : a.periodicity;
-    f.intensity_db = a.intensity_db;
-  }
+  const std::vector<int> chosen = ChoosePath(*analysis, params);
+  track.frames.reserve(analysis->size());
+  AppendChosen(*analysis, chosen, 0, analysis->size(), track.frames);
   if (options.keep_candidates) track.analysis = std::move(*analysis);
+  return track;
+}
+
+Result<PitchTrack> TrackPitchFile(const std::string& path, const PitchParams& params,
+                                  const FileTrackOptions& options) {
+  Result<audio::AudioInfo> info = audio::Probe(path);
+  if (!info) return info.error();
+  if (info->duration_s() <= options.whole_below_s) {
+    Result<audio::Signal> signal = audio::DecodeMono(path, options.decode);
+    if (!signal) return signal.error();
+    return TrackPitch(*signal, params);
+  }
+  // Pass 1: the length, mean and extremes that the frame grid and the silence threshold
+  // need (Praat's global peak is over the whole sound).
+  auto open = [&]() { return audio::MonoStream::Open(path, options.decode); };
+  Result<audio::MonoStream> first = open();
+  if (!first) return first.error();
+  const double fs = first->sample_rate();
+  if (Status valid = params.Validate(fs); !valid) return valid.error().InFile(path);
+  int64_t total = 0;
+  double mean = 0.0;
+  float lo = 0.0f, hi = 0.0f;
+  std::vector<float> block;
+  while (true) {
+    block.clear();
+    Result<bool> more = first->Read(block);
+    if (!more) return more.error();
+    if (!*more) break;
+    if (total == 0 && !block.empty()) lo = hi = block[0];
+    for (float v : block) {
+      mean += v;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    total += static_cast<int64_t>(block.size());
+  }
+  mean /= static_cast<double>(std::max<int64_t>(total, 1));
+  const double duration_s = static_cast<double>(total) / fs;
+  PitchTrack track;
+  track.params = params;
+  track.sample_rate = fs;
+  track.duration_s = duration_s;
+  track.grid = MakeFrameGrid(duration_s, params.window_s(), params.time_step_s);
+  if (track.grid.count == 0) return TooShort(duration_s, params).InFile(path);
+  const double global_peak = GlobalPeak(mean, lo, hi);
+
+  // Pass 2: pieces of frames, each searched with `overlap` frames of context on both sides
+  // (the best path forgets its start within a few frames), holding only the samples a piece
+  // reads.
+  Result<audio::MonoStream> second = open();
+  if (!second) return second.error();
+  const FrameGrid& grid = track.grid;
+  const auto piece = std::max<int64_t>(1, std::llround(options.piece_s / params.time_step_s));
+  const auto overlap = std::max<int64_t>(0, std::llround(options.overlap_s / params.time_step_s));
+  RangeAnalyzer analyzer(params, fs);
+  std::vector<float> samples;  // samples[i] is sample `offset` + i.
+  int64_t offset = 0;
+  bool exhausted = false;
+  std::vector<FrameAnalysis> analysis;
+  track.frames.reserve(static_cast<size_t>(grid.count));
+  for (int64_t k0 = 0; k0 < grid.count; k0 += piece) {
+    const int64_t k1 = std::min(grid.count, k0 + piece);
+    const int64_t a = std::max<int64_t>(0, k0 - overlap);
+    const int64_t b = std::min(grid.count, k1 + overlap);
+    const auto [need_from, need_to] = analyzer.Needs(grid, a, b, total);
+    while (!exhausted && offset + static_cast<int64_t>(samples.size()) < need_to) {
+      Result<bool> more = second->Read(samples);
+      if (!more) return more.error();
+      exhausted = !*more;
+    }
+    if (offset + static_cast<int64_t>(samples.size()) < need_to) {
+      return MakeError(ErrorCode::kData, path, "", "the file changed while it was read");
+    }
+    if (need_from > offset) {
+      samples.erase(samples.begin(), samples.begin() + (need_from - offset));
+      offset = need_from;
+    }
+    analyzer.Analyze({samples.data(), offset, static_cast<int64_t>(samples.size()), total},
+                     global_peak, grid, a, b, analysis);
+    const std::vector<int> chosen = ChoosePath(analysis, params);
+    AppendChosen(analysis, chosen, static_cast<size_t>(k0 - a), static_cast<size_t>(k1 - a),
+                 track.frames);
+  }
   return track;
 }
 

@@ -228,10 +228,12 @@ Result<SynthesisResult> SynthesizeFile(const std::string& audio_path, const data
                                        const SynthesisParams& params,
                                        const SynthesisOptions& options) {
   HM_RETURN_IF_ERROR(params.Validate());
-  Result<audio::Signal> signal = audio::DecodeMono(audio_path);
-  if (!signal) return signal.error();
-  signal->source.path = audio_path;
-  Result<SynthesisResult> r = SynthesizeSignal(*signal, db, params, options);
+  // Tracked from a stream, so that hours of audio need memory for their pitch frames only.
+  Result<pitch::PitchTrack> track = pitch::TrackPitchFile(audio_path, db.build().params.pitch);
+  if (!track) return track.error().InFile(audio_path);
+  Result<InputAnalysis> input = AnalyzeInputPitch(std::move(*track), db);
+  if (!input) return input.error().InFile(audio_path);
+  Result<SynthesisResult> r = Synthesize(*input, db, params, options);
   if (!r) return r.error().InFile(audio_path);
   return r;
 }

@@ -41,7 +41,8 @@ TEST_P(DecodeFormatTest, DecodesWhatLibsndfileWrote) {
   const FormatCase& c = GetParam();
   auto path = (TempDir() / (std::string("tone.") + c.name)).string();
   std::vector<float> tone = Tone(220.0, 16000, 1.0);
-  if (!WriteAudio(path, tone, 16000, 1, c.format)) GTEST_SKIP() << "libsndfile cannot write " << c.name;
+  if (!WriteAudio(path, tone, 16000, 1, c.format))
+    GTEST_SKIP() << "libsndfile cannot write " << c.name;
   auto signal = DecodeMono(path);
   ASSERT_TRUE(signal.ok()) << signal.error().ToString();
   EXPECT_EQ(signal->sample_rate, 16000);
@@ -97,7 +98,8 @@ TEST(DecodeTest, MixesChannelsToMono) {
   ASSERT_TRUE(signal.ok());
   EXPECT_EQ(signal->source.channels, 2);
   ASSERT_EQ(signal->samples.size(), left.size());
-  for (size_t i = 0; i < left.size(); i += 97) EXPECT_NEAR(signal->samples[i], 0.25f * left[i], 1e-6);
+  for (size_t i = 0; i < left.size(); i += 97)
+    EXPECT_NEAR(signal->samples[i], 0.25f * left[i], 1e-6);
 }
 
 TEST(DecodeTest, StreamingBlockSizeDoesNotChangeTheResult) {
@@ -115,6 +117,57 @@ TEST(DecodeTest, StreamingBlockSizeDoesNotChangeTheResult) {
   ASSERT_TRUE(c.ok() && d.ok());
   ASSERT_EQ(c->samples.size(), d->samples.size());
   for (size_t i = 0; i < c->samples.size(); ++i) EXPECT_NEAR(c->samples[i], d->samples[i], 1e-5);
+}
+
+TEST(DecodeTest, StreamGivesTheDecodedSamplesBlockByBlock) {
+  auto path = (TempDir() / "stream.wav").string();
+  ASSERT_TRUE(WriteAudio(path, Tone(200, 22050, 1.3), 22050, 1, SF_FORMAT_WAV | SF_FORMAT_FLOAT));
+  for (double rate : {0.0, 16000.0}) {
+    DecodeOptions options;
+    options.target_rate_hz = rate;
+    options.block_frames = 1000;
+    auto whole = DecodeMono(path, options);
+    ASSERT_TRUE(whole.ok());
+    auto stream = MonoStream::Open(path, options);
+    ASSERT_TRUE(stream.ok()) << stream.error().ToString();
+    EXPECT_EQ(stream->sample_rate(), rate > 0 ? rate : 22050.0);
+    std::vector<float> all, block;
+    int blocks = 0;
+    while (true) {
+      block.clear();
+      Result<bool> more = stream->Read(block);
+      ASSERT_TRUE(more.ok());
+      if (!*more) break;
+      EXPECT_LE(block.size(), rate > 0 ? 1000u : 1000u + 1024u);
+      all.insert(all.end(), block.begin(), block.end());
+      ++blocks;
+    }
+    EXPECT_GT(blocks, 20);
+    EXPECT_EQ(all, whole->samples);
+    EXPECT_EQ(stream->source().frames, 28665);
+    Result<bool> after = stream->Read(block);  // Stays at the end.
+    ASSERT_TRUE(after.ok());
+    EXPECT_FALSE(*after);
+  }
+}
+
+TEST(DecodeTest, StreamReportsAShortFileWhenItEnds) {
+  auto dir = TempDir();
+  auto path = (dir / "short.wav").string();
+  ASSERT_TRUE(WriteAudio(path, Tone(200, 16000, 1.0), 16000, 1, SF_FORMAT_WAV | SF_FORMAT_PCM_16));
+  std::string bytes = ReadFile(path);
+  auto cut = (dir / "cut.wav").string();
+  WriteFile(cut, bytes.substr(0, bytes.size() - 4000));
+  auto stream = MonoStream::Open(cut);
+  if (!stream.ok()) {  // libsndfile noticed from the header already.
+    EXPECT_NE(stream.error().ToString().find("cut.wav"), std::string::npos);
+    return;
+  }
+  std::vector<float> out;
+  Result<bool> more = true;
+  while (more.ok() && *more) more = stream->Read(out);
+  ASSERT_FALSE(more.ok());
+  EXPECT_NE(more.error().ToString().find("cut.wav"), std::string::npos);
 }
 
 TEST(DecodeTest, ResamplingKeepsDurationAndFrequency) {
@@ -173,7 +226,9 @@ void PutU32(std::string& bytes, size_t at, uint32_t v) {
   for (int i = 0; i < 4; ++i) bytes[at + i] = static_cast<char>((v >> (8 * i)) & 0xff);
 }
 
-TEST(DecodeBadInputTest, MissingFile) { ExpectFails((TempDir() / "nope.wav").string(), "no such file"); }
+TEST(DecodeBadInputTest, MissingFile) {
+  ExpectFails((TempDir() / "nope.wav").string(), "no such file");
+}
 
 TEST(DecodeBadInputTest, Directory) { ExpectFails(TempDir().string(), "is a directory"); }
 
@@ -217,7 +272,8 @@ TEST(DecodeBadInputTest, HeaderThatLiesAboutItsSize) {
 
 TEST(DecodeBadInputTest, NanAndInfinitySamples) {
   auto dir = TempDir();
-  for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+  for (float bad :
+       {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
     std::vector<float> x = Tone(200, 16000, 0.3);
     x[1234] = bad;
     auto path = (dir / "nan.wav").string();
@@ -247,7 +303,8 @@ TEST(DecodeBadInputTest, CorruptBytesNeverCrash) {
     for (uint8_t v : {0x00, 0xff, 0x7f}) {
       std::string copy = bytes;
       copy[at] = static_cast<char>(v);
-      auto view = std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(copy.data()), copy.size());
+      auto view =
+          std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(copy.data()), copy.size());
       auto s = DecodeMonoFromMemory(view, "corrupt.wav");
       if (s.ok()) {
         for (float x : s->samples) ASSERT_TRUE(std::isfinite(x));

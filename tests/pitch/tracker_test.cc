@@ -1,9 +1,11 @@
 #include "headmotion/pitch/tracker.h"
 
 #include <gtest/gtest.h>
+#include <sndfile.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <random>
 
@@ -23,10 +25,10 @@ audio::Signal MakeSignal(std::vector<float> samples, double fs) {
 }
 
 struct Agreement {
-  double voiced_share = 0;   // Share of truly voiced frames tracked as voiced.
-  double unvoiced_share = 0; // Share of truly silent frames tracked as unvoiced.
-  double gross_share = 0;    // Share of voiced-in-both frames more than 20 % off.
-  double median_error = 0;   // Median relative F0 error over voiced-in-both frames.
+  double voiced_share = 0;    // Share of truly voiced frames tracked as voiced.
+  double unvoiced_share = 0;  // Share of truly silent frames tracked as unvoiced.
+  double gross_share = 0;     // Share of voiced-in-both frames more than 20 % off.
+  double median_error = 0;    // Median relative F0 error over voiced-in-both frames.
 };
 
 // Scores frames away from voicing edges (the window straddles them) against f0(t).
@@ -81,7 +83,9 @@ TEST(TrackerTest, ConstantPitchMaleAndFemale) {
 }
 
 TEST(TrackerTest, GlideIsFollowed) {
-  auto f0 = [](double t) { return (t > 0.1 && t < 1.9) ? 110.0 * std::pow(2.0, (t - 0.1) / 1.8) : 0.0; };
+  auto f0 = [](double t) {
+    return (t > 0.1 && t < 1.9) ? 110.0 * std::pow(2.0, (t - 0.1) / 1.8) : 0.0;
+  };
   PitchTrack track = Track(f0, 22050, 2.0, 1e9);
   Agreement a = Score(track, f0, 0.03);
   EXPECT_GT(a.voiced_share, 0.98);
@@ -205,7 +209,8 @@ TEST(PathFinderTest, VoicingSwitchNeedsEnoughEvidence) {
   PitchParams p;
   p.time_step_s = 0.01;
   // A single weakly voiced frame between unvoiced ones stays unvoiced: two switches cost 0.28.
-  std::vector<FrameAnalysis> frames = {Frame({{0, 0.9f}, {120, 0.3f}}), Frame({{0, 0.6f}, {120, 0.75f}}),
+  std::vector<FrameAnalysis> frames = {Frame({{0, 0.9f}, {120, 0.3f}}),
+                                       Frame({{0, 0.6f}, {120, 0.75f}}),
                                        Frame({{0, 0.9f}, {120, 0.3f}})};
   EXPECT_EQ(Backtrack(RunForward(BuildLattice(frames, p))), (std::vector<int>{0, 0, 0}));
   frames[1] = Frame({{0, 0.4f}, {120, 0.95f}});
@@ -256,7 +261,8 @@ TEST(TrackerRealDataTest, FdaUeAccuracy) {
       for (double ref; in >> ref; ++k) {
         double t = k * 0.015;
         double idx = std::round((t - first) / step);
-        double est = (idx >= 0 && idx < track->frames.size()) ? track->frames[size_t(idx)].f0_hz : 0;
+        double est =
+            (idx >= 0 && idx < track->frames.size()) ? track->frames[size_t(idx)].f0_hz : 0;
         ++file_frames;
         if ((ref > 0) != (est > 0)) ++file_errors;
         if (ref > 0 && est > 0) {
@@ -279,4 +285,68 @@ TEST(TrackerRealDataTest, FdaUeAccuracy) {
 }
 
 }  // namespace
+
+// A long file is tracked in pieces from a stream; the pieces must join without a trace.
+TEST(TrackerRealDataTest, FileTrackedInPiecesAgreesWithTheWholeFile) {
+  if (!testing::HaveShared()) GTEST_SKIP() << "shared data not present";
+  for (const char* name :
+       {"corpus/beat2/2_scott_0_1_1.wav", "corpus/zeggs/067_Speech_2_x_1_0.wav"}) {
+    const std::string path = testing::SharedPath(name);
+    if (!std::filesystem::exists(path)) continue;
+    PitchParams params;
+    Result<audio::Signal> signal = audio::DecodeMono(path);
+    ASSERT_TRUE(signal.ok());
+    Result<PitchTrack> whole = TrackPitch(*signal, params);
+    ASSERT_TRUE(whole.ok());
+    FileTrackOptions pieces;
+    pieces.whole_below_s = 0.0;  // Always stream.
+    pieces.piece_s = 5.0;        // Many joins in one minute of speech.
+    pieces.overlap_s = 2.0;
+    pieces.decode.block_frames = 3000;
+    Result<PitchTrack> streamed = TrackPitchFile(path, params, pieces);
+    ASSERT_TRUE(streamed.ok()) << streamed.error().ToString();
+    EXPECT_EQ(streamed->grid.count, whole->grid.count);
+    EXPECT_DOUBLE_EQ(streamed->grid.first_time_s, whole->grid.first_time_s);
+    EXPECT_DOUBLE_EQ(streamed->duration_s, whole->duration_s);
+    ASSERT_EQ(streamed->frames.size(), whole->frames.size());
+    int64_t differ = 0;
+    for (size_t k = 0; k < whole->frames.size(); ++k) {
+      const PitchFrame& a = whole->frames[k];
+      const PitchFrame& b = streamed->frames[k];
+      ASSERT_EQ(a.time_s, b.time_s);
+      ASSERT_EQ(a.intensity_db, b.intensity_db) << k;  // Frame-local: identical.
+      if (a.f0_hz != b.f0_hz) ++differ;
+    }
+    EXPECT_EQ(differ, 0) << name;
+    // Without the context the joins do show: the overlap is what makes them agree.
+    pieces.overlap_s = 0.0;
+    pieces.piece_s = 0.05;
+    Result<PitchTrack> bare = TrackPitchFile(path, params, pieces);
+    ASSERT_TRUE(bare.ok());
+    int64_t bare_differ = 0;
+    for (size_t k = 0; k < whole->frames.size(); ++k) {
+      if (whole->frames[k].f0_hz != bare->frames[k].f0_hz) ++bare_differ;
+    }
+    EXPECT_GT(bare_differ, 0) << name;
+  }
+}
+
+TEST(TrackerRealDataTest, FileTrackingNamesTheFileOnErrors) {
+  const std::string dir = testing::TempDir().string();
+  FileTrackOptions stream;
+  stream.whole_below_s = 0.0;
+  Result<PitchTrack> missing = TrackPitchFile(dir + "/none.wav", PitchParams{}, stream);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().ToString().find("none.wav"), std::string::npos);
+  // Shorter than one analysis window.
+  const std::string tiny = dir + "/tiny.wav";
+  ASSERT_TRUE(testing::WriteAudio(tiny, std::vector<float>(100, 0.1f), 16000, 1,
+                                  SF_FORMAT_WAV | SF_FORMAT_PCM_16));
+  Result<PitchTrack> short_track = TrackPitchFile(tiny, PitchParams{}, stream);
+  ASSERT_FALSE(short_track.ok());
+  EXPECT_NE(short_track.error().ToString().find("tiny.wav"), std::string::npos);
+  EXPECT_NE(short_track.error().ToString().find("shorter than one pitch analysis window"),
+            std::string::npos);
+}
+
 }  // namespace headmotion::pitch

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -52,6 +53,37 @@ struct DecodeOptions {
 
 // Reads the header only.
 Result<AudioInfo> Probe(const std::string& path);
+
+// A file decoded block by block: mixed to mono and optionally resampled, so that a recording
+// of any length can be analysed with memory for one block (DecodeOptions::block_frames).
+//
+//   Result<MonoStream> stream = MonoStream::Open("talk.flac");
+//   std::vector<float> block;
+//   for (Result<bool> more = stream->Read(block); ...; )   // false at the end
+class MonoStream {
+ public:
+  static Result<MonoStream> Open(const std::string& path, const DecodeOptions& options = {});
+  // `bytes` must outlive the stream; `name` labels errors.
+  static Result<MonoStream> OpenMemory(std::span<const uint8_t> bytes, const std::string& name,
+                                       const DecodeOptions& options = {});
+  MonoStream(MonoStream&&) noexcept;
+  MonoStream& operator=(MonoStream&&) noexcept;
+  ~MonoStream();
+
+  // The file's header; after the end, `frames` holds the samples actually decoded.
+  const AudioInfo& source() const;
+  double sample_rate() const;  // Of the samples Read gives (the target rate when resampling).
+  // Appends the next block's samples to `out` and returns true, or returns false once the
+  // file is exhausted (the last true call flushes the resampler). Errors name the file: a
+  // non-finite sample, a decoding failure, a file shorter than its header says, no samples.
+  Result<bool> Read(std::vector<float>& out);
+
+ private:
+  struct State;
+  MonoStream();
+  static Result<MonoStream> Start(std::unique_ptr<State> state, const DecodeOptions& options);
+  std::unique_ptr<State> state_;
+};
 
 // Decodes, mixes channels to mono (mean of channels) and optionally resamples.
 Result<Signal> DecodeMono(const std::string& path, const DecodeOptions& options = {});

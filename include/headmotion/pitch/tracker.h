@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "headmotion/audio/decode.h"
@@ -105,5 +106,25 @@ Result<std::vector<FrameAnalysis>> AnalyzeFrames(const audio::Signal& signal,
 // Both steps. An all-silent signal gives an all-unvoiced track (not an error).
 Result<PitchTrack> TrackPitch(const audio::Signal& signal, const PitchParams& params,
                               const TrackOptions& options = {});
+
+// How TrackPitchFile reads a file.
+struct FileTrackOptions {
+  // Files up to this long (s) are decoded whole and tracked by TrackPitch. Longer ones are
+  // read twice as a stream (the first pass finds the length, mean and peak the analysis
+  // needs) and tracked in pieces, so that memory holds the samples of one piece, not of the
+  // file: about 4 bytes per sample of piece_s + 2 overlap_s at the file's rate, plus the
+  // 32-byte pitch frames (13.8 MB per hour at 120 frames per second).
+  double whole_below_s = 600.0;
+  // Frames of each piece (s), and the context searched on both sides of it: the best path
+  // through a piece plus its context agrees with the path through the whole file wherever the
+  // candidates settle within overlap_s, so the pieces join without a trace.
+  double piece_s = 60.0;
+  double overlap_s = 2.0;
+  audio::DecodeOptions decode;
+};
+
+// Both steps on a file of any length; errors name the file.
+Result<PitchTrack> TrackPitchFile(const std::string& path, const PitchParams& params,
+                                  const FileTrackOptions& options = {});
 
 }  // namespace headmotion::pitch
