@@ -236,12 +236,14 @@ std::string Reading(const EvalReport& report) {
       << ").\n";
   const double beat_real = SummaryMean(report, index("real"), "beat_consistency");
   const double beat_null = SummaryMean(report, index("real"), "beat_consistency_null");
+  const double beat_hm = SummaryMean(report, hm, "beat_consistency");
+  const double beat_hm_null = SummaryMean(report, hm, "beat_consistency_null");
   out << "- Beats: the recorded motion scores " << F3(beat_real) << " against a null of "
-      << F3(beat_null) << "; headmotion " << F3(SummaryMean(report, hm, "beat_consistency"))
-      << " against " << F3(SummaryMean(report, hm, "beat_consistency_null")) << "."
+      << F3(beat_null) << "; headmotion " << F3(beat_hm) << " against " << F3(beat_hm_null)
+      << ", i.e. " << F3(beat_hm - beat_hm_null) << " above chance where the recorded motion is "
+      << F3(beat_real - beat_null) << " above."
       << (std::abs(beat_real - beat_null) < 0.1
-              ? " Segment onsets are so dense that the score lies close to its null for every "
-                "moving system: it separates little on this corpus."
+              ? " Segment onsets are dense, so every null lies high and the margins are small."
               : "")
       << "\n";
   out << "- Kinematics: Hellinger distance of angular velocity "
