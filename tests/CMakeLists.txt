@@ -1,7 +1,9 @@
 include(GoogleTest)
 
-# Helpers shared by the tests: paths to ../shared, temporary folders, running the CLI.
-add_library(headmotion_test_support STATIC support/test_support.cc support/test_audio.cc)
+# Helpers shared by the tests: paths to ../shared, temporary folders, running the CLI, test
+# audio, probing the videos written.
+add_library(headmotion_test_support STATIC support/test_support.cc support/test_audio.cc
+            support/ffprobe.cc)
 target_include_directories(headmotion_test_support PUBLIC ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(headmotion_test_support PUBLIC GTest::gtest headmotion::core
                       PRIVATE PkgConfig::SNDFILE)

@@ -3,18 +3,18 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <map>
 #include <sstream>
 
+#include "support/ffprobe.h"
 #include "support/test_support.h"
 
 namespace headmotion {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::Ffprobe;
+using testing::HaveFfmpeg;
 using testing::HaveShared;
 using testing::ReadFile;
 using testing::RunCli;
@@ -24,31 +24,6 @@ using testing::WriteFile;
 
 int Lines(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-}
-
-bool HaveFfmpeg() { return std::system("ffmpeg -version > /dev/null 2>&1") == 0; }
-
-std::map<std::string, std::string> Probe(const fs::path& file) {
-  std::map<std::string, std::string> fields;
-  std::string cmd =
-      "ffprobe -v error -show_entries "
-      "stream=codec_type,codec_name,nb_frames,duration,width,height:format=duration -of flat '" +
-      file.string() + "'";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return fields;
-  char line[512];
-  while (std::fgets(line, sizeof line, pipe)) {
-    std::string s(line);
-    auto eq = s.find('=');
-    if (eq == std::string::npos) continue;
-    std::string key = s.substr(0, eq), value = s.substr(eq + 1);
-    while (!value.empty() && (value.back() == '\n' || value.back() == '"')) value.pop_back();
-    if (!value.empty() && value.front() == '"') value.erase(0, 1);
-    if (key.rfind("streams.", 0) == 0) key.erase(0, 8);
-    fields[key] = value;
-  }
-  pclose(pipe);
-  return fields;
 }
 
 // The first `frames` frames of a corpus take, imported through the CLI.
@@ -91,7 +66,7 @@ TEST(RenderCliTest, RealTakeWithItsSpeech) {
   EXPECT_TRUE(r.err.empty()) << r.err;  // No progress line when stderr is not a terminal.
   EXPECT_NE(r.out.find("rendered 90 frames (30 fps, 3 s, 640x480, with audio)"), std::string::npos)
       << r.out;
-  auto p = Probe(out);
+  auto p = Ffprobe(out);
   EXPECT_EQ(p["stream.0.codec_type"], "video");
   EXPECT_EQ(p["stream.0.codec_name"], "h264");
   EXPECT_EQ(p["stream.0.width"], "640");
@@ -119,7 +94,7 @@ TEST(RenderCliTest, TracksSideBySideAtTheFirstTracksRate) {
                    "640x240", "-o", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("no audio"), std::string::npos) << r.out;
-  auto p = Probe(out);
+  auto p = Ffprobe(out);
   EXPECT_EQ(p["stream.0.width"], "640");
   EXPECT_EQ(p["stream.0.height"], "240");
   EXPECT_EQ(p["stream.0.nb_frames"], "30");
@@ -127,7 +102,7 @@ TEST(RenderCliTest, TracksSideBySideAtTheFirstTracksRate) {
   // --fps resamples every track.
   r = RunCli({"render", take, "--fps", "15", "--size", "320x240", "-o", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(Probe(out)["stream.0.nb_frames"], "15");
+  EXPECT_EQ(Ffprobe(out)["stream.0.nb_frames"], "15");
 }
 
 TEST(RenderCliTest, StillFrameAsPng) {

@@ -8,12 +8,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
-#include <map>
 
+#include "support/ffprobe.h"
 #include "support/lsan_fontconfig.h"
 #include "support/test_audio.h"
 #include "support/test_support.h"
@@ -22,6 +22,8 @@ namespace headmotion::render {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::Ffprobe;
+using testing::HaveFfmpeg;
 using testing::TempDir;
 
 motion::HeadTrack Nodding(double fps, int frames) {
@@ -32,34 +34,6 @@ motion::HeadTrack Nodding(double fps, int frames) {
     t.rotations.push_back(motion::FromYawPitchRoll({0, 0.3 * std::sin(i * 0.2), 0}));
   }
   return t;
-}
-
-bool HaveFfmpeg() { return std::system("ffmpeg -version > /dev/null 2>&1") == 0; }
-
-// ffprobe's stream and format fields as "stream.0.codec_type" -> "video" and so on.
-std::map<std::string, std::string> Probe(const fs::path& file) {
-  std::map<std::string, std::string> fields;
-  std::string cmd =
-      "ffprobe -v error -show_entries "
-      "stream=codec_type,codec_name,nb_frames,duration,width,height,pix_fmt:"
-      "format=duration -of flat '" +
-      file.string() + "'";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return fields;
-  char line[512];
-  while (std::fgets(line, sizeof line, pipe)) {
-    std::string s(line);
-    auto eq = s.find('=');
-    if (eq == std::string::npos) continue;
-    std::string key = s.substr(0, eq), value = s.substr(eq + 1);
-    while (!value.empty() && (value.back() == '\n' || value.back() == '"')) value.pop_back();
-    if (!value.empty() && value.front() == '"') value.erase(0, 1);
-    // "streams.stream.0.codec_type" -> "stream.0.codec_type"
-    if (key.rfind("streams.", 0) == 0) key.erase(0, 8);
-    fields[key] = value;
-  }
-  pclose(pipe);
-  return fields;
 }
 
 std::string Voice(const fs::path& dir, double seconds) {
@@ -99,7 +73,7 @@ TEST(VideoTest, EncodesEveryFrameAtTheTracksRate) {
   ASSERT_TRUE(report.ok()) << report.error().ToString();
   EXPECT_EQ(report->frames, 50);
   EXPECT_FALSE(report->has_audio);
-  auto p = Probe(out);
+  auto p = Ffprobe(out);
   EXPECT_EQ(p["stream.0.codec_name"], "h264");
   EXPECT_EQ(p["stream.0.pix_fmt"], "yuv420p");
   EXPECT_EQ(p["stream.0.width"], "320");
@@ -123,7 +97,7 @@ TEST(VideoTest, AudioIsCutOrPaddedToTheMotion) {
     Result<VideoReport> report = WriteVideo({Nodding(30, 45)}, out.string(), options);
     ASSERT_TRUE(report.ok()) << report.error().ToString();
     EXPECT_TRUE(report->has_audio);
-    auto p = Probe(out);
+    auto p = Ffprobe(out);
     EXPECT_EQ(p["stream.0.nb_frames"], "45") << audio_s;
     EXPECT_EQ(p["stream.1.codec_type"], "audio") << audio_s;
     EXPECT_EQ(p["stream.1.codec_name"], "aac") << audio_s;
