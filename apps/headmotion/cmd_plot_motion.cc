@@ -6,11 +6,11 @@
 
 #include "command.h"
 #include "headmotion/audio/decode.h"
+#include "headmotion/motion/import.h"
 #include "headmotion/pitch/tracker.h"
 #include "headmotion/prosody/plot.h"
 #include "headmotion/prosody/segmentation.h"
 #include "headmotion/render/motion_plot.h"
-#include "track_input.h"
 
 namespace headmotion::cli {
 namespace {
@@ -28,7 +28,7 @@ int Run(const PlotMotionArgs& args) {
   // The output name is checked first so that a wrong extension costs no analysis.
   auto format = prosody::ImageFormatFromPath(args.output);
   if (!format) return ReportError(format.error());
-  Result<motion::HeadTrack> track = ReadMotionFile(args.motion);
+  Result<motion::HeadTrack> track = motion::ImportHeadTrack(args.motion, {});
   if (!track) return ReportError(track.error().InFile(args.motion));
   std::optional<prosody::Segmentation> segmentation;
   if (!args.audio.empty()) {

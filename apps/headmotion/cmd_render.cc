@@ -9,8 +9,8 @@
 
 #include "command.h"
 #include "headmotion/core/text.h"
+#include "headmotion/motion/import.h"
 #include "headmotion/render/video.h"
-#include "track_input.h"
 
 namespace headmotion::cli {
 namespace {
@@ -69,7 +69,7 @@ int Run(const RenderArgs& args) {
   options.ffmpeg = args.ffmpeg;
   std::vector<motion::HeadTrack> tracks;
   for (const std::string& path : args.motions) {
-    Result<motion::HeadTrack> track = ReadMotionFile(path);
+    Result<motion::HeadTrack> track = motion::ImportHeadTrack(path, {});
     if (!track) return ReportError(track.error().InFile(path));
     tracks.push_back(std::move(*track));
   }
