@@ -14,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 
 #include "command.h"
@@ -159,6 +160,15 @@ int Run(const SynthArgs& args) {
   if (!export_options) return cli::ReportError(export_options.error());
   if (Status valid = params.Validate(); !valid) return cli::ReportError(valid.error());
 
+  // Stage 1's index depends on the database only: built once here rather than once per input.
+  // The jobs share it read-only (NearestPhrases takes it by const reference).
+  synthesis::SynthesisOptions options;
+  std::optional<synthesis::PhraseIndex> index;
+  if (!jobs->empty()) {
+    index = synthesis::PhraseIndex::Build(*db);
+    options.index = &*index;
+  }
+
   std::vector<std::optional<Error>> errors(jobs->size());
   std::vector<std::vector<std::string>> warnings(jobs->size());
   const bool terminal = isatty(STDERR_FILENO) != 0 && !args.quiet && batch;
@@ -169,7 +179,8 @@ int Run(const SynthArgs& args) {
         const Job& job = (*jobs)[i];
         synthesis::SynthesisParams p = params;
         p.output.seed = job.seed;
-        Result<synthesis::SynthesisResult> r = synthesis::SynthesizeFile(job.audio, *db, p);
+        Result<synthesis::SynthesisResult> r =
+            synthesis::SynthesizeFile(job.audio, *db, p, options);
         if (!r) {
           errors[i] = r.error();
           return;

@@ -5,6 +5,8 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "headmotion/archive/archive.h"
 #include "headmotion/database/database.h"
@@ -138,6 +140,37 @@ TEST_F(SynthCliTest, BatchSkipsABadFileAndKeepsTheOthers) {
   EXPECT_NE(r.err.find("broken.wav"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.out.find("wrote 2 of 3"), std::string::npos) << r.out;
+}
+
+TEST_F(SynthCliTest, SeveralInputsInParallelGiveTheBytesOfEachAlone) {
+  // The inputs of one run share the database and its stage-1 index across the jobs; every file
+  // must come out exactly as when its input is synthesised on its own.
+  const std::vector<std::string> inputs = {
+      kLibriVox,
+      "/usr/share/pocketsphinx/test/data/librivox/sense_and_sensibility_01_austen_64kb-0880.wav",
+      "/usr/share/pocketsphinx/test/data/librivox/sense_and_sensibility_01_austen_64kb-0890.wav"};
+  for (const std::string& in : inputs) {
+    if (!fs::exists(in)) GTEST_SKIP() << in << " not installed";
+  }
+  const fs::path batch = dir_ / "batch", why = dir_ / "why";
+  std::vector<std::string> args = {"synth"};
+  args.insert(args.end(), inputs.begin(), inputs.end());
+  args.insert(args.end(), {"-o", batch.string(), "--explain", why.string(), "--seed", "2", "-j",
+                           "2", "--quiet"});
+  testing::CommandResult r = RunCli(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const std::string& in : inputs) {
+    const std::string stem = fs::path(in).stem().string();
+    const std::string out = (dir_ / (stem + ".bvh")).string();
+    const std::string explain = (dir_ / (stem + ".json")).string();
+    testing::CommandResult one =
+        RunCli({"synth", in, "-o", out, "--explain", explain, "--seed", "2"});
+    ASSERT_EQ(one.exit_code, 0) << one.err;
+    const std::string alone = ReadFile(out);
+    EXPECT_FALSE(alone.empty()) << stem;
+    EXPECT_EQ(ReadFile(batch / (stem + ".bvh")), alone) << stem;
+    EXPECT_EQ(ReadFile(why / (stem + ".explain.json")), ReadFile(explain)) << stem;
+  }
 }
 
 TEST_F(SynthCliTest, SilenceAndShortAudio) {
