@@ -5,8 +5,7 @@
 #
 #   bench/synth_speed.sh [HEADMOTION_BINARY] [RUNS]
 #
-# The recording: the corpus recordings and the LibriVox clips of Debian's pocketsphinx-testdata
-# concatenated with sox (16 kHz mono) and cut to 480 s.
+# The recording: bench/speech_recording.sh, 480 s.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${1:-$root/build/release/apps/headmotion/headmotion}"
@@ -17,14 +16,7 @@ trap 'rm -rf "$work"' EXIT
 for tool in sox hyperfine taskset; do
   command -v "$tool" >/dev/null || { echo "synth_speed: $tool is missing (make deps)"; exit 1; }
 done
-files=()
-for f in /usr/share/pocketsphinx/test/data/librivox/*.wav "$shared"/corpus/*/*.wav; do
-  [ -f "$f" ] || continue
-  sox "$f" -r 16000 -c 1 -b 16 "$work/part$((${#files[@]})).wav"
-  files+=("$work/part$((${#files[@]})).wav")
-done
-sox "${files[@]}" "${files[@]}" "$work/joined.wav"
-sox "$work/joined.wav" "$work/long.wav" trim 0 480
+"$root/bench/speech_recording.sh" 480 "$work/long.wav" "$shared"
 duration="$(soxi -D "$work/long.wav")"
 echo "recording: $duration s, $(soxi -r "$work/long.wav") Hz"
 commands=()
