@@ -32,8 +32,8 @@ std::optional<long long> ParseInt(std::string_view text) {
 std::string FormatDouble(double value, int digits) {
   // Same text as printf's %.*g, several times faster (no locale, no parsing of a format).
   char buffer[64];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general,
-                                 digits);
+  auto [end, ec] =
+      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, digits);
   if (ec != std::errc()) return "nan";
   return std::string(buffer, end);
 }

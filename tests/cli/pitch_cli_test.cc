@@ -22,7 +22,8 @@ const char* kLibrivox =
 
 std::string VoiceFile(const fs::path& dir) {
   auto path = (dir / "voice.wav").string();
-  auto x = testing::SynthVoice(16000, 1.0, [](double t) { return t > 0.2 && t < 0.8 ? 150.0 : 0.0; });
+  auto x =
+      testing::SynthVoice(16000, 1.0, [](double t) { return t > 0.2 && t < 0.8 ? 150.0 : 0.0; });
   EXPECT_TRUE(testing::WriteAudio(path, x, 16000, 1, SF_FORMAT_WAV | SF_FORMAT_PCM_16));
   return path;
 }
@@ -63,8 +64,8 @@ TEST(PitchCliTest, OptionsAndFormats) {
   auto dir = TempDir();
   std::string wav = VoiceFile(dir);
   auto json = (dir / "p.json").string(), tier = (dir / "p.PitchTier").string();
-  auto r = RunCli({"pitch", wav, "-o", json, "--format", "json", "--floor", "60", "--ceiling", "500",
-                   "--time-step", "0.01"});
+  auto r = RunCli({"pitch", wav, "-o", json, "--format", "json", "--floor", "60", "--ceiling",
+                   "500", "--time-step", "0.01"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(ReadFile(json).find("\"floor_hz\":60.0"), std::string::npos);
   EXPECT_NE(ReadFile(json).find("\"time_step_s\":0.01"), std::string::npos);
@@ -125,14 +126,16 @@ TEST(PitchCliTest, BadInputGivesOneLineNonZeroExitAndNoOutput) {
       {"too short",
        [](const fs::path& d) {
          auto p = (d / "short.wav").string();
-         testing::WriteAudio(p, std::vector<float>(160, 0.1f), 16000, 1, SF_FORMAT_WAV | SF_FORMAT_PCM_16);
+         testing::WriteAudio(p, std::vector<float>(160, 0.1f), 16000, 1,
+                             SF_FORMAT_WAV | SF_FORMAT_PCM_16);
          return p;
        },
        "shorter than one pitch analysis window"},
       {"low rate",
        [](const fs::path& d) {
          auto p = (d / "low.wav").string();
-         testing::WriteAudio(p, std::vector<float>(1000, 0.1f), 1000, 1, SF_FORMAT_WAV | SF_FORMAT_PCM_16);
+         testing::WriteAudio(p, std::vector<float>(1000, 0.1f), 1000, 1,
+                             SF_FORMAT_WAV | SF_FORMAT_PCM_16);
          return p;
        },
        "too low for a pitch ceiling"},

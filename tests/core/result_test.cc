@@ -84,7 +84,8 @@ namespace headmotion {
 namespace {
 
 TEST(TextTest, FormatDoubleMatchesPrintfG) {
-  for (double v : {0.0, 1.0, -2.5, 0.1, 1e-5, 123456789.0, 0.008333333333333333, 1e300, -7.25e-12}) {
+  for (double v :
+       {0.0, 1.0, -2.5, 0.1, 1e-5, 123456789.0, 0.008333333333333333, 1e300, -7.25e-12}) {
     for (int digits : {1, 6, 9, 17}) {
       char expected[64];
       std::snprintf(expected, sizeof expected, "%.*g", digits, v);

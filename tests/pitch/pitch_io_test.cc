@@ -64,7 +64,8 @@ TEST(PitchIoTest, FileWriteIsAtomicAndFormatsParse) {
   auto dir = testing::TempDir();
   EXPECT_FALSE(ParsePitchFormat("xml").ok());
   ASSERT_TRUE(WritePitchFile(SmallTrack(), (dir / "p.csv").string(), PitchFormat::kCsv).ok());
-  EXPECT_FALSE(WritePitchFile(SmallTrack(), (dir / "no" / "p.csv").string(), PitchFormat::kCsv).ok());
+  EXPECT_FALSE(
+      WritePitchFile(SmallTrack(), (dir / "no" / "p.csv").string(), PitchFormat::kCsv).ok());
   EXPECT_FALSE(std::filesystem::exists(dir / "no"));
 }
 
