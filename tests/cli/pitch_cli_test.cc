@@ -17,8 +17,7 @@ using testing::ReadFile;
 using testing::RunCli;
 using testing::TempDir;
 
-const char* kLibrivox =
-    "/usr/share/pocketsphinx/test/data/librivox/sense_and_sensibility_01_austen_64kb-0870.wav";
+const char* const kLibrivox = testing::kLibriVoxClip;
 
 std::string VoiceFile(const fs::path& dir) {
   auto path = (dir / "voice.wav").string();

@@ -22,8 +22,7 @@ using testing::ReadFile;
 using testing::RunCli;
 using testing::TempDir;
 
-const char* kLibriVox =
-    "/usr/share/pocketsphinx/test/data/librivox/sense_and_sensibility_01_austen_64kb-0870.wav";
+const char* const kLibriVox = testing::kLibriVoxClip;
 
 class SynthCliTest : public ::testing::Test {
  protected:

@@ -11,6 +11,10 @@ namespace headmotion::testing {
 std::string SharedPath(const std::string& relative);
 // True when the shared reference folder is present; tests on real data skip otherwise.
 bool HaveShared();
+// The LibriVox clip of Debian's pocketsphinx-testdata that the demo and the CLI tests use;
+// tests skip when the package is not installed.
+inline constexpr const char* kLibriVoxClip =
+    "/usr/share/pocketsphinx/test/data/librivox/sense_and_sensibility_01_austen_64kb-0870.wav";
 // A fresh, empty folder unique to the calling test; removed when the process exits cleanly.
 std::filesystem::path TempDir();
 

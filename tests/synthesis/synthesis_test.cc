@@ -444,8 +444,7 @@ std::vector<double> RealSteps(const database::Database& db, double* max_accel) {
 }
 
 TEST_F(DefaultDatabase, LibriVoxMotionIsSmoothAndWithinTheRealRange) {
-  const std::string wav =
-      "/usr/share/pocketsphinx/test/data/librivox/sense_and_sensibility_01_austen_64kb-0870.wav";
+  const std::string wav = testing::kLibriVoxClip;
   if (!std::filesystem::exists(wav)) GTEST_SKIP() << "pocketsphinx-testdata not installed";
   SynthesisParams params;
   params.output.fps = 120.0;
