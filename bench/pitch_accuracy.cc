@@ -4,8 +4,9 @@
 // deviation in cents of the other errors). Reference frame i lies at t = i * 0.015 s; the
 // tracker's nearest frame is compared. Range 60-500 Hz as in the published peer figures.
 //
-//   pitch_accuracy [--praat] [--per-file] [DIR]
+//   pitch_accuracy [--praat] [--per-file] [--time-step S] [DIR]
 //
+// --time-step sets the tracker's frame interval (default 1/120 s, the motion frame rate).
 // --praat also runs Praat's "To Pitch (ac)" (same range, 5 ms step, standard settings) as a
 // peer in the same run and prints both rows.
 #include <algorithm>
@@ -80,6 +81,7 @@ Score ScoreTrack(const std::vector<double>& ref, const std::vector<double>& time
 int main(int argc, char** argv) {
   using namespace headmotion;
   bool with_praat = false, per_file = false;
+  double time_step = headmotion::pitch::PitchParams{}.time_step_s;
   std::string dir = std::string(HEADMOTION_SHARED_DIR) + "/pitch/fda_ue";
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -87,6 +89,8 @@ int main(int argc, char** argv) {
       with_praat = true;
     } else if (a == "--per-file") {
       per_file = true;
+    } else if (a == "--time-step" && i + 1 < argc) {
+      time_step = std::atof(argv[++i]);
     } else {
       dir = a;
     }
@@ -104,6 +108,7 @@ int main(int argc, char** argv) {
   pitch::PitchParams params;
   params.floor_hz = 60.0;
   params.ceiling_hz = 500.0;
+  params.time_step_s = time_step;
   Score ours_total, praat_total;
   for (const std::string& name : names) {
     std::vector<double> ref;
@@ -139,7 +144,9 @@ int main(int argc, char** argv) {
   }
   std::printf("%zu files, %.0f reference frames, range 60-500 Hz\n", names.size(),
               ours_total.frames);
-  std::printf("%-28s VDE %6.2f %%  GPE %6.2f %%  FPE %6.1f cents\n", "headmotion (120 Hz)",
+  const std::string ours_label =
+      "headmotion (" + headmotion::FormatDouble(1000.0 * time_step, 4) + " ms)";
+  std::printf("%-28s VDE %6.2f %%  GPE %6.2f %%  FPE %6.1f cents\n", ours_label.c_str(),
               ours_total.vde(), ours_total.gpe(), ours_total.fpe());
   if (with_praat) {
     std::printf("%-28s VDE %6.2f %%  GPE %6.2f %%  FPE %6.1f cents\n", "praat ac (5 ms, peer)",

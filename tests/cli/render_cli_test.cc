@@ -83,6 +83,38 @@ TEST(RenderCliTest, RealTakeWithItsSpeech) {
   EXPECT_EQ(files, 3);
 }
 
+// The main job seen: head motion synthesised for a LibriVox recording on the built-in
+// database, rendered with that recording's speech.
+TEST(RenderCliTest, SynthesisedSpeechWithItsAudio) {
+  if (!fs::exists(HEADMOTION_DEFAULT_DB_FILE)) GTEST_SKIP() << "default database not built";
+  if (!fs::exists(testing::kLibriVoxClip)) GTEST_SKIP() << "pocketsphinx-testdata not installed";
+  if (!HaveFfmpeg()) GTEST_SKIP() << "ffmpeg not installed";
+  auto dir = TempDir();
+  const std::string speech = testing::kLibriVoxClip;
+  const fs::path bvh = dir / "speech.bvh", out = dir / "speech.mp4";
+  auto r = RunCli({"synth", speech, "-o", bvh.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = RunCli({"render", bvh.string(), "--audio", speech, "--size", "320x240", "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const double audio_s = std::stod(Ffprobe(speech)["format.duration"]);
+  auto p = Ffprobe(out);
+  EXPECT_EQ(p["stream.0.codec_type"], "video");
+  // The synthesised track covers the audio within a frame, and so does the video.
+  EXPECT_NEAR(std::stoi(p["stream.0.nb_frames"]), audio_s * 30.0, 1.0);
+  EXPECT_NEAR(std::stod(p["stream.0.duration"]), audio_s, 1.0 / 30);
+  EXPECT_EQ(p["stream.1.codec_type"], "audio");
+  EXPECT_NEAR(std::stod(p["stream.1.duration"]), audio_s, 1.0 / 30);
+  // The head moves: frames a second apart differ.
+  std::vector<std::string> frames;
+  for (const char* t : {"1.0", "2.0"}) {
+    const fs::path png = dir / (std::string("at-") + t + ".png");
+    r = RunCli({"render", bvh.string(), "--time", t, "--size", "320x240", "-o", png.string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    frames.push_back(ReadFile(png));
+  }
+  EXPECT_NE(frames[0], frames[1]);
+}
+
 TEST(RenderCliTest, TracksSideBySideAtTheFirstTracksRate) {
   if (!HaveShared()) GTEST_SKIP() << "shared corpus not available";
   if (!HaveFfmpeg()) GTEST_SKIP() << "ffmpeg not installed";
