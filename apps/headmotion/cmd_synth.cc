@@ -19,10 +19,12 @@
 
 #include "command.h"
 #include "export_options.h"
+#include "headmotion/audio/decode.h"
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/parallel.h"
 #include "headmotion/core/text.h"
 #include "headmotion/database/database.h"
+#include "headmotion/motion/export.h"
 #include "headmotion/synthesis/synthesize.h"
 #include "motion_writer.h"
 
@@ -121,6 +123,67 @@ Result<std::vector<Job>> PlanJobs(const SynthArgs& args) {
   return jobs;
 }
 
+// Recordings longer than this (s) are synthesised and written in parts (bounded memory).
+constexpr double kPartsAbove_s = 600.0;
+
+// Synthesised translation is an offset from the neutral head position; written files hold
+// the head's position relative to its parent joint, so the neck's rest offset is added (as a
+// captured take's translation would be).
+void AddNeckOffset(motion::HeadTrack& track, const motion::ExportOptions& options) {
+  for (Eigen::Vector3d& t : track.translations_m) t.y() += options.neck_offset_m;
+}
+
+// The parts of a long recording's motion, written as they come.
+class WriterSink : public synthesis::TrackSink {
+ public:
+  WriterSink(const std::string& path, const motion::ExportOptions& options, bool translation)
+      : path_(path), options_(options), translation_(translation) {}
+  Status Begin(int64_t frames, double fps) override {
+    Result<motion::OutputFormat> format = motion::OutputFormatFromPath(path_);
+    if (!format) return format.error();
+    Result<std::unique_ptr<motion::HeadTrackWriter>> w =
+        motion::HeadTrackWriter::Open(path_, *format, options_, frames, fps, translation_);
+    if (!w) return w.error();
+    writer_ = std::move(*w);
+    return Status::Ok();
+  }
+  Status Append(const motion::HeadTrack& part) override {
+    motion::HeadTrack moved = part;
+    AddNeckOffset(moved, options_);
+    return writer_->Append(moved);
+  }
+  Status Commit() { return writer_ ? writer_->Commit() : Status::Ok(); }
+
+ private:
+  std::string path_;
+  motion::ExportOptions options_;
+  bool translation_;
+  std::unique_ptr<motion::HeadTrackWriter> writer_;
+};
+
+// Synthesises one job and writes its motion; returns the explanation.
+Result<synthesis::Explanation> SynthesizeJob(const Job& job, const database::Database& db,
+                                             const synthesis::SynthesisParams& params,
+                                             const synthesis::SynthesisOptions& options,
+                                             const motion::ExportOptions& export_options) {
+  Result<audio::AudioInfo> info = audio::Probe(job.audio);
+  if (info && info->duration_s() > kPartsAbove_s) {
+    WriterSink sink(job.output, export_options, params.output.translation && !params.output.still);
+    synthesis::PartParams parts;
+    parts.keep_explanation = !job.explain.empty();
+    Result<synthesis::Explanation> ex =
+        synthesis::SynthesizeFileInParts(job.audio, db, params, parts, sink, options);
+    if (!ex) return ex.error();
+    HM_RETURN_IF_ERROR(sink.Commit());
+    return ex;
+  }
+  Result<synthesis::SynthesisResult> r = synthesis::SynthesizeFile(job.audio, db, params, options);
+  if (!r) return r.error();
+  AddNeckOffset(r->motion, export_options);
+  HM_RETURN_IF_ERROR(cli::WriteMotion(r->motion, job.output, export_options));
+  return std::move(r->explanation);
+}
+
 int Run(const SynthArgs& args) {
   // The output format is checked before any work.
   Result<std::vector<Job>> jobs = PlanJobs(args);
@@ -179,19 +242,14 @@ int Run(const SynthArgs& args) {
         const Job& job = (*jobs)[i];
         synthesis::SynthesisParams p = params;
         p.output.seed = job.seed;
-        Result<synthesis::SynthesisResult> r =
-            synthesis::SynthesizeFile(job.audio, *db, p, options);
+        Result<synthesis::Explanation> r = SynthesizeJob(job, *db, p, options, *export_options);
         if (!r) {
           errors[i] = r.error();
           return;
         }
-        // Synthesised translation is an offset from the neutral head position; written files
-        // hold the head's position relative to its parent joint, so the neck's rest offset is
-        // added (as a captured take's translation would be).
-        for (Eigen::Vector3d& t : r->motion.translations_m) t.y() += export_options->neck_offset_m;
-        Status written = cli::WriteMotion(r->motion, job.output, *export_options);
-        if (written && !job.explain.empty()) {
-          written = WriteFileAtomic(job.explain, synthesis::ExplanationToJson(r->explanation));
+        Status written = Status::Ok();
+        if (!job.explain.empty()) {
+          written = WriteFileAtomic(job.explain, synthesis::ExplanationToJson(*r));
           if (!written) {
             std::error_code ec;
             fs::remove(job.output, ec);  // No motion without the explanation asked for.
@@ -201,7 +259,7 @@ int Run(const SynthArgs& args) {
           errors[i] = written.error();
           return;
         }
-        warnings[i] = r->explanation.warnings;
+        warnings[i] = r->warnings;
       },
       [&](size_t i) {
         ++done;

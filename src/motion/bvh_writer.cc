@@ -104,11 +104,21 @@ Status CheckBvhFile(const BvhFile& file) {
   return Status::Ok();
 }
 
-Result<std::string> FormatBvh(const BvhFile& file, const BvhWriteOptions& options) {
+namespace {
+
+Status CheckWrite(const BvhFile& file, const BvhWriteOptions& options) {
   HM_RETURN_IF_ERROR(CheckBvhFile(file));
   if (options.decimals < 0 || options.decimals > 17) {
     return MakeError(ErrorCode::kInvalidArgument, "BVH decimals must be within 0..17");
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<std::string> FormatBvhHeader(const BvhFile& file, int64_t frames,
+                                    const BvhWriteOptions& options) {
+  HM_RETURN_IF_ERROR(CheckWrite(file, options));
   std::string out = "HIERARCHY\n";
   std::vector<int> open;  // Joints whose '}' is not written yet, innermost last.
   auto indent = [&](size_t depth) { out.append(depth, '\t'); };
@@ -149,9 +159,15 @@ Result<std::string> FormatBvh(const BvhFile& file, const BvhWriteOptions& option
     }
   }
   close_until(-1);
-  out += "MOTION\nFrames: " + std::to_string(file.frames()) + "\nFrame Time: ";
+  out += "MOTION\nFrames: " + std::to_string(frames) + "\nFrame Time: ";
   AppendShortest(out, file.frame_time_s);
   out += '\n';
+  return out;
+}
+
+Result<std::string> FormatBvhFrames(const BvhFile& file, const BvhWriteOptions& options) {
+  HM_RETURN_IF_ERROR(CheckWrite(file, options));
+  std::string out;
   for (int64_t f = 0; f < file.frames(); ++f) {
     const double* row = file.frame(f);
     for (int c = 0; c < file.channel_count; ++c) {
@@ -161,6 +177,14 @@ Result<std::string> FormatBvh(const BvhFile& file, const BvhWriteOptions& option
     out += '\n';
   }
   return out;
+}
+
+Result<std::string> FormatBvh(const BvhFile& file, const BvhWriteOptions& options) {
+  Result<std::string> header = FormatBvhHeader(file, file.frames(), options);
+  if (!header) return header.error();
+  Result<std::string> rows = FormatBvhFrames(file, options);
+  if (!rows) return rows.error();
+  return *header + *rows;
 }
 
 Status WriteBvh(const BvhFile& file, const std::string& path, const BvhWriteOptions& options) {

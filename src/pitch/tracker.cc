@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include "headmotion/pitch/path_finder.h"
@@ -464,19 +465,41 @@ Result<PitchTrack> TrackPitch(const audio::Signal& signal, const PitchParams& pa
   return track;
 }
 
-Result<PitchTrack> TrackPitchFile(const std::string& path, const PitchParams& params,
-                                  const FileTrackOptions& options) {
-  Result<audio::AudioInfo> info = audio::Probe(path);
-  if (!info) return info.error();
-  if (info->duration_s() <= options.whole_below_s) {
-    Result<audio::Signal> signal = audio::DecodeMono(path, options.decode);
-    if (!signal) return signal.error();
-    return TrackPitch(*signal, params);
-  }
+struct PitchFileStream::State {
+  State(const std::string& p, const PitchParams& pp, const FileTrackOptions& o, double fs)
+      : path(p), params(pp), options(o), sample_rate(fs), analyzer(params, fs) {}
+  std::string path;
+  PitchParams params;
+  FileTrackOptions options;
+  double sample_rate;
+  RangeAnalyzer analyzer;  // Refers to `params`: State stays where it was allocated.
+  std::optional<audio::MonoStream> stream;
+  FrameGrid grid;
+  double duration_s = 0.0;
+  double global_peak = 0.0;
+  int64_t total = 0;           // Samples in the file.
+  int64_t next = 0;            // First frame of the next piece.
+  std::vector<float> samples;  // samples[i] is sample `offset` + i.
+  int64_t offset = 0;
+  bool exhausted = false;
+  std::vector<FrameAnalysis> analysis;
+};
+
+PitchFileStream::PitchFileStream(std::unique_ptr<State> state) : state_(std::move(state)) {}
+PitchFileStream::PitchFileStream(PitchFileStream&&) noexcept = default;
+PitchFileStream& PitchFileStream::operator=(PitchFileStream&&) noexcept = default;
+PitchFileStream::~PitchFileStream() = default;
+const FrameGrid& PitchFileStream::grid() const { return state_->grid; }
+const PitchParams& PitchFileStream::params() const { return state_->params; }
+double PitchFileStream::sample_rate() const { return state_->sample_rate; }
+double PitchFileStream::duration_s() const { return state_->duration_s; }
+int64_t PitchFileStream::next_frame() const { return state_->next; }
+
+Result<PitchFileStream> PitchFileStream::Open(const std::string& path, const PitchParams& params,
+                                              const FileTrackOptions& options) {
   // Pass 1: the length, mean and extremes that the frame grid and the silence threshold
   // need (Praat's global peak is over the whole sound).
-  auto open = [&]() { return audio::MonoStream::Open(path, options.decode); };
-  Result<audio::MonoStream> first = open();
+  Result<audio::MonoStream> first = audio::MonoStream::Open(path, options.decode);
   if (!first) return first.error();
   const double fs = first->sample_rate();
   if (Status valid = params.Validate(fs); !valid) return valid.error().InFile(path);
@@ -498,51 +521,74 @@ Result<PitchTrack> TrackPitchFile(const std::string& path, const PitchParams& pa
     total += static_cast<int64_t>(block.size());
   }
   mean /= static_cast<double>(std::max<int64_t>(total, 1));
-  const double duration_s = static_cast<double>(total) / fs;
+  auto state = std::make_unique<State>(path, params, options, fs);
+  state->total = total;
+  state->duration_s = static_cast<double>(total) / fs;
+  state->grid = MakeFrameGrid(state->duration_s, params.window_s(), params.time_step_s);
+  if (state->grid.count == 0) return TooShort(state->duration_s, params).InFile(path);
+  state->global_peak = GlobalPeak(mean, lo, hi);
+  // Pass 2 reads as the pieces go.
+  Result<audio::MonoStream> second = audio::MonoStream::Open(path, options.decode);
+  if (!second) return second.error();
+  state->stream.emplace(std::move(*second));
+  return PitchFileStream(std::move(state));
+}
+
+Result<bool> PitchFileStream::Next(std::vector<PitchFrame>& out) {
+  // Each piece is searched with `overlap` frames of context on both sides (the best path
+  // forgets its start within a few frames), holding only the samples the piece reads.
+  State& s = *state_;
+  const FrameGrid& grid = s.grid;
+  if (s.next >= grid.count) return false;
+  const auto piece = std::max<int64_t>(1, std::llround(s.options.piece_s / s.params.time_step_s));
+  const auto overlap =
+      std::max<int64_t>(0, std::llround(s.options.overlap_s / s.params.time_step_s));
+  const int64_t k0 = s.next;
+  const int64_t k1 = std::min(grid.count, k0 + piece);
+  const int64_t a = std::max<int64_t>(0, k0 - overlap);
+  const int64_t b = std::min(grid.count, k1 + overlap);
+  const auto [need_from, need_to] = s.analyzer.Needs(grid, a, b, s.total);
+  while (!s.exhausted && s.offset + static_cast<int64_t>(s.samples.size()) < need_to) {
+    Result<bool> more = s.stream->Read(s.samples);
+    if (!more) return more.error();
+    s.exhausted = !*more;
+  }
+  if (s.offset + static_cast<int64_t>(s.samples.size()) < need_to) {
+    return MakeError(ErrorCode::kData, s.path, "", "the file changed while it was read");
+  }
+  if (need_from > s.offset) {
+    s.samples.erase(s.samples.begin(), s.samples.begin() + (need_from - s.offset));
+    s.offset = need_from;
+  }
+  s.analyzer.Analyze({s.samples.data(), s.offset, static_cast<int64_t>(s.samples.size()), s.total},
+                     s.global_peak, grid, a, b, s.analysis);
+  const std::vector<int> chosen = ChoosePath(s.analysis, s.params);
+  AppendChosen(s.analysis, chosen, static_cast<size_t>(k0 - a), static_cast<size_t>(k1 - a), out);
+  s.next = k1;
+  return true;
+}
+
+Result<PitchTrack> TrackPitchFile(const std::string& path, const PitchParams& params,
+                                  const FileTrackOptions& options) {
+  Result<audio::AudioInfo> info = audio::Probe(path);
+  if (!info) return info.error();
+  if (info->duration_s() <= options.whole_below_s) {
+    Result<audio::Signal> signal = audio::DecodeMono(path, options.decode);
+    if (!signal) return signal.error();
+    return TrackPitch(*signal, params);
+  }
+  Result<PitchFileStream> stream = PitchFileStream::Open(path, params, options);
+  if (!stream) return stream.error();
   PitchTrack track;
   track.params = params;
-  track.sample_rate = fs;
-  track.duration_s = duration_s;
-  track.grid = MakeFrameGrid(duration_s, params.window_s(), params.time_step_s);
-  if (track.grid.count == 0) return TooShort(duration_s, params).InFile(path);
-  const double global_peak = GlobalPeak(mean, lo, hi);
-
-  // Pass 2: pieces of frames, each searched with `overlap` frames of context on both sides
-  // (the best path forgets its start within a few frames), holding only the samples a piece
-  // reads.
-  Result<audio::MonoStream> second = open();
-  if (!second) return second.error();
-  const FrameGrid& grid = track.grid;
-  const auto piece = std::max<int64_t>(1, std::llround(options.piece_s / params.time_step_s));
-  const auto overlap = std::max<int64_t>(0, std::llround(options.overlap_s / params.time_step_s));
-  RangeAnalyzer analyzer(params, fs);
-  std::vector<float> samples;  // samples[i] is sample `offset` + i.
-  int64_t offset = 0;
-  bool exhausted = false;
-  std::vector<FrameAnalysis> analysis;
-  track.frames.reserve(static_cast<size_t>(grid.count));
-  for (int64_t k0 = 0; k0 < grid.count; k0 += piece) {
-    const int64_t k1 = std::min(grid.count, k0 + piece);
-    const int64_t a = std::max<int64_t>(0, k0 - overlap);
-    const int64_t b = std::min(grid.count, k1 + overlap);
-    const auto [need_from, need_to] = analyzer.Needs(grid, a, b, total);
-    while (!exhausted && offset + static_cast<int64_t>(samples.size()) < need_to) {
-      Result<bool> more = second->Read(samples);
-      if (!more) return more.error();
-      exhausted = !*more;
-    }
-    if (offset + static_cast<int64_t>(samples.size()) < need_to) {
-      return MakeError(ErrorCode::kData, path, "", "the file changed while it was read");
-    }
-    if (need_from > offset) {
-      samples.erase(samples.begin(), samples.begin() + (need_from - offset));
-      offset = need_from;
-    }
-    analyzer.Analyze({samples.data(), offset, static_cast<int64_t>(samples.size()), total},
-                     global_peak, grid, a, b, analysis);
-    const std::vector<int> chosen = ChoosePath(analysis, params);
-    AppendChosen(analysis, chosen, static_cast<size_t>(k0 - a), static_cast<size_t>(k1 - a),
-                 track.frames);
+  track.sample_rate = stream->sample_rate();
+  track.duration_s = stream->duration_s();
+  track.grid = stream->grid();
+  track.frames.reserve(static_cast<size_t>(track.grid.count));
+  while (true) {
+    Result<bool> more = stream->Next(track.frames);
+    if (!more) return more.error();
+    if (!*more) break;
   }
   return track;
 }

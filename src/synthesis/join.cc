@@ -271,18 +271,23 @@ void SmoothSeams(const std::vector<int64_t>& seams, const JoinParams& params, Mo
 
 motion::HeadTrack ToOutput(const MotionCurve& curve, double duration_s,
                            const OutputParams& params) {
+  return ToOutputFrames(curve, 0, std::max<int64_t>(1, std::llround(duration_s * params.fps)),
+                        params);
+}
+
+motion::HeadTrack ToOutputFrames(const MotionCurve& curve, int64_t first, int64_t count,
+                                 const OutputParams& params) {
   motion::HeadTrack track;
   track.fps = params.fps;
-  track.start_time_s = 0.0;
+  track.start_time_s = static_cast<double>(first) / params.fps;
   track.info.format = "headmotion";
-  const int64_t frames = std::max<int64_t>(1, std::llround(duration_s * params.fps));
-  track.rotations.resize(static_cast<size_t>(frames), Eigen::Quaterniond::Identity());
-  if (params.translation)
-    track.translations_m.assign(static_cast<size_t>(frames), Eigen::Vector3d::Zero());
+  const auto frames = static_cast<size_t>(std::max<int64_t>(count, 0));
+  track.rotations.resize(frames, Eigen::Quaterniond::Identity());
+  if (params.translation) track.translations_m.assign(frames, Eigen::Vector3d::Zero());
   if (params.still || curve.size() == 0) return track;
   const int64_t n = curve.size();
-  for (int64_t k = 0; k < frames; ++k) {
-    const double t = static_cast<double>(k) / params.fps;
+  for (size_t k = 0; k < frames; ++k) {
+    const double t = static_cast<double>(first + static_cast<int64_t>(k)) / params.fps;
     const double src =
         std::clamp((t - curve.first_time_s) / curve.step_s, 0.0, static_cast<double>(n - 1));
     const auto i0 = std::min<int64_t>(static_cast<int64_t>(std::floor(src)), n - 1);
@@ -290,9 +295,9 @@ motion::HeadTrack ToOutput(const MotionCurve& curve, double duration_s,
     const double u = src - static_cast<double>(i0);
     const Eigen::Vector3d phi =
         (1.0 - u) * curve.phi[static_cast<size_t>(i0)] + u * curve.phi[static_cast<size_t>(i1)];
-    track.rotations[static_cast<size_t>(k)] = ExpRotation(params.intensity * phi);
+    track.rotations[k] = ExpRotation(params.intensity * phi);
     if (params.translation) {
-      track.translations_m[static_cast<size_t>(k)] =
+      track.translations_m[k] =
           params.intensity * ((1.0 - u) * curve.position[static_cast<size_t>(i0)] +
                               u * curve.position[static_cast<size_t>(i1)]);
     }

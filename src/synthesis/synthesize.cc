@@ -8,6 +8,7 @@
 #include "headmotion/core/random.h"
 #include "headmotion/core/text.h"
 #include "headmotion/synthesis/join.h"
+#include "synthesis/rotation.h"
 
 namespace headmotion::synthesis {
 
@@ -42,25 +43,62 @@ Status SynthesisParams::Validate() const {
   return Status::Ok();
 }
 
-Result<SynthesisResult> Synthesize(const InputAnalysis& input, const database::Database& db,
-                                   const SynthesisParams& params, const SynthesisOptions& options) {
-  HM_RETURN_IF_ERROR(params.Validate());
+namespace {
+
+// What one part of a recording passes to the next (SynthesizeFileInParts).
+struct Continuation {
+  int64_t part = 0;  // Parts synthesised so far.
+  // The previous part's last frame and its change from the frame before.
+  Eigen::Vector3d phi = Eigen::Vector3d::Zero(), position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d phi_step = Eigen::Vector3d::Zero(), position_step = Eigen::Vector3d::Zero();
+  // Recorded segments used so far, with the time (s) they were last used.
+  std::unordered_map<int64_t, double> used;
+  bool last = true;  // No part follows the one being synthesised.
+};
+
+// Offsets the start of `curve` so that its frame 0 lies one frame's change on from the
+// previous part's last frame, the offset fading over `fade` frames.
+void ContinueFrom(const Continuation& carry, double fade, MotionCurve& curve) {
+  const Eigen::Vector3d d_phi = carry.phi + carry.phi_step - curve.phi[0];
+  const Eigen::Vector3d d_pos = carry.position + carry.position_step - curve.position[0];
+  fade = std::max(1.0, fade);
+  for (int64_t i = 0; i < curve.size() && static_cast<double>(i) < fade; ++i) {
+    const double g = RaisedCosineDecay(static_cast<double>(i) / fade);
+    curve.phi[static_cast<size_t>(i)] += g * d_phi;
+    curve.position[static_cast<size_t>(i)] += g * d_pos;
+  }
+}
+
+// The seed of part `part`: the caller's for the first, a different stream for each later one.
+uint64_t PartSeed(uint64_t seed, int64_t part) {
+  if (part == 0) return seed;
+  SplitMix64 mix(seed ^ (static_cast<uint64_t>(part) * 0x9e3779b97f4a7c15ULL));
+  return mix.Next();
+}
+
+// The method on one input: the joined motion on the input's 120 Hz timeline, and `ex` filled
+// with every choice. With `carry`, the motion continues from the previous part's last frame
+// and `carry` is updated for the next part.
+MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database& db,
+                            const SynthesisParams& params, const SynthesisOptions& options,
+                            Continuation* carry, Explanation& ex) {
   const prosody::Segmentation& seg = input.segmentation;
   const int64_t frames = seg.pitch().size();
   const double step = seg.step_s();
-  SynthesisResult result;
-  Explanation& ex = result.explanation;
-  ex.database = db.path();
-  ex.params = params;
-  ex.duration_s = input.duration_s;
-  const uint64_t seed = params.output.seed;
+  const uint64_t seed =
+      carry != nullptr ? PartSeed(params.output.seed, carry->part) : params.output.seed;
   MotionCurve curve = IdleMotion(db, frames, seg.pitch().grid().first_time_s, params.join, seed);
+  if (carry != nullptr && carry->part > 0 && frames > 0) {
+    // Continue from the previous part (cut in a pause): the idle sway too, so that a lead-in
+    // starts from the continued motion.
+    ContinueFrom(*carry, params.join.idle_blend_s / step, curve);
+  }
   if (seg.segments().empty()) {
     ex.warnings.push_back("no voiced speech found: the motion is idle sway only");
   }
   SplitMix64 noise(seed * 0x2545f4914f6cdd1dULL + 1);
-  // Recorded segments used so far, with the time (s) they were last used.
-  std::unordered_map<int64_t, double> used;
+  std::unordered_map<int64_t, double> own_used;
+  std::unordered_map<int64_t, double>& used = carry != nullptr ? carry->used : own_used;
   std::vector<int64_t> seams;
   const auto& phrases = seg.phrases();
   std::optional<PhraseIndex> own_index;
@@ -173,9 +211,15 @@ Result<SynthesisResult> Synthesize(const InputAnalysis& input, const database::D
     ex.phrases.push_back(std::move(pc));
     const int64_t fade_limit = p + 1 < phrases.size() ? phrases[p + 1].begin : frames;
     // Lead-in and lead-out: each takes at most half of a pause between phrases, all of the
-    // silence before the first phrase or after the last.
-    const int64_t room_before = p == 0 ? ph.begin : (ph.begin - phrases[p - 1].end) / 2;
-    const int64_t room_after = p + 1 < phrases.size() ? (fade_limit - ph.end) / 2 : frames - ph.end;
+    // silence before the first phrase or after the last (of a part cut from a longer
+    // recording, half of the pause at the cut).
+    const bool part_before = carry != nullptr && carry->part > 0;
+    const bool part_after = carry != nullptr && !carry->last;
+    const int64_t room_before =
+        p == 0 ? (part_before ? ph.begin / 2 : ph.begin) : (ph.begin - phrases[p - 1].end) / 2;
+    const int64_t room_after = p + 1 < phrases.size()
+                                   ? (fade_limit - ph.end) / 2
+                                   : (part_after ? (frames - ph.end) / 2 : frames - ph.end);
     const Placement first = placements.front(), last = placements.back();
     const int64_t lead_in =
         RecordedRun(db, first.take, first.source_begin, -1,
@@ -204,6 +248,33 @@ Result<SynthesisResult> Synthesize(const InputAnalysis& input, const database::D
     PlacePhrase(db, placements, params.join, fade_limit, curve, &seams);
   }
   SmoothSeams(seams, params.join, curve);
+  if (carry != nullptr && carry->part > 0 && frames > 0) {
+    // Whatever the part begins with, it starts one frame on from where the previous ended.
+    ContinueFrom(*carry, params.join.idle_blend_s / step, curve);
+  }
+  if (carry != nullptr && frames > 0) {
+    const auto last = static_cast<size_t>(frames - 1);
+    const size_t before = frames > 1 ? last - 1 : last;
+    carry->phi = curve.phi[last];
+    carry->position = curve.position[last];
+    carry->phi_step = curve.phi[last] - curve.phi[before];
+    carry->position_step = curve.position[last] - curve.position[before];
+    ++carry->part;
+  }
+  return curve;
+}
+
+}  // namespace
+
+Result<SynthesisResult> Synthesize(const InputAnalysis& input, const database::Database& db,
+                                   const SynthesisParams& params, const SynthesisOptions& options) {
+  HM_RETURN_IF_ERROR(params.Validate());
+  SynthesisResult result;
+  Explanation& ex = result.explanation;
+  ex.database = db.path();
+  ex.params = params;
+  ex.duration_s = input.duration_s;
+  const MotionCurve curve = SynthesizeCurve(input, db, params, options, nullptr, ex);
   result.motion = ToOutput(curve, input.duration_s, params.output);
   return result;
 }
@@ -236,6 +307,128 @@ Result<SynthesisResult> SynthesizeFile(const std::string& audio_path, const data
   Result<SynthesisResult> r = Synthesize(*input, db, params, options);
   if (!r) return r.error().InFile(audio_path);
   return r;
+}
+
+namespace {
+
+// Where to end a part of `frames` (pitch frames from the part's start): the middle of the
+// longest unvoiced run that overlaps [lo, hi), clipped to it; `nominal` when none does.
+int64_t PartEnd(const std::vector<pitch::PitchFrame>& frames, int64_t lo, int64_t hi,
+                int64_t nominal) {
+  int64_t best = nominal, best_length = 0;
+  const auto n = static_cast<int64_t>(frames.size());
+  for (int64_t i = std::max<int64_t>(0, lo); i < std::min(hi, n);) {
+    if (frames[static_cast<size_t>(i)].f0_hz > 0.0) {
+      ++i;
+      continue;
+    }
+    int64_t a = i, b = i;
+    while (a > 0 && frames[static_cast<size_t>(a - 1)].f0_hz <= 0.0) --a;
+    while (b < n && frames[static_cast<size_t>(b)].f0_hz <= 0.0) ++b;
+    if (b - a > best_length) {
+      best_length = b - a;
+      best = std::clamp<int64_t>((a + b) / 2, lo, hi - 1);
+    }
+    i = b;
+  }
+  return std::max<int64_t>(1, best);
+}
+
+}  // namespace
+
+Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
+                                          const database::Database& db,
+                                          const SynthesisParams& params, const PartParams& parts,
+                                          TrackSink& sink, const SynthesisOptions& options) {
+  HM_RETURN_IF_ERROR(params.Validate());
+  if (!(parts.part_s >= 1.0) || !std::isfinite(parts.part_s) || !(parts.search_s >= 0.0) ||
+      !(parts.search_s < 0.5 * parts.part_s)) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "parts must be >= 1 s long, searched within less than half a part");
+  }
+  const pitch::PitchParams& pitch_params = db.build().params.pitch;
+  Result<pitch::PitchFileStream> stream = pitch::PitchFileStream::Open(audio_path, pitch_params);
+  if (!stream) return stream.error().InFile(audio_path);
+  const pitch::FrameGrid& grid = stream->grid();
+  const double step = grid.step_s;
+  const double duration_s = stream->duration_s();
+  const double fps = params.output.fps;
+  const int64_t out_frames = std::max<int64_t>(1, std::llround(duration_s * fps));
+  HM_RETURN_IF_ERROR(sink.Begin(out_frames, fps));
+  Explanation all;
+  all.database = db.path();
+  all.params = params;
+  all.duration_s = duration_s;
+  std::optional<PhraseIndex> own_index;
+  SynthesisOptions opts = options;
+  if (opts.index == nullptr) {
+    own_index = PhraseIndex::Build(db);
+    opts.index = &*own_index;
+  }
+  const int64_t nominal = std::max<int64_t>(1, std::llround(parts.part_s / step));
+  const int64_t search = std::llround(parts.search_s / step);
+  std::vector<pitch::PitchFrame> pending;  // pending[0] is grid frame `base`.
+  int64_t base = 0, out_next = 0, segments_before = 0, phrases_before = 0;
+  bool more = true, voiced = false;
+  Continuation carry;
+  while (out_next < out_frames) {
+    while (more && static_cast<int64_t>(pending.size()) < nominal + search) {
+      Result<bool> got = stream->Next(pending);
+      if (!got) return got.error().InFile(audio_path);
+      more = *got;
+    }
+    const auto have = static_cast<int64_t>(pending.size());
+    const bool last = !more && have <= nominal + search;
+    const int64_t length =
+        last ? have : PartEnd(pending, nominal - search, nominal + search, nominal);
+    pitch::PitchTrack track;
+    track.params = pitch_params;
+    track.sample_rate = stream->sample_rate();
+    track.grid = {.count = length, .first_time_s = grid.time_s(base), .step_s = step};
+    track.duration_s = static_cast<double>(length) * step;
+    track.frames.assign(pending.begin(), pending.begin() + length);
+    pending.erase(pending.begin(), pending.begin() + length);
+    Result<InputAnalysis> input = AnalyzeInputPitch(std::move(track), db);
+    if (!input) return input.error().InFile(audio_path);
+    Explanation ex;
+    carry.last = last;
+    const MotionCurve curve = SynthesizeCurve(*input, db, params, opts, &carry, ex);
+    voiced = voiced || !input->segmentation.segments().empty();
+    // This part's output frames: those before the boundary between its last pitch frame and
+    // the next part's first.
+    const double end_s = grid.time_s(base + length) - 0.5 * step;
+    const int64_t out_end =
+        last ? out_frames
+             : std::clamp<int64_t>(static_cast<int64_t>(std::ceil(end_s * fps - 1e-9)), out_next,
+                                   out_frames);
+    motion::HeadTrack part = ToOutputFrames(curve, out_next, out_end - out_next, params.output);
+    part.info.source_file = audio_path;
+    if (part.size() > 0) HM_RETURN_IF_ERROR(sink.Append(part));
+    out_next = out_end;
+    base += length;
+    if (!last) all.part_cuts_s.push_back(end_s);
+    for (std::string& w : ex.warnings) {
+      if (w.rfind("no voiced speech", 0) != 0) all.warnings.push_back(std::move(w));
+    }
+    if (parts.keep_explanation) {
+      for (PhraseChoice& pc : ex.phrases) {
+        pc.input_phrase += phrases_before;
+        all.phrases.push_back(std::move(pc));
+      }
+      for (SegmentChoice& sc : ex.segments) {
+        sc.input_segment += segments_before;
+        sc.input_phrase += phrases_before;
+        all.segments.push_back(std::move(sc));
+      }
+    }
+    segments_before += static_cast<int64_t>(input->segmentation.segments().size());
+    phrases_before += static_cast<int64_t>(input->segmentation.phrases().size());
+    if (last) break;
+  }
+  if (!voiced)
+    all.warnings.insert(all.warnings.begin(),
+                        "no voiced speech found: the motion is idle sway only");
+  return all;
 }
 
 std::string ExplanationToJson(const Explanation& ex) {
@@ -324,14 +517,10 @@ std::string ExplanationToJson(const Explanation& ex) {
         {"path_cost", s.path_cost},
     });
   }
-  json doc = {{"format", "headmotion-explanation"},
-              {"version", 1},
-              {"database", ex.database},
-              {"duration_s", ex.duration_s},
-              {"parameters", params},
-              {"warnings", ex.warnings},
-              {"phrases", phrases},
-              {"segments", segments}};
+  json doc = {
+      {"format", "headmotion-explanation"}, {"version", 1},         {"database", ex.database},
+      {"duration_s", ex.duration_s},        {"parameters", params}, {"warnings", ex.warnings},
+      {"part_cuts_s", ex.part_cuts_s},      {"phrases", phrases},   {"segments", segments}};
   return doc.dump(2) + "\n";
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sndfile.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -120,6 +121,45 @@ TEST_F(SynthCliTest, ExplainNamesTheDatabaseSegmentsAndCosts) {
     EXPECT_TRUE(s["transition_cost"].contains("consecutive"));
   }
   EXPECT_NE(doc["database"].get<std::string>().find("default.hmdb"), std::string::npos);
+}
+
+// Over ten minutes of speech is synthesised and written in parts.
+TEST_F(SynthCliTest, LongRecordingsAreWrittenInParts) {
+  SF_INFO info{};
+  SNDFILE* in = sf_open(kLibriVox, SFM_READ, &info);
+  ASSERT_NE(in, nullptr);
+  std::vector<float> clip(static_cast<size_t>(info.frames * info.channels));
+  ASSERT_EQ(sf_readf_float(in, clip.data(), info.frames), info.frames);
+  sf_close(in);
+  std::vector<float> speech;
+  while (speech.size() < static_cast<size_t>(610 * info.samplerate * info.channels)) {
+    speech.insert(speech.end(), clip.begin(), clip.end());
+  }
+  const std::string wav = (dir_ / "long.wav").string();
+  ASSERT_TRUE(testing::WriteAudio(wav, speech, info.samplerate, info.channels,
+                                  SF_FORMAT_WAV | SF_FORMAT_PCM_16));
+  const double audio_s = AudioSeconds(wav);
+  for (const char* ext : {"bvh", "csv"}) {
+    const std::string out = (dir_ / (std::string("long.") + ext)).string();
+    const std::string explain = (dir_ / (std::string("long-") + ext + ".json")).string();
+    testing::CommandResult r = RunCli({"synth", wav, "-o", out, "--explain", explain});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Result<motion::HeadTrack> back = motion::ImportHeadTrack(out, {});
+    ASSERT_TRUE(back.ok()) << back.error().ToString();
+    EXPECT_NEAR(back->duration_s(), audio_s, 1.0 / 30.0) << ext;
+    nlohmann::json doc = nlohmann::json::parse(ReadFile(explain));
+    // Parts of about 300 s (synthesis::PartParams), cut in pauses without a jump.
+    ASSERT_GE(doc["part_cuts_s"].size(), 1u) << ext;
+    double previous = 0.0;
+    for (const auto& c : doc["part_cuts_s"]) {
+      const double cut = c.get<double>();
+      EXPECT_NEAR(cut - previous, 300.0, 30.0) << ext;
+      previous = cut;
+      const auto at = static_cast<size_t>(std::ceil(cut * 30.0));
+      EXPECT_LT(back->rotations[at].angularDistance(back->rotations[at - 1]), 0.02) << ext;
+    }
+    EXPECT_GT(doc["segments"].size(), 500u);
+  }
 }
 
 TEST_F(SynthCliTest, BatchSkipsABadFileAndKeepsTheOthers) {

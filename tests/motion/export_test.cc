@@ -348,6 +348,92 @@ TEST(ExportTest, FailedWritesLeaveNoFile) {
   EXPECT_NE(to_stdout.error().message.find("standard output"), std::string::npos);
 }
 
+// Frames [from, to) of `track` as a part of it.
+HeadTrack Slice(const HeadTrack& track, int64_t from, int64_t to) {
+  HeadTrack part = track;
+  part.start_time_s = track.time_s(from);
+  part.rotations.assign(track.rotations.begin() + from, track.rotations.begin() + to);
+  part.translations_m.assign(track.translations_m.begin() + from,
+                             track.translations_m.begin() + to);
+  return part;
+}
+
+TEST(HeadTrackWriterTest, PartsWriteWhatTheWholeTrackWrites) {
+  const auto dir = TempDir();
+  const HeadTrack track = MakeTrack(100, 30.0, 1.25, true);
+  for (OutputFormat format : {OutputFormat::kCsv, OutputFormat::kBvh, OutputFormat::kJson,
+                              OutputFormat::kGltf, OutputFormat::kGlb}) {
+    const std::string name = OutputFormatName(format);
+    for (bool translation : {true, false}) {
+      ExportOptions options;
+      options.translation = translation;
+      const std::string stem = translation ? "-t." : ".";
+      const std::string whole = (dir / ("whole" + stem + name)).string();
+      const std::string parts = (dir / ("parts" + stem + name)).string();
+      ASSERT_TRUE(WriteHeadTrack(track, whole, format, options).ok()) << name;
+      Result<std::unique_ptr<HeadTrackWriter>> w =
+          HeadTrackWriter::Open(parts, format, options, track.size(), track.fps, true);
+      ASSERT_TRUE(w.ok()) << w.error().ToString();
+      for (auto [from, to] : {std::pair<int64_t, int64_t>{0, 1}, {1, 40}, {40, 40}, {40, 100}}) {
+        ASSERT_TRUE((*w)->Append(Slice(track, from, to)).ok()) << name;
+      }
+      EXPECT_FALSE(std::filesystem::exists(parts)) << name << ": visible before Commit";
+      ASSERT_TRUE((*w)->Commit().ok()) << name;
+      if (format != OutputFormat::kCsv) {
+        EXPECT_EQ(ReadFile(parts), ReadFile(whole)) << name << " translation " << translation;
+        continue;
+      }
+      // CSV: the same rows; each part's times are counted from its own start.
+      Result<HeadTrack> a = ImportHeadTrack(parts, {}), b = ImportHeadTrack(whole, {});
+      ASSERT_TRUE(a.ok()) << a.error().ToString();
+      ASSERT_TRUE(b.ok()) << b.error().ToString();
+      ASSERT_EQ(a->size(), b->size());
+      EXPECT_EQ(a->has_translation(), translation);
+      EXPECT_NEAR(a->start_time_s, b->start_time_s, 1e-12);
+      for (int64_t i = 0; i < a->size(); ++i) {
+        EXPECT_EQ(a->rotations[i].coeffs(), b->rotations[i].coeffs()) << i;
+      }
+      const std::string text = ReadFile(parts);
+      EXPECT_EQ(text.find("time_s", 1), std::string::npos) << "one header";
+    }
+  }
+}
+
+TEST(HeadTrackWriterTest, WrongCountsPathsAndPartsAreRefused) {
+  const auto dir = TempDir();
+  const HeadTrack track = MakeTrack(10, 30.0, 0.0, true);
+  const std::string path = (dir / "take.bvh").string();
+  {
+    // Fewer frames than declared: no file.
+    auto w = HeadTrackWriter::Open(path, OutputFormat::kBvh, {}, 11, 30.0, true);
+    ASSERT_TRUE(w.ok());
+    ASSERT_TRUE((*w)->Append(track).ok());
+    Status done = (*w)->Commit();
+    ASSERT_FALSE(done.ok());
+    EXPECT_NE(done.error().message.find("10 frames written, 11 declared"), std::string::npos);
+  }
+  {
+    // More than declared, another rate, a missing translation; dropped without Commit.
+    auto w = HeadTrackWriter::Open(path, OutputFormat::kCsv, {}, 5, 30.0, true);
+    ASSERT_TRUE(w.ok());
+    EXPECT_FALSE((*w)->Append(track).ok());
+    HeadTrack other = Slice(track, 0, 2);
+    other.fps = 25.0;
+    EXPECT_FALSE((*w)->Append(other).ok());
+    HeadTrack bare = Slice(track, 0, 2);
+    bare.translations_m.clear();
+    EXPECT_FALSE((*w)->Append(bare).ok());
+    ASSERT_TRUE((*w)->Append(Slice(track, 0, 2)).ok());
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  EXPECT_FALSE(HeadTrackWriter::Open((dir / "absent" / "take.csv").string(), OutputFormat::kCsv, {},
+                                     5, 30.0, true)
+                   .ok());
+  EXPECT_FALSE(HeadTrackWriter::Open(path, OutputFormat::kBvh, {}, 0, 30.0, true).ok());
+  EXPECT_FALSE(HeadTrackWriter::Open("-", OutputFormat::kGlb, {}, 5, 30.0, true).ok());
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
 TEST(ExportTest, CsvRotationOnlyDropsTheTranslationColumns) {
   const HeadTrack track = MakeTrack(3, 30.0, 0.0, true);
   ExportOptions options;

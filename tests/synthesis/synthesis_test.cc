@@ -476,6 +476,100 @@ TEST_F(DefaultDatabase, LibriVoxMotionIsSmoothAndWithinTheRealRange) {
   EXPECT_GT(*std::max_element(steps.begin(), steps.end()), 0.0005);  // It moves.
 }
 
+// A sink that keeps the parts.
+class GatheringSink : public TrackSink {
+ public:
+  Status Begin(int64_t frames, double fps) override {
+    ++begins;
+    declared = frames;
+    track.fps = fps;
+    return Status::Ok();
+  }
+  Status Append(const motion::HeadTrack& part) override {
+    EXPECT_EQ(begins, 1);
+    // Parts follow each other without a gap or an overlap.
+    EXPECT_NEAR(part.start_time_s, static_cast<double>(track.size()) / track.fps, 1e-9);
+    track.rotations.insert(track.rotations.end(), part.rotations.begin(), part.rotations.end());
+    track.translations_m.insert(track.translations_m.end(), part.translations_m.begin(),
+                                part.translations_m.end());
+    ++parts;
+    return Status::Ok();
+  }
+  int begins = 0, parts = 0;
+  int64_t declared = 0;
+  motion::HeadTrack track;
+};
+
+TEST_F(DefaultDatabase, OnePartIsTheWholeFilesMotion) {
+  const std::string wav = testing::kLibriVoxClip;
+  if (!std::filesystem::exists(wav)) GTEST_SKIP() << "pocketsphinx-testdata not installed";
+  SynthesisParams params;
+  Result<SynthesisResult> whole = SynthesizeFile(wav, *db_, params);
+  ASSERT_TRUE(whole.ok()) << whole.error().ToString();
+  GatheringSink sink;
+  Result<Explanation> ex = SynthesizeFileInParts(wav, *db_, params, {}, sink);
+  ASSERT_TRUE(ex.ok()) << ex.error().ToString();
+  EXPECT_EQ(sink.parts, 1);
+  EXPECT_TRUE(ex->part_cuts_s.empty());
+  ASSERT_EQ(sink.track.size(), whole->motion.size());
+  EXPECT_EQ(sink.declared, whole->motion.size());
+  for (int64_t i = 0; i < sink.track.size(); ++i) {
+    ASSERT_EQ(sink.track.rotations[i].coeffs(), whole->motion.rotations[i].coeffs()) << i;
+    ASSERT_EQ(sink.track.translations_m[i], whole->motion.translations_m[i]) << i;
+  }
+  EXPECT_EQ(ExplanationToJson(*ex), ExplanationToJson(whole->explanation));
+}
+
+TEST_F(DefaultDatabase, PartsJoinInPausesWithoutAJump) {
+  if (!testing::HaveShared()) GTEST_SKIP() << "shared corpus not available";
+  // 69 s of the ZEGGS take's speech cut into parts of about 8 s.
+  const std::string wav = testing::SharedPath("corpus/zeggs/067_Speech_2_x_1_0.wav");
+  SynthesisParams params;
+  params.output.fps = 120.0;
+  PartParams parts;
+  parts.part_s = 8.0;
+  parts.search_s = 2.0;
+  GatheringSink sink;
+  Result<Explanation> ex = SynthesizeFileInParts(wav, *db_, params, parts, sink);
+  ASSERT_TRUE(ex.ok()) << ex.error().ToString();
+  EXPECT_GE(ex->part_cuts_s.size(), 6u);
+  EXPECT_EQ(sink.parts, static_cast<int>(ex->part_cuts_s.size()) + 1);
+  ASSERT_EQ(sink.track.size(), sink.declared);
+  EXPECT_NEAR(sink.track.duration_s(), ex->duration_s, 1.0 / 120.0);
+  ASSERT_GT(ex->segments.size(), 60u);
+  // Segment numbers run over the whole recording.
+  for (size_t i = 0; i < ex->segments.size(); ++i) {
+    EXPECT_EQ(ex->segments[i].input_segment, static_cast<int64_t>(i));
+  }
+  double real_accel = 0.0;
+  const std::vector<double> real = RealSteps(*db_, &real_accel);
+  const double p99 = real[real.size() * 99 / 100];
+  const motion::HeadTrack& m = sink.track;
+  for (const Eigen::Quaterniond& q : m.rotations) ASSERT_NEAR(q.norm(), 1.0, 1e-9);
+  double previous = 0.0;
+  for (double cut : ex->part_cuts_s) {
+    EXPECT_GT(cut, previous + parts.part_s - parts.search_s - 0.01);
+    EXPECT_LT(cut, previous + parts.part_s + parts.search_s + 0.01);
+    previous = cut;
+    const auto f = static_cast<int64_t>(std::ceil(cut * 120.0));
+    for (int64_t k = std::max<int64_t>(1, f - 3); k < std::min(m.size(), f + 3); ++k) {
+      EXPECT_LE(m.rotations[k].angularDistance(m.rotations[k - 1]), p99) << "cut at " << cut;
+    }
+  }
+  // The same seed gives the same parts.
+  GatheringSink again;
+  ASSERT_TRUE(SynthesizeFileInParts(wav, *db_, params, parts, again).ok());
+  ASSERT_EQ(again.track.size(), m.size());
+  for (int64_t i = 0; i < m.size(); ++i) {
+    ASSERT_EQ(again.track.rotations[i].coeffs(), m.rotations[i].coeffs());
+  }
+  // Bad part sizes are refused.
+  parts.search_s = 5.0;
+  GatheringSink unused;
+  EXPECT_FALSE(SynthesizeFileInParts(wav, *db_, params, parts, unused).ok());
+  EXPECT_EQ(unused.begins, 0);
+}
+
 TEST_F(DefaultDatabase, AnotherDatabaseVersionIsRefused) {
   archive::ArchiveWriter w(database::kMagic, database::kFormatVersion + 1);
   ASSERT_TRUE(w.AddText("build", "{}").ok());

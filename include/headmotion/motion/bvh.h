@@ -94,6 +94,12 @@ struct BvhWriteOptions {
 
 // BVH text of `file`, tab-indented; "Frames:" states the rows present (frames()).
 Result<std::string> FormatBvh(const BvhFile& file, const BvhWriteOptions& options = {});
+// The same in two pieces, for a file written as its frames come: the hierarchy and the
+// MOTION header declaring `frames` frames, then the rows of `file`'s frames. FormatBvh is
+// FormatBvhHeader(file, file.frames()) followed by FormatBvhFrames(file).
+Result<std::string> FormatBvhHeader(const BvhFile& file, int64_t frames,
+                                    const BvhWriteOptions& options = {});
+Result<std::string> FormatBvhFrames(const BvhFile& file, const BvhWriteOptions& options = {});
 // Writes atomically ("-" writes to standard output).
 Status WriteBvh(const BvhFile& file, const std::string& path, const BvhWriteOptions& options = {});
 

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,35 @@ Status WriteHeadTrack(const HeadTrack& track, const std::string& path,
 // Writes in `format` whatever the extension; "-" is standard output for the text formats.
 Status WriteHeadTrack(const HeadTrack& track, const std::string& path, OutputFormat format,
                       const ExportOptions& options = {});
+
+// A head track written as its frames come, for tracks too long to hold at once (hours of
+// synthesised motion): CSV and BVH rows are written part by part; JSON, glTF and GLB, whose
+// layouts need every frame first, gather the parts and are written by Commit. The file
+// appears only when Commit succeeds (atomically); a writer dropped before leaves nothing.
+// Writes the same bytes as WriteHeadTrack on the whole track, except that time_s in CSV is
+// computed per part (start_time_s + i / fps).
+class HeadTrackWriter {
+ public:
+  // `frames` at `fps` will follow, with translation when `translation` (and the options
+  // write it). Fails on an unwritable path or invalid options; standard output ("-") only
+  // for CSV.
+  static Result<std::unique_ptr<HeadTrackWriter>> Open(const std::string& path, OutputFormat format,
+                                                       const ExportOptions& options, int64_t frames,
+                                                       double fps, bool translation);
+  HeadTrackWriter(const HeadTrackWriter&) = delete;
+  HeadTrackWriter& operator=(const HeadTrackWriter&) = delete;
+  ~HeadTrackWriter();
+
+  // The next frames, at the declared rate, with translation as declared.
+  Status Append(const HeadTrack& part);
+  // Fails unless exactly the declared frames were appended.
+  Status Commit();
+
+ private:
+  HeadTrackWriter();
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 // The BVH skeleton and frames written for .bvh: ROOT parent_name (6 channels, all zero) ->
 // JOINT joint_name (OFFSET 0 neck 0; Xposition Yposition Zposition when translation is

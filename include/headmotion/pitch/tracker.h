@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -126,5 +127,33 @@ struct FileTrackOptions {
 // Both steps on a file of any length; errors name the file.
 Result<PitchTrack> TrackPitchFile(const std::string& path, const PitchParams& params,
                                   const FileTrackOptions& options = {});
+
+// A file's pitch frames piece by piece, for callers that use them as they come (the streamed
+// reading of TrackPitchFile, whatever the file's length): Open reads the file once for its
+// length, mean and peak; each Next appends the frames of the next piece of
+// FileTrackOptions::piece_s, each the same as in the whole file's track (see TrackPitchFile).
+// Memory holds one piece's samples and frames. Errors name the file.
+class PitchFileStream {
+ public:
+  static Result<PitchFileStream> Open(const std::string& path, const PitchParams& params,
+                                      const FileTrackOptions& options = {});
+  PitchFileStream(PitchFileStream&&) noexcept;
+  PitchFileStream& operator=(PitchFileStream&&) noexcept;
+  ~PitchFileStream();
+
+  const FrameGrid& grid() const;  // Every frame of the file.
+  const PitchParams& params() const;
+  double sample_rate() const;
+  double duration_s() const;
+  int64_t next_frame() const;  // Grid index of the first frame the next call gives.
+
+  // Appends the next piece's frames to `out`; false (nothing appended) after the last.
+  Result<bool> Next(std::vector<PitchFrame>& out);
+
+ private:
+  struct State;
+  explicit PitchFileStream(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
+};
 
 }  // namespace headmotion::pitch

@@ -83,5 +83,9 @@ void SmoothSeams(const std::vector<int64_t>& seams, const JoinParams& params, Mo
 // scales phi and the position; `still` gives identity rotations and zero translation;
 // without `translation` the track has none.
 motion::HeadTrack ToOutput(const MotionCurve& curve, double duration_s, const OutputParams& params);
+// Output frames [first, first + count) of the same timeline (frame k at k / fps), for a
+// track written in parts; start_time_s is first / fps.
+motion::HeadTrack ToOutputFrames(const MotionCurve& curve, int64_t first, int64_t count,
+                                 const OutputParams& params);
 
 }  // namespace headmotion::synthesis

@@ -66,6 +66,8 @@ struct Explanation {
   std::vector<PhraseChoice> phrases;
   std::vector<SegmentChoice> segments;
   std::vector<std::string> warnings;
+  // Where SynthesizeFileInParts cut the recording (s); empty for one part.
+  std::vector<double> part_cuts_s;
 };
 
 struct SynthesisResult {
@@ -98,6 +100,37 @@ Result<SynthesisResult> SynthesizeSignal(const audio::Signal& signal, const data
 Result<SynthesisResult> SynthesizeFile(const std::string& audio_path, const database::Database& db,
                                        const SynthesisParams& params,
                                        const SynthesisOptions& options = {});
+
+// Receives a head track in consecutive parts, in order (SynthesizeFileInParts).
+class TrackSink {
+ public:
+  virtual ~TrackSink() = default;
+  // Once, before any part: the whole track's frame count and rate.
+  virtual Status Begin(int64_t frames, double fps) = 0;
+  // The next frames; part.start_time_s is the time of its first frame.
+  virtual Status Append(const motion::HeadTrack& part) = 0;
+};
+
+// How SynthesizeFileInParts cuts a recording.
+struct PartParams {
+  // Nominal length of a part (s). Each part is segmented, matched and joined on its own; its
+  // motion continues from the previous part's last frame.
+  double part_s = 300.0;
+  // The cut lies in the longest unvoiced stretch within this distance (s) of the nominal
+  // end, at its middle, so that a pause, not a phrase, is cut.
+  double search_s = 30.0;
+  bool keep_explanation = true;  // False: the explanation holds warnings only.
+};
+
+// Synthesises a recording of any length part by part into `sink`: pitch is tracked as a
+// stream (pitch::PitchFileStream), so that memory holds one part's samples, frames and
+// motion, independent of the duration. A recording no longer than one part gives the same
+// motion as SynthesizeFile. Returns the explanation of every part, segment and phrase
+// numbers counted over the whole recording. Errors name the file.
+Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
+                                          const database::Database& db,
+                                          const SynthesisParams& params, const PartParams& parts,
+                                          TrackSink& sink, const SynthesisOptions& options = {});
 
 // The explanation as JSON (docs/synthesis.md describes the fields).
 std::string ExplanationToJson(const Explanation& explanation);
