@@ -168,7 +168,7 @@ Result<synthesis::Explanation> SynthesizeJob(const Job& job, const database::Dat
                                              const motion::ExportOptions& export_options) {
   Result<audio::AudioInfo> info = audio::Probe(job.audio);
   if (info && info->duration_s() > kPartsAbove_s) {
-    WriterSink sink(job.output, export_options, params.output.translation && !params.output.still);
+    WriterSink sink(job.output, export_options, params.output.translation);
     synthesis::PartParams parts;
     parts.keep_explanation = !job.explain.empty();
     Result<synthesis::Explanation> ex =
