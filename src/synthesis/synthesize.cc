@@ -45,6 +45,9 @@ Status SynthesisParams::Validate() const {
 
 namespace {
 
+// Given once per input, whether it was synthesised whole or in parts.
+constexpr const char* kNoSpeechWarning = "no voiced speech found: the motion is idle sway only";
+
 // What one part of a recording passes to the next (SynthesizeFileInParts).
 struct Continuation {
   int64_t part = 0;  // Parts synthesised so far.
@@ -92,9 +95,6 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
     // Continue from the previous part (cut in a pause): the idle sway too, so that a lead-in
     // starts from the continued motion.
     ContinueFrom(*carry, params.join.idle_blend_s / step, curve);
-  }
-  if (seg.segments().empty()) {
-    ex.warnings.push_back("no voiced speech found: the motion is idle sway only");
   }
   SplitMix64 noise(seed * 0x2545f4914f6cdd1dULL + 1);
   std::unordered_map<int64_t, double> own_used;
@@ -274,6 +274,7 @@ Result<SynthesisResult> Synthesize(const InputAnalysis& input, const database::D
   ex.database = db.path();
   ex.params = params;
   ex.duration_s = input.duration_s;
+  if (input.segmentation.segments().empty()) ex.warnings.push_back(kNoSpeechWarning);
   const MotionCurve curve = SynthesizeCurve(input, db, params, options, nullptr, ex);
   result.motion = ToOutput(curve, input.duration_s, params.output);
   return result;
@@ -407,9 +408,7 @@ Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
     out_next = out_end;
     base += length;
     if (!last) all.part_cuts_s.push_back(end_s);
-    for (std::string& w : ex.warnings) {
-      if (w.rfind("no voiced speech", 0) != 0) all.warnings.push_back(std::move(w));
-    }
+    for (std::string& w : ex.warnings) all.warnings.push_back(std::move(w));
     if (parts.keep_explanation) {
       for (PhraseChoice& pc : ex.phrases) {
         pc.input_phrase += phrases_before;
@@ -425,9 +424,7 @@ Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
     phrases_before += static_cast<int64_t>(input->segmentation.phrases().size());
     if (last) break;
   }
-  if (!voiced)
-    all.warnings.insert(all.warnings.begin(),
-                        "no voiced speech found: the motion is idle sway only");
+  if (!voiced) all.warnings.insert(all.warnings.begin(), kNoSpeechWarning);
   return all;
 }
 
@@ -520,7 +517,8 @@ std::string ExplanationToJson(const Explanation& ex) {
   json doc = {
       {"format", "headmotion-explanation"}, {"version", 1},         {"database", ex.database},
       {"duration_s", ex.duration_s},        {"parameters", params}, {"warnings", ex.warnings},
-      {"part_cuts_s", ex.part_cuts_s},      {"phrases", phrases},   {"segments", segments}};
+      {"part_cuts_s", ex.part_cuts_s},      {"phrases", phrases},   {"segments", segments},
+  };
   return doc.dump(2) + "\n";
 }
 
