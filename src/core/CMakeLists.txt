@@ -1,3 +1,4 @@
 headmotion_module(NAME core
-  SOURCES result.cc atomic_file.cc text.cc parallel.cc
-  PUBLIC_DEPS Threads::Threads)
+  SOURCES result.cc atomic_file.cc text.cc parallel.cc json_text.cc
+  PUBLIC_DEPS Threads::Threads
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "core/json_text.h"
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 
@@ -211,44 +212,6 @@ Result<Take> ParseTake(const Validator& v, const json& t, size_t index, const st
   return take;
 }
 
-// nlohmann keeps the last of repeated keys; a manifest with one is ambiguous, so refuse it.
-struct DuplicateKeyFinder {
-  std::vector<std::set<std::string>> open;
-  std::string duplicate;
-  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-        open.emplace_back();
-        break;
-      case json::parse_event_t::object_end:
-        if (!open.empty()) open.pop_back();
-        break;
-      case json::parse_event_t::key:
-        if (!open.empty() && !open.back().insert(parsed.get<std::string>()).second &&
-            duplicate.empty()) {
-          duplicate = parsed.get<std::string>();
-        }
-        break;
-      default:
-        break;
-    }
-    return true;
-  }
-};
-
-std::string LineColumn(std::string_view text, size_t byte) {
-  size_t line = 1, column = 1;
-  for (size_t i = 0; i < byte && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return "line " + std::to_string(line) + ", column " + std::to_string(column);
-}
-
 }  // namespace
 
 std::string Take::FieldPath(std::string_view field) const {
@@ -274,24 +237,11 @@ std::vector<const Take*> Manifest::PrimaryTakes() const {
 
 Result<Manifest> ParseManifest(std::string_view json_text, const std::string& path) {
   Validator v(path);
-  json doc;
-  DuplicateKeyFinder finder;
-  try {
-    doc = json::parse(json_text.begin(), json_text.end(),
-                      [&finder](int depth, json::parse_event_t event, json& parsed) {
-                        return finder(depth, event, parsed);
-                      });
-  } catch (const json::parse_error& e) {
-    size_t byte = e.byte > 0 ? e.byte - 1 : 0;
-    std::string what = e.what();
-    size_t colon = what.rfind(": ");
-    return MakeError(
-        ErrorCode::kFormat, path, LineColumn(json_text, byte),
-        "invalid JSON: " + (colon == std::string::npos ? what : what.substr(colon + 2)));
-  }
-  if (!finder.duplicate.empty()) {
-    return v.Fail("", "key '" + finder.duplicate + "' appears twice in one object");
-  }
+  internal::JsonParseOptions json_options;
+  json_options.refuse_duplicate_keys = true;
+  Result<json> parsed = internal::ParseJson(json_text, path, json_options);
+  if (!parsed) return parsed.error();
+  const json& doc = *parsed;
   if (!doc.is_object()) return v.Fail("", "expected a JSON object at the top level");
 
   Manifest m;

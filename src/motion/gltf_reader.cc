@@ -11,11 +11,11 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "core/json_text.h"
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 #include "headmotion/motion/gltf.h"
 #include "motion/gltf_internal.h"
-#include "motion/json_internal.h"
 
 namespace headmotion::motion {
 namespace {
@@ -92,48 +92,14 @@ Result<Container> SplitContainer(std::string_view bytes, const std::string& file
 // Checks JSON syntax and nesting depth; errors carry the line and column (text) or the byte
 // offset (GLB).
 Status CheckJson(const Container& c, const std::string& file) {
-  auto where = [&](size_t offset) {
-    return c.binary ? "byte " + std::to_string(c.json_offset + offset)
-                    : internal::JsonLineColumn(c.json, offset);
-  };
-  int depth = 0;
-  bool in_string = false;
-  for (size_t i = 0; i < c.json.size(); ++i) {
-    const char ch = c.json[i];
-    if (in_string) {
-      if (ch == '\\') {
-        ++i;
-      } else if (ch == '"') {
-        in_string = false;
-      }
-    } else if (ch == '"') {
-      in_string = true;
-    } else if (ch == '{' || ch == '[') {
-      if (++depth > kMaxJsonDepth) {
-        return MakeError(ErrorCode::kFormat, file, where(i),
-                         "JSON nests deeper than " + std::to_string(kMaxJsonDepth) + " levels");
-      }
-    } else if (ch == '}' || ch == ']') {
-      --depth;
-    }
-  }
-  try {
-    // Parsed here for the located syntax error; tinygltf parses again for its model.
-    const nlohmann::json parsed = nlohmann::json::parse(c.json.begin(), c.json.end());
-    (void)parsed;
-  } catch (const nlohmann::json::parse_error& e) {
-    std::string what = e.what();
-    size_t cut = what.find("syntax error");
-    if (cut != std::string::npos) what = what.substr(cut);
-    return MakeError(ErrorCode::kFormat, file, where(e.byte > 0 ? e.byte - 1 : 0),
-                     "glTF JSON " + what);
-  } catch (const std::exception& e) {
-    // Numbers out of range come without an offset; their quoted token gives it.
-    const size_t at = internal::JsonTokenOffset(c.json, e.what());
-    return MakeError(ErrorCode::kFormat, file, where(at == std::string::npos ? 0 : at),
-                     std::string("glTF JSON: ") + e.what());
-  }
-  return Status::Ok();
+  headmotion::internal::JsonParseOptions options;
+  options.label = "glTF JSON";
+  options.max_depth = kMaxJsonDepth;
+  if (c.binary) options.byte_base = c.json_offset;
+  // Parsed here for the located error; tinygltf parses again for its model.
+  Result<nlohmann::json> parsed = headmotion::internal::ParseJson(c.json, file, options);
+  if (!parsed) return parsed.error();
+  return {};
 }
 
 // External files for a .gltf: plain names in its own folder only.

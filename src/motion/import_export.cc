@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "core/json_text.h"
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 #include "headmotion/motion/gltf.h"
@@ -109,20 +110,18 @@ Result<InspectReport> InspectMotionJson(const std::string& path, const ImportOpt
   InspectReport report;
   report.format = "motion-json";
   Result<HeadTrack> track = ImportMotionJson(path, options);
-  try {
-    nlohmann::json root = nlohmann::json::parse(text->begin(), text->end());
-    if (root.is_object()) {
-      for (const auto& [key, value] : root.items()) {
-        report.items.push_back(key);
-        if (key == "quaternions_wxyz" || key == "euler_deg") report.head_items.push_back(key);
-      }
-      if (root.contains("joint") && root["joint"].is_string()) {
-        report.notes.push_back("joint " + root["joint"].get<std::string>());
-      }
+  // A file that is not JSON at all: the parser's located error says where. Valid JSON that
+  // is not a head track still lists its items.
+  Result<nlohmann::json> root = headmotion::internal::ParseJson(*text, path);
+  if (!root) return root.error();
+  if (root->is_object()) {
+    for (const auto& [key, value] : root->items()) {
+      report.items.push_back(key);
+      if (key == "quaternions_wxyz" || key == "euler_deg") report.head_items.push_back(key);
     }
-  } catch (const std::exception&) {
-    // Not JSON at all: the reader's located error says where.
-    if (!track) return track.error();
+    if (root->contains("joint") && (*root)["joint"].is_string()) {
+      report.notes.push_back("joint " + (*root)["joint"].get<std::string>());
+    }
   }
   FillFromTrack(track, &report);
   return report;

@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "core/json_text.h"
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 #include "motion/export_internal.h"
-#include "motion/json_internal.h"
 
 namespace headmotion::motion {
 namespace {
@@ -331,23 +331,9 @@ Result<HeadTrack> ParseDocument(const Json& root, const Reader& r,
 Result<HeadTrack> ParseMotionJson(std::string_view text, const std::string& file_name,
                                   const MotionJsonReadOptions& options) {
   Reader reader(file_name);
-  Json root;
-  try {
-    root = Json::parse(text.begin(), text.end());
-  } catch (const Json::parse_error& e) {
-    // e.byte is 1-based and points just past the offending character.
-    std::string what = e.what();
-    size_t cut = what.find("syntax error");
-    if (cut != std::string::npos) what = what.substr(cut);
-    return MakeError(ErrorCode::kFormat, file_name,
-                     internal::JsonLineColumn(text, e.byte > 0 ? e.byte - 1 : 0), "JSON " + what);
-  } catch (const std::exception& e) {
-    // Numbers out of range come without an offset; their quoted token gives it.
-    const size_t at = internal::JsonTokenOffset(text, e.what());
-    return MakeError(ErrorCode::kFormat, file_name,
-                     at == std::string::npos ? "JSON text" : internal::JsonLineColumn(text, at),
-                     std::string("JSON: ") + e.what());
-  }
+  Result<Json> parsed = headmotion::internal::ParseJson(text, file_name);
+  if (!parsed) return parsed.error();
+  const Json& root = *parsed;
   try {
     Result<HeadTrack> track = ParseDocument(root, reader, options);
     if (!track) return track.error();

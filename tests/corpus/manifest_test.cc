@@ -96,8 +96,12 @@ TEST(ManifestTest, InvalidManifestsFailWithFieldPaths) {
   };
   std::vector<Case> cases = {
       {"not json", "{\"format\": \"headmotion-corpus\",\n  \"version\": 1,,}", "line 2, column 16",
-       "invalid JSON"},
-      {"truncated", ManifestText(kTake).substr(0, 40), "line 1, column 41", "invalid JSON"},
+       "JSON syntax error"},
+      {"truncated", ManifestText(kTake).substr(0, 40), "line 1, column 41", "JSON syntax error"},
+      {"number beyond double range", "{\"format\": \"headmotion-corpus\",\n \"version\": 2e999}",
+       "line 2, column 13", "number overflow"},
+      {"nested too deep", std::string(70, '[') + std::string(70, ']'), "line 1, column 65",
+       "nests deeper than 64"},
       {"array", "[]", "", "top level"},
       {"duplicate key",
        R"({"format": "headmotion-corpus", "format": "x", "version": 1, "takes": []})", "",

@@ -1,0 +1,128 @@
+#include "core/json_text.h"
+
+#include <algorithm>
+#include <set>
+#include <vector>
+
+namespace headmotion::internal {
+namespace {
+
+using nlohmann::json;
+
+// Offset of the first bracket that opens level max_depth + 1; npos when nesting stays within.
+size_t TooDeepAt(std::string_view text, int max_depth) {
+  int depth = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char ch = text[i];
+    if (in_string) {
+      if (ch == '\\') {
+        ++i;
+      } else if (ch == '"') {
+        in_string = false;
+      }
+    } else if (ch == '"') {
+      in_string = true;
+    } else if (ch == '{' || ch == '[') {
+      if (++depth > max_depth) return i;
+    } else if (ch == '}' || ch == ']') {
+      --depth;
+    }
+  }
+  return std::string_view::npos;
+}
+
+// Byte offset of an error nlohmann reports without one (a number out of range): the token it
+// quotes, found in the text; npos when it quotes none or the token is not there.
+size_t QuotedTokenOffset(std::string_view text, const std::string& what) {
+  const size_t open = what.find('\'');
+  const size_t close = open == std::string::npos ? open : what.find('\'', open + 1);
+  if (close == std::string::npos || close == open + 1) return std::string::npos;
+  return text.find(std::string_view(what).substr(open + 1, close - open - 1));
+}
+
+// Remembers the first key repeated within one object.
+struct DuplicateKeyFinder {
+  std::vector<std::set<std::string>> open;
+  std::string duplicate;
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+        open.emplace_back();
+        break;
+      case json::parse_event_t::object_end:
+        if (!open.empty()) open.pop_back();
+        break;
+      case json::parse_event_t::key:
+        if (!open.empty() && !open.back().insert(parsed.get<std::string>()).second &&
+            duplicate.empty()) {
+          duplicate = parsed.get<std::string>();
+        }
+        break;
+      default:
+        break;
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+std::string JsonLineColumn(std::string_view text, size_t offset) {
+  offset = std::min(offset, text.size());
+  size_t line = 1, column = 1;
+  for (size_t i = 0; i < offset; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+Result<json> ParseJson(std::string_view text, const std::string& file,
+                       const JsonParseOptions& options) {
+  auto where = [&](size_t offset) {
+    return options.byte_base ? "byte " + std::to_string(*options.byte_base + offset)
+                             : JsonLineColumn(text, offset);
+  };
+  if (const size_t deep = TooDeepAt(text, options.max_depth); deep != std::string_view::npos) {
+    return MakeError(
+        ErrorCode::kFormat, file, where(deep),
+        options.label + " nests deeper than " + std::to_string(options.max_depth) + " levels");
+  }
+  DuplicateKeyFinder finder;
+  json doc;
+  try {
+    if (options.refuse_duplicate_keys) {
+      doc = json::parse(text.begin(), text.end(),
+                        [&finder](int depth, json::parse_event_t event, json& parsed) {
+                          return finder(depth, event, parsed);
+                        });
+    } else {
+      doc = json::parse(text.begin(), text.end());
+    }
+  } catch (const json::parse_error& e) {
+    // e.byte is 1-based and points just past the offending character.
+    std::string what = e.what();
+    const size_t cut = what.find("syntax error");
+    if (cut != std::string::npos) what = what.substr(cut);
+    return MakeError(ErrorCode::kFormat, file, where(e.byte > 0 ? e.byte - 1 : 0),
+                     options.label + " " + what);
+  } catch (const json::exception& e) {
+    // Numbers out of range come without an offset; their quoted token gives it.
+    const size_t at = QuotedTokenOffset(text, e.what());
+    return MakeError(ErrorCode::kFormat, file,
+                     at == std::string::npos ? options.label + " text" : where(at),
+                     options.label + ": " + e.what());
+  }
+  if (!finder.duplicate.empty()) {
+    return MakeError(ErrorCode::kFormat, file, "",
+                     "key '" + finder.duplicate + "' appears twice in one object");
+  }
+  return doc;
+}
+
+}  // namespace headmotion::internal
