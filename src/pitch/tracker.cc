@@ -1,7 +1,5 @@
 #include "headmotion/pitch/tracker.h"
 
-#include <kiss_fftr.h>
-
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -10,6 +8,7 @@
 #include <string>
 
 #include "headmotion/pitch/path_finder.h"
+#include "pitch/autocorrelation.h"
 
 namespace headmotion::pitch {
 namespace {
@@ -22,11 +21,6 @@ constexpr float kMinIntensityDb = 0.0f;
 Error ParamError(const std::string& message) {
   return MakeError(ErrorCode::kInvalidArgument, message);
 }
-
-struct KissDeleter {
-  void operator()(kiss_fftr_state* s) const { kiss_fftr_free(s); }
-};
-using KissPtr = std::unique_ptr<kiss_fftr_state, KissDeleter>;
 
 // The Hanning window of Boersma (1993) and its frame geometry at one sample rate:
 // window length 2 * half samples (a whole number of samples close to periods_per_window
@@ -102,25 +96,23 @@ class FrameCorrelator {
  public:
   // `shape` is the window the frame levels use (same rate); it must outlive the correlator.
   FrameCorrelator(const PitchParams& params, double fs, const WindowShape& shape)
-      : p_(params), fs_(fs), shape_(shape) {
-    const int n = shape_.n;
-    // r(tau) is trusted up to half the window: beyond it the window's own autocorrelation is
-    // too small to divide by.
-    r_max_ = n / 2;
-    min_lag_ = std::max(2, static_cast<int>(std::floor(fs_ / params.ceiling_hz)));
-    max_lag_ = std::min(static_cast<int>(std::floor(fs_ / params.floor_hz)) + 2, r_max_ - 1);
-    nfft_ = 2;
-    while (nfft_ < n + r_max_ + 1) nfft_ *= 2;
-    forward_.reset(kiss_fftr_alloc(nfft_, 0, nullptr, nullptr));
-    inverse_.reset(kiss_fftr_alloc(nfft_, 1, nullptr, nullptr));
-    time_.assign(nfft_, 0.0f);
-    spectrum_.resize(nfft_ / 2 + 1);
-    r_.assign(r_max_ + 1, 0.0f);
-    // The window's own autocorrelation, by the same FFT route as the signal's.
-    std::copy(shape_.window.begin(), shape_.window.end(), time_.begin());
-    Autocorrelate();
-    inv_window_r_.resize(r_max_ + 1);
-    for (int lag = 0; lag <= r_max_; ++lag) inv_window_r_[lag] = time_[0] / time_[lag];
+      : p_(params),
+        fs_(fs),
+        shape_(shape),
+        r_max_(shape.n / 2),
+        min_lag_(std::max(2, static_cast<int>(std::floor(fs / params.ceiling_hz)))),
+        max_lag_(std::min(static_cast<int>(std::floor(fs / params.floor_hz)) + 2, r_max_ - 1)),
+        // The search reads r up to the longest lag plus the interpolation depth.
+        top_(std::min(r_max_, max_lag_ + std::max(params.interpolation_depth, kSearchDepth))),
+        autocorrelator_(shape.n, top_ + 1) {
+    // r(tau) is trusted up to half the window (r_max_): beyond it the window's own
+    // autocorrelation is too small to divide by. The window's own autocorrelation comes by
+    // the same route as the signal's.
+    std::copy(shape_.window.begin(), shape_.window.end(), autocorrelator_.frame());
+    const float* rw = autocorrelator_.Compute();
+    inv_window_r_.resize(static_cast<size_t>(top_ + 1));
+    for (int lag = 0; lag <= top_; ++lag) inv_window_r_[lag] = rw[0] / rw[lag];
+    r_.assign(static_cast<size_t>(top_ + 1), 0.0f);
     for (int depth : {kSearchDepth, params.interpolation_depth}) {
       double delta = kPi / (depth + 0.5);
       rotation_.push_back({std::cos(delta), std::sin(delta), delta});
@@ -131,13 +123,13 @@ class FrameCorrelator {
   // out.candidates.
   void Correlate(const float* x, double mean, FrameAnalysis& out) {
     const int n = shape_.n;
-    for (int i = 0; i < n; ++i) time_[i] = static_cast<float>(x[i] - mean) * shape_.window[i];
-    std::fill(time_.begin() + n, time_.end(), 0.0f);
-    Autocorrelate();
-    const float r0 = time_[0];
+    float* frame = autocorrelator_.frame();
+    for (int i = 0; i < n; ++i) frame[i] = static_cast<float>(x[i] - mean) * shape_.window[i];
+    const float* raw = autocorrelator_.Compute();
+    const float r0 = raw[0];
     if (!(r0 > 0.0f)) return;
     const float inv_r0 = 1.0f / r0;
-    for (int lag = 0; lag <= r_max_; ++lag) r_[lag] = time_[lag] * inv_r0 * inv_window_r_[lag];
+    for (int lag = 0; lag <= top_; ++lag) r_[lag] = raw[lag] * inv_r0 * inv_window_r_[lag];
 
     const int keep = p_.max_candidates - 1;
     const double threshold = 0.5 * p_.voicing_threshold;
@@ -179,16 +171,6 @@ class FrameCorrelator {
     return c.strength - p_.octave_cost * std::log2(p_.floor_hz / c.frequency_hz);
   }
 
-  // time_ (n samples, zero padded) -> its autocorrelation in time_[0..r_max_].
-  void Autocorrelate() {
-    kiss_fftr(forward_.get(), time_.data(), spectrum_.data());
-    for (auto& c : spectrum_) {
-      c.r = c.r * c.r + c.i * c.i;
-      c.i = 0.0f;
-    }
-    kiss_fftri(inverse_.get(), spectrum_.data(), time_.data());
-  }
-
   // r at a fractional lag by windowed sinc interpolation (r is even: r(-t) = r(t)); `which`
   // selects the search depth (0) or the full depth (1).
   double Interpolate(double x, int which) const {
@@ -197,9 +179,9 @@ class FrameCorrelator {
     const Rotation& rot = rotation_[which == 0 && p_.interpolation_depth >= kSearchDepth ? 0 : 1];
     auto left = static_cast<int>(std::floor(x));
     if (x == std::floor(x)) return r_[std::abs(left)];  // Exactly on a sample.
-    // Stay inside the trusted range, using the symmetry on the left.
-    int lo = std::max(left - depth + 1, -r_max_);
-    int hi = std::min(left + depth, r_max_);
+    // Stay inside the range computed, using the symmetry on the left.
+    int lo = std::max(left - depth + 1, -top_);
+    int hi = std::min(left + depth, top_);
     double s = std::sin(kPi * x) / kPi;
     // The window 0.5 + 0.5 cos(pi d / (depth + 0.5)) at d = x - j, stepped by a rotation
     // instead of one cosine per term.
@@ -247,10 +229,9 @@ class FrameCorrelator {
   PitchParams p_;
   double fs_;
   const WindowShape& shape_;
-  int r_max_ = 0, min_lag_ = 0, max_lag_ = 0, nfft_ = 0;
-  KissPtr forward_, inverse_;
-  std::vector<float> inv_window_r_, time_, r_;
-  std::vector<kiss_fft_cpx> spectrum_;
+  int r_max_, min_lag_, max_lag_, top_;
+  internal::FrameAutocorrelator autocorrelator_;
+  std::vector<float> inv_window_r_, r_;
   std::vector<Rotation> rotation_;
 };
 

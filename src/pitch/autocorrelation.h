@@ -1,0 +1,66 @@
+// Short-term autocorrelation of one windowed frame, r(tau) = sum_i x(i) x(i + tau) for the
+// lags the candidate search reads (Boersma 1993, eq. 8 before the division by the window's
+// autocorrelation).
+//
+// Two routes give the same numbers: a direct sum over the lags wanted, vectorised for the
+// processor it runs on (AVX-512, AVX2 + FMA or the x86-64 baseline, chosen at run time), and
+// the FFT route (power spectrum of the zero-padded frame, transformed back) through kissfft.
+// The pitch search needs only the lags up to one longest period plus the interpolation depth,
+// so for the usual windows (640 samples at 16 kHz and 75 Hz) the direct sum does a fraction
+// of the FFT's work; for long windows (low floors at high rates) the FFT is cheaper. The
+// choice is made per frame size from measured costs (bench/autocorrelation_bench).
+#pragma once
+
+#include <memory>
+#include <string_view>
+#include <vector>
+
+namespace headmotion::pitch::internal {
+
+// The instruction sets of the direct sum; kBaseline runs on every x86-64 (and elsewhere).
+enum class Kernel { kBaseline, kAvx2, kAvx512 };
+std::string_view KernelName(Kernel kernel);
+// The kernels this processor runs, kBaseline first.
+std::vector<Kernel> SupportedKernels();
+Kernel BestKernel();
+
+// Samples past the frame's end that the direct sum reads; they must be zero.
+constexpr int kDirectPadding = 48;
+
+// r[tau] for tau in [0, lags) of x[0, n); x[n, n + kDirectPadding) must be readable and zero.
+void DirectAutocorrelation(Kernel kernel, const float* x, int n, int lags, float* r);
+
+enum class Route { kDirect, kFft };
+
+// Autocorrelates frames of `n` samples at lags [0, lags), lags <= n, reusing its buffers and
+// FFT plans (no allocation per frame).
+class FrameAutocorrelator {
+ public:
+  FrameAutocorrelator(int n, int lags);
+  FrameAutocorrelator(int n, int lags, Route route, Kernel kernel);
+  ~FrameAutocorrelator();
+  FrameAutocorrelator(const FrameAutocorrelator&) = delete;
+  FrameAutocorrelator& operator=(const FrameAutocorrelator&) = delete;
+
+  // The frame to fill: n samples (whatever is past them is kept zero here).
+  float* frame() { return frame_.data(); }
+  // Autocorrelates frame()[0, n); returns r[0, lags).
+  const float* Compute();
+
+  Route route() const { return route_; }
+  int n() const { return n_; }
+  int lags() const { return lags_; }
+
+ private:
+  struct Fft;
+  int n_, lags_;
+  Route route_;
+  Kernel kernel_;
+  std::vector<float> frame_, r_;
+  std::unique_ptr<Fft> fft_;
+};
+
+// The route that costs less for frames of n samples at `lags` lags with `kernel`.
+Route CheaperRoute(int n, int lags, Kernel kernel);
+
+}  // namespace headmotion::pitch::internal
