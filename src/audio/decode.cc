@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 
+#include "core/large_buffer.h"
 #include "headmotion/core/text.h"
 
 namespace headmotion::audio {
@@ -322,7 +323,7 @@ Result<Signal> DecodeAll(MonoStream stream, uint64_t byte_size) {
   auto hint = std::min<uint64_t>(static_cast<uint64_t>(info.frames), byte_size * 16 + 1024);
   hint = static_cast<uint64_t>(static_cast<double>(hint) * signal.sample_rate / info.sample_rate) +
          1024;
-  signal.samples.reserve(static_cast<size_t>(hint));
+  headmotion::internal::ReserveLarge(signal.samples, static_cast<size_t>(hint));
   while (true) {
     Result<bool> more = stream.Read(signal.samples);
     if (!more) return more.error();

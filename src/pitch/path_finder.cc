@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/large_buffer.h"
+
 namespace headmotion::pitch {
 
 PathLattice BuildLattice(const std::vector<FrameAnalysis>& frames, const PitchParams& params) {
@@ -10,8 +12,9 @@ PathLattice BuildLattice(const std::vector<FrameAnalysis>& frames, const PitchPa
   lattice.frames = static_cast<int64_t>(frames.size());
   lattice.width = params.max_candidates;
   const size_t size = frames.size() * static_cast<size_t>(lattice.width);
-  lattice.frequency_hz.assign(size, -1.0f);
-  lattice.local_score.assign(size, -std::numeric_limits<float>::infinity());
+  headmotion::internal::AssignLarge(lattice.frequency_hz, size, -1.0f);
+  headmotion::internal::AssignLarge(lattice.local_score, size,
+                                    -std::numeric_limits<float>::infinity());
   // Praat's costs are per 10 ms; scaling keeps a path's preference independent of frame rate.
   const double correction = 0.01 / params.time_step_s;
   lattice.octave_jump_cost = static_cast<float>(params.octave_jump_cost * correction);
@@ -44,8 +47,9 @@ ForwardPass RunForward(const PathLattice& lattice) {
   pass.frames = lattice.frames;
   pass.width = lattice.width;
   const size_t w = lattice.width;
-  pass.score.assign(lattice.local_score.size(), -std::numeric_limits<double>::infinity());
-  pass.back.assign(lattice.local_score.size(), -1);
+  headmotion::internal::AssignLarge(pass.score, lattice.local_score.size(),
+                                    -std::numeric_limits<double>::infinity());
+  headmotion::internal::AssignLarge(pass.back, lattice.local_score.size(), -1);
   if (lattice.frames == 0) return pass;
   for (size_t j = 0; j < w; ++j) {
     if (lattice.frequency_hz[j] >= 0.0f) pass.score[j] = lattice.local_score[j];

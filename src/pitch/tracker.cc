@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "core/large_buffer.h"
 #include "headmotion/pitch/path_finder.h"
 #include "pitch/autocorrelation.h"
 
@@ -43,10 +44,16 @@ struct WindowShape {
   // Local mean over one longest period on either side of the centre (not the whole window),
   // so the DC removed is that of the part that dominates the windowed frame.
   double LocalMean(const float* x) const {
-    const float* centre = x + half;
-    double mean = 0.0;
-    for (int i = -half_period; i < half_period; ++i) mean += centre[i];
-    return mean / (2 * half_period);
+    const float* from = x + half - half_period;
+    const int count = 2 * half_period;
+    // Four running sums, so that the additions do not wait on each other.
+    double part[4] = {0.0, 0.0, 0.0, 0.0};
+    int i = 0;
+    for (; i + 4 <= count; i += 4) {
+      for (int j = 0; j < 4; ++j) part[j] += from[i + j];
+    }
+    for (; i < count; ++i) part[0] += from[i];
+    return ((part[0] + part[1]) + (part[2] + part[3])) / count;
   }
 
   int half = 0, n = 0, half_period = 0;
@@ -63,12 +70,21 @@ class FrameLevels {
   // Returns the local mean, which the correlation reuses.
   double Measure(const float* x, double global_peak, FrameAnalysis& out) const {
     const double mean = shape_.LocalMean(x);
-    double power = 0.0;
-    for (int i = 0; i < shape_.n; ++i) {
-      double v = x[i] - mean;
-      power += shape_.window[i] * v * v;
+    // Four running sums, as in LocalMean (the window length is even, 2 * half).
+    double sums[4] = {0.0, 0.0, 0.0, 0.0};
+    const float* w = shape_.window.data();
+    int k = 0;
+    for (; k + 4 <= shape_.n; k += 4) {
+      for (int j = 0; j < 4; ++j) {
+        const double v = x[k + j] - mean;
+        sums[j] += w[k + j] * v * v;
+      }
     }
-    power /= shape_.sum;
+    for (; k < shape_.n; ++k) {
+      const double v = x[k] - mean;
+      sums[0] += w[k] * v * v;
+    }
+    const double power = ((sums[0] + sums[1]) + (sums[2] + sums[3])) / shape_.sum;
     // Local peak of the windowed frame within half a longest period of the centre.
     double peak = 0.0;
     int lo = std::max(0, shape_.half - shape_.half_period);
@@ -114,8 +130,13 @@ class FrameCorrelator {
     for (int lag = 0; lag <= top_; ++lag) inv_window_r_[lag] = rw[0] / rw[lag];
     r_.assign(static_cast<size_t>(top_ + 1), 0.0f);
     for (int depth : {kSearchDepth, params.interpolation_depth}) {
-      double delta = kPi / (depth + 0.5);
-      rotation_.push_back({std::cos(delta), std::sin(delta), delta});
+      WindowSteps steps;
+      steps.delta = kPi / (depth + 0.5);
+      for (int m = 0; m <= 2 * depth; ++m) {
+        steps.cos_m.push_back(std::cos(m * steps.delta));
+        steps.sin_m.push_back(std::sin(m * steps.delta));
+      }
+      steps_.push_back(std::move(steps));
     }
   }
 
@@ -163,8 +184,10 @@ class FrameCorrelator {
 
  private:
   static constexpr int kSearchDepth = 8;
-  struct Rotation {
-    double cos_delta, sin_delta, delta;
+  // cos(m delta) and sin(m delta) for the interpolation window's steps m = 0 .. 2 depth.
+  struct WindowSteps {
+    double delta = 0.0;
+    std::vector<double> cos_m, sin_m;
   };
 
   double Rank(const Candidate& c) const {
@@ -176,27 +199,28 @@ class FrameCorrelator {
   double Interpolate(double x, int which) const {
     const int depth =
         which == 0 ? std::min(kSearchDepth, p_.interpolation_depth) : p_.interpolation_depth;
-    const Rotation& rot = rotation_[which == 0 && p_.interpolation_depth >= kSearchDepth ? 0 : 1];
+    const WindowSteps& steps = steps_[which == 0 && p_.interpolation_depth >= kSearchDepth ? 0 : 1];
     auto left = static_cast<int>(std::floor(x));
     if (x == std::floor(x)) return r_[std::abs(left)];  // Exactly on a sample.
     // Stay inside the range computed, using the symmetry on the left.
     int lo = std::max(left - depth + 1, -top_);
     int hi = std::min(left + depth, top_);
     double s = std::sin(kPi * x) / kPi;
-    // The window 0.5 + 0.5 cos(pi d / (depth + 0.5)) at d = x - j, stepped by a rotation
-    // instead of one cosine per term.
-    double angle = (x - lo) * rot.delta;
-    double c = std::cos(angle), sn = std::sin(angle);
-    double value = 0.0;
+    // The window 0.5 + 0.5 cos(pi d / (depth + 0.5)) at d = x - j = (x - lo) - m for
+    // m = j - lo: cos(a - m delta) = cos a cos(m delta) + sin a sin(m delta), from the table,
+    // so that no term waits on the one before. Two running sums for the same reason.
+    const double angle = (x - lo) * steps.delta;
+    const double ca = std::cos(angle), sa = std::sin(angle);
+    const double* cos_m = steps.cos_m.data();
+    const double* sin_m = steps.sin_m.data();
+    double sums[2] = {0.0, 0.0};
     for (int j = lo; j <= hi; ++j) {
-      double d = x - j;
-      double sinc = ((j & 1) ? -s : s) / d;
-      value += r_[std::abs(j)] * sinc * (0.5 + 0.5 * c);
-      double nc = c * rot.cos_delta + sn * rot.sin_delta;  // angle -= delta
-      sn = sn * rot.cos_delta - c * rot.sin_delta;
-      c = nc;
+      const int m = j - lo;
+      const double window = 0.5 + 0.5 * (ca * cos_m[m] + sa * sin_m[m]);
+      const double sinc = ((j & 1) ? -s : s) / (x - j);
+      sums[m & 1] += r_[std::abs(j)] * sinc * window;
     }
-    return value;
+    return sums[0] + sums[1];
   }
 
   // Parabolic estimate, then two parabolic refinements on a short sinc interpolant (the
@@ -232,7 +256,7 @@ class FrameCorrelator {
   int r_max_, min_lag_, max_lag_, top_;
   internal::FrameAutocorrelator autocorrelator_;
   std::vector<float> inv_window_r_, r_;
-  std::vector<Rotation> rotation_;
+  std::vector<WindowSteps> steps_;
 };
 
 // Samples [offset, offset + size) of a signal of `total` samples: all of it, or the part of a
@@ -358,7 +382,7 @@ class RangeAnalyzer {
     const double vt = params_.voicing_threshold;
     const double switch_cost = params_.voiced_unvoiced_cost * 0.01 / params_.time_step_s;
     const double sure_unvoiced = 1.0 + 2.0 * switch_cost;
-    frames.assign(static_cast<size_t>(k1 - k0), FrameAnalysis{});
+    headmotion::internal::AssignLarge(frames, static_cast<size_t>(k1 - k0), FrameAnalysis{});
     for (int64_t k = k0; k < k1; ++k) {
       FrameAnalysis& out = frames[static_cast<size_t>(k - k0)];
       const double t = grid.time_s(k);
@@ -369,8 +393,10 @@ class RangeAnalyzer {
                             ? 2.0 - out.local_peak / (params_.silence_threshold / (1.0 + vt))
                             : 0.0;
       unvoiced = vt + std::max(0.0, unvoiced);
+      const bool correlate = out.local_peak > 0.0f && unvoiced <= sure_unvoiced;
+      out.candidates.reserve(correlate ? static_cast<size_t>(params_.max_candidates) : 1);
       out.candidates.push_back({0.0f, static_cast<float>(unvoiced)});
-      if (out.local_peak <= 0.0f || unvoiced > sure_unvoiced) continue;
+      if (!correlate) continue;
       correlator_.Correlate(xs, local_mean, out);
     }
   }
@@ -382,6 +408,38 @@ class RangeAnalyzer {
   FrameCorrelator correlator_;
   std::vector<float> scratch_;
 };
+
+// Sum and extremes of samples, for the global mean and peak.
+struct SignalLevels {
+  double sum = 0.0;
+  float lo = 0.0f, hi = 0.0f;
+};
+
+// Levels of x[0, n) added to `levels` (whose extremes start at the first sample seen). Four
+// running sums, so that the additions do not wait on each other.
+SignalLevels MeasureLevels(const float* x, int64_t n, SignalLevels levels = {}, bool first = true) {
+  if (n <= 0) return levels;
+  if (first) levels.lo = levels.hi = x[0];
+  double part[4] = {0.0, 0.0, 0.0, 0.0};
+  float lo = levels.lo, hi = levels.hi;
+  int64_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    for (int j = 0; j < 4; ++j) {
+      part[j] += x[i + j];
+      lo = std::min(lo, x[i + j]);
+      hi = std::max(hi, x[i + j]);
+    }
+  }
+  for (; i < n; ++i) {
+    part[0] += x[i];
+    lo = std::min(lo, x[i]);
+    hi = std::max(hi, x[i]);
+  }
+  levels.sum += (part[0] + part[1]) + (part[2] + part[3]);
+  levels.lo = lo;
+  levels.hi = hi;
+  return levels;
+}
 
 // Peak of |x - mean| from the extremes: max(max - mean, mean - min).
 double GlobalPeak(double mean, float lo, float hi) {
@@ -415,18 +473,12 @@ Result<std::vector<FrameAnalysis>> AnalyzeFrames(const audio::Signal& signal,
   const auto n = static_cast<int64_t>(signal.samples.size());
   FrameGrid grid = MakeFrameGrid(signal.duration_s(), params.window_s(), params.time_step_s);
   if (grid.count == 0) return TooShort(signal.duration_s(), params);
-  double mean = 0.0;
-  for (float v : signal.samples) mean += v;
-  mean /= static_cast<double>(std::max<int64_t>(n, 1));
-  float lo = n > 0 ? signal.samples[0] : 0.0f, hi = lo;
-  for (float v : signal.samples) {
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
+  const SignalLevels levels = MeasureLevels(signal.samples.data(), n);
+  const double mean = levels.sum / static_cast<double>(std::max<int64_t>(n, 1));
   RangeAnalyzer analyzer(params, signal.sample_rate);
   std::vector<FrameAnalysis> frames;
-  analyzer.Analyze({signal.samples.data(), 0, n, n}, GlobalPeak(mean, lo, hi), grid, 0, grid.count,
-                   frames);
+  analyzer.Analyze({signal.samples.data(), 0, n, n}, GlobalPeak(mean, levels.lo, levels.hi), grid,
+                   0, grid.count, frames);
   if (grid_out) *grid_out = grid;
   return frames;
 }
@@ -440,7 +492,7 @@ Result<PitchTrack> TrackPitch(const audio::Signal& signal, const PitchParams& pa
   track.sample_rate = signal.sample_rate;
   track.duration_s = signal.duration_s();
   const std::vector<int> chosen = ChoosePath(*analysis, params);
-  track.frames.reserve(analysis->size());
+  headmotion::internal::ReserveLarge(track.frames, analysis->size());
   AppendChosen(*analysis, chosen, 0, analysis->size(), track.frames);
   if (options.keep_candidates) track.analysis = std::move(*analysis);
   return track;
@@ -485,29 +537,24 @@ Result<PitchFileStream> PitchFileStream::Open(const std::string& path, const Pit
   const double fs = first->sample_rate();
   if (Status valid = params.Validate(fs); !valid) return valid.error().InFile(path);
   int64_t total = 0;
-  double mean = 0.0;
-  float lo = 0.0f, hi = 0.0f;
+  SignalLevels levels;
   std::vector<float> block;
   while (true) {
     block.clear();
     Result<bool> more = first->Read(block);
     if (!more) return more.error();
     if (!*more) break;
-    if (total == 0 && !block.empty()) lo = hi = block[0];
-    for (float v : block) {
-      mean += v;
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    }
-    total += static_cast<int64_t>(block.size());
+    const auto size = static_cast<int64_t>(block.size());
+    levels = MeasureLevels(block.data(), size, levels, total == 0);
+    total += size;
   }
-  mean /= static_cast<double>(std::max<int64_t>(total, 1));
+  const double mean = levels.sum / static_cast<double>(std::max<int64_t>(total, 1));
   auto state = std::make_unique<State>(path, params, options, fs);
   state->total = total;
   state->duration_s = static_cast<double>(total) / fs;
   state->grid = MakeFrameGrid(state->duration_s, params.window_s(), params.time_step_s);
   if (state->grid.count == 0) return TooShort(state->duration_s, params).InFile(path);
-  state->global_peak = GlobalPeak(mean, lo, hi);
+  state->global_peak = GlobalPeak(mean, levels.lo, levels.hi);
   // Pass 2 reads as the pieces go.
   Result<audio::MonoStream> second = audio::MonoStream::Open(path, options.decode);
   if (!second) return second.error();
