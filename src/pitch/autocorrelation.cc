@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include "headmotion/core/result.h"
@@ -38,37 +39,135 @@ __attribute__((always_inline)) inline void DirectSum(const float* x, int n, int 
   }
 }
 
+// W terms of the windowed sinc sum at a time, then the rest one by one.
+template <typename VD, typename VF, int W>
+__attribute__((always_inline)) inline double SincSum(const float* r, int count, double offset,
+                                                     double s, double ca, double sa,
+                                                     const double* cos_m, const double* sin_m) {
+  VD iota, sign;
+  for (int j = 0; j < W; ++j) {
+    iota[j] = j;
+    sign[j] = (j & 1) ? -s : s;
+  }
+  VD acc = {};
+  int m = 0;
+  for (; m + W <= count; m += W) {
+    VF rf;
+    __builtin_memcpy(&rf, r + m, sizeof(VF));
+    VD c, sn;
+    __builtin_memcpy(&c, cos_m + m, sizeof(VD));
+    __builtin_memcpy(&sn, sin_m + m, sizeof(VD));
+    const VD d = (offset - m) - iota;
+    const VD window = 0.5 + 0.5 * (ca * c + sa * sn);
+    acc += __builtin_convertvector(rf, VD) * (sign / d) * window;
+  }
+  double sum = 0.0;
+  for (int j = 0; j < W; ++j) sum += acc[j];
+  for (; m < count; ++m) {
+    const double window = 0.5 + 0.5 * (ca * cos_m[m] + sa * sin_m[m]);
+    sum += r[m] * (((m & 1) ? -s : s) / (offset - m)) * window;
+  }
+  return sum;
+}
+
+using V2D = double __attribute__((vector_size(16)));
+using V2F = float __attribute__((vector_size(8)));
+using V4D = double __attribute__((vector_size(32)));
+using V4F = float __attribute__((vector_size(16)));
+using V8D = double __attribute__((vector_size(64)));
+using V8F = float __attribute__((vector_size(32)));
+
 using V8 = float __attribute__((vector_size(32)));
 using V16 = float __attribute__((vector_size(64)));
 
 void DirectBaseline(const float* x, int n, int lags, float* r) { DirectSum<V8, 8>(x, n, lags, r); }
+double SincBaseline(const float* r, int count, double offset, double s, double ca, double sa,
+                    const double* cos_m, const double* sin_m) {
+  return SincSum<V2D, V2F, 2>(r, count, offset, s, ca, sa, cos_m, sin_m);
+}
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #define HEADMOTION_X86_KERNELS 1
-__attribute__((target("avx2,fma"))) void DirectAvx2(const float* x, int n, int lags, float* r) {
-  DirectSum<V8, 8>(x, n, lags, r);
+__attribute__((target("avx2,fma"))) double SincAvx2(const float* r, int count, double offset,
+                                                    double s, double ca, double sa,
+                                                    const double* cos_m, const double* sin_m) {
+  return SincSum<V4D, V4F, 4>(r, count, offset, s, ca, sa, cos_m, sin_m);
 }
+__attribute__((target("avx512f,avx2,fma"))) double SincAvx512(const float* r, int count,
+                                                              double offset, double s, double ca,
+                                                              double sa, const double* cos_m,
+                                                              const double* sin_m) {
+  return SincSum<V8D, V8F, 8>(r, count, offset, s, ca, sa, cos_m, sin_m);
+}
+// Each unaligned load of x[i + tau ..] serves lags tau, tau + W, tau + 2W, .. (kGroups of
+// them), paired with the aligned x[i ..], x[i - W ..], .. (zero before the frame), so that
+// a pass over the frame yields kGroups * kLags lags for kGroups + kLags loads per step.
+template <typename V, int W, int kLags, int kGroups>
+__attribute__((always_inline)) inline void DirectBlocked(const float* x, int n, int lags,
+                                                         float* r) {
+  static_assert(W % kLags == 0, "the lag blocks tile the vector width");
+  for (int base = 0; base < lags; base += W * kGroups) {
+    for (int half = 0; half < W; half += kLags) {
+      const int l0 = base + half;
+      if (l0 >= lags) break;
+      V acc[kGroups][kLags] = {};
+      const int end = n - l0;
+      for (int i = 0; i < end; i += W) {
+        V a[kGroups];
+#pragma GCC unroll 4
+        for (int g = 0; g < kGroups; ++g) __builtin_memcpy(&a[g], x + i - W * g, sizeof(V));
+#pragma GCC unroll 8
+        for (int k = 0; k < kLags; ++k) {
+          V b;
+          __builtin_memcpy(&b, x + i + l0 + k, sizeof(V));
+#if !defined(__clang__)
+          // Held in a register: otherwise GCC folds the load into each group's multiply-add
+          // and loads it kGroups times. (Clang checks the constraint against the template's
+          // own target, which lacks the vector registers, so it goes without.)
+          asm("" : "+v"(b));
+#endif
+#pragma GCC unroll 4
+          for (int g = 0; g < kGroups; ++g) acc[g][k] += a[g] * b;
+        }
+      }
+      for (int g = 0; g < kGroups; ++g) {
+        for (int k = 0; k < kLags; ++k) {
+          const int lag = l0 + k + W * g;
+          if (lag >= lags) continue;
+          float sum = 0.0f;
+          for (int j = 0; j < W; ++j) sum += acc[g][k][j];
+          r[lag] = sum;
+        }
+      }
+    }
+  }
+}
+
+// 32 registers: 3 groups of 8 lags; 16 registers: 2 groups of 4.
 __attribute__((target("avx512f,avx2,fma"))) void DirectAvx512(const float* x, int n, int lags,
                                                               float* r) {
-  DirectSum<V16, 16>(x, n, lags, r);
+  DirectBlocked<V16, 16, 8, 3>(x, n, lags, r);
+}
+__attribute__((target("avx2,fma"))) void DirectAvx2(const float* x, int n, int lags, float* r) {
+  DirectBlocked<V8, 8, 4, 2>(x, n, lags, r);
 }
 #endif
 
 // Where the routes cost the same, as n * lags (multiply-adds of the direct sum) over
 // N log2 N (the FFT's work), measured with bench/autocorrelation_bench on x86-64 against
-// kissfft 1.3.1 (float): about 43 with AVX-512, 30 with AVX2 + FMA and below 6 without. At 16 kHz
-// and a 75 Hz floor the ratio is 18: the direct sum takes 3.7 us (AVX-512) or 4.8 us (AVX2)
-// against the FFT's 8.8 us; below AVX2 the FFT wins.
+// kissfft 1.3.1 (float): about 100 with AVX-512, 50 with AVX2 + FMA and 8 without. At 16 kHz
+// and a 75 Hz floor the ratio is 18: the direct sum takes 0.21 (AVX-512) or 0.29 (AVX2) of
+// the FFT's time; without AVX2 the FFT wins.
 double BreakEvenRatio(Kernel kernel) {
   switch (kernel) {
     case Kernel::kAvx512:
-      return 40.0;
+      return 100.0;
     case Kernel::kAvx2:
-      return 28.0;
+      return 50.0;
     case Kernel::kBaseline:
       break;
   }
-  return 5.0;
+  return 8.0;
 }
 
 int FftSize(int n, int lags) {
@@ -122,6 +221,20 @@ void DirectAutocorrelation(Kernel kernel, const float* x, int n, int lags, float
   }
 }
 
+double WindowedSincSum(Kernel kernel, const float* r, int count, double offset, double s, double ca,
+                       double sa, const double* cos_m, const double* sin_m) {
+  switch (kernel) {
+#ifdef HEADMOTION_X86_KERNELS
+    case Kernel::kAvx512:
+      return SincAvx512(r, count, offset, s, ca, sa, cos_m, sin_m);
+    case Kernel::kAvx2:
+      return SincAvx2(r, count, offset, s, ca, sa, cos_m, sin_m);
+#endif
+    default:
+      return SincBaseline(r, count, offset, s, ca, sa, cos_m, sin_m);
+  }
+}
+
 Route CheaperRoute(int n, int lags, Kernel kernel) {
   const double nfft = FftSize(n, lags);
   const double ratio = static_cast<double>(n) * lags / (nfft * std::log2(nfft));
@@ -152,7 +265,11 @@ FrameAutocorrelator::FrameAutocorrelator(int n, int lags)
 FrameAutocorrelator::FrameAutocorrelator(int n, int lags, Route route, Kernel kernel)
     : n_(n), lags_(lags), route_(route), kernel_(kernel) {
   HM_ASSERT(n > 0 && lags > 0 && lags <= n);
-  frame_.assign(static_cast<size_t>(n + kDirectPadding), 0.0f);
+  constexpr int kAlign = 16;  // Floats in 64 bytes.
+  storage_.assign(static_cast<size_t>(n + 2 * kDirectPadding + kAlign), 0.0f);
+  const auto address = reinterpret_cast<uintptr_t>(storage_.data() + kDirectPadding);
+  const auto misalign = static_cast<size_t>((64 - address % 64) % 64 / sizeof(float));
+  frame_ = storage_.data() + kDirectPadding + misalign;
   r_.assign(static_cast<size_t>(lags), 0.0f);
   if (route_ == Route::kFft) fft_ = std::make_unique<Fft>(FftSize(n, lags));
 }
@@ -161,11 +278,11 @@ FrameAutocorrelator::~FrameAutocorrelator() = default;
 
 const float* FrameAutocorrelator::Compute() {
   if (route_ == Route::kDirect) {
-    DirectAutocorrelation(kernel_, frame_.data(), n_, lags_, r_.data());
+    DirectAutocorrelation(kernel_, frame_, n_, lags_, r_.data());
     return r_.data();
   }
   Fft& f = *fft_;
-  std::copy(frame_.begin(), frame_.begin() + n_, f.time.begin());
+  std::copy(frame_, frame_ + n_, f.time.begin());
   std::fill(f.time.begin() + n_, f.time.end(), 0.0f);
   kiss_fftr(f.forward.get(), f.time.data(), f.spectrum.data());
   for (kiss_fft_cpx& c : f.spectrum) {

@@ -24,11 +24,22 @@ std::string_view KernelName(Kernel kernel);
 std::vector<Kernel> SupportedKernels();
 Kernel BestKernel();
 
-// Samples past the frame's end that the direct sum reads; they must be zero.
+// Samples before the frame's start and past its end that the direct sum reads; they must be
+// zero.
 constexpr int kDirectPadding = 48;
 
-// r[tau] for tau in [0, lags) of x[0, n); x[n, n + kDirectPadding) must be readable and zero.
+// r[tau] for tau in [0, lags) of x[0, n); x[-kDirectPadding, 0) and x[n, n + kDirectPadding)
+// must be readable and zero. Writes r[0, lags) only.
 void DirectAutocorrelation(Kernel kernel, const float* x, int n, int lags, float* r);
+
+// The windowed sinc sum that interpolates r between lags (Boersma 1993, eq. 22):
+//   sum over m < count of r[m] * (-1)^m * s / (offset - m) * (0.5 + 0.5 (ca cos_m[m] +
+//   sa sin_m[m])),
+// with r[m] the autocorrelation at lag lo + m, offset = x - lo, s = (-1)^lo sin(pi x) / pi and
+// (ca, sa) the cosine and sine of the window's angle at m = 0 (cos_m, sin_m: the angle's
+// steps). Every term is independent, so the sum is vectorised like the correlation.
+double WindowedSincSum(Kernel kernel, const float* r, int count, double offset, double s, double ca,
+                       double sa, const double* cos_m, const double* sin_m);
 
 enum class Route { kDirect, kFft };
 
@@ -43,7 +54,7 @@ class FrameAutocorrelator {
   FrameAutocorrelator& operator=(const FrameAutocorrelator&) = delete;
 
   // The frame to fill: n samples (whatever is past them is kept zero here).
-  float* frame() { return frame_.data(); }
+  float* frame() { return frame_; }
   // Autocorrelates frame()[0, n); returns r[0, lags).
   const float* Compute();
 
@@ -56,7 +67,8 @@ class FrameAutocorrelator {
   int n_, lags_;
   Route route_;
   Kernel kernel_;
-  std::vector<float> frame_, r_;
+  std::vector<float> storage_, r_;  // storage_ holds the frame and its zero padding.
+  float* frame_ = nullptr;          // Aligned to 64 bytes inside storage_.
   std::unique_ptr<Fft> fft_;
 };
 

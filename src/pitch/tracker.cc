@@ -128,7 +128,9 @@ class FrameCorrelator {
     const float* rw = autocorrelator_.Compute();
     inv_window_r_.resize(static_cast<size_t>(top_ + 1));
     for (int lag = 0; lag <= top_; ++lag) inv_window_r_[lag] = rw[0] / rw[lag];
-    r_.assign(static_cast<size_t>(top_ + 1), 0.0f);
+    // r at lags -top_ .. top_ (r is even), so that the interpolation reads it in one run.
+    mirrored_.assign(static_cast<size_t>(2 * top_ + 1), 0.0f);
+    r_ = mirrored_.data() + top_;
     for (int depth : {kSearchDepth, params.interpolation_depth}) {
       WindowSteps steps;
       steps.delta = kPi / (depth + 0.5);
@@ -150,7 +152,9 @@ class FrameCorrelator {
     const float r0 = raw[0];
     if (!(r0 > 0.0f)) return;
     const float inv_r0 = 1.0f / r0;
-    for (int lag = 0; lag <= top_; ++lag) r_[lag] = raw[lag] * inv_r0 * inv_window_r_[lag];
+    for (int lag = 0; lag <= top_; ++lag) {
+      r_[lag] = r_[-lag] = raw[lag] * inv_r0 * inv_window_r_[lag];
+    }
 
     const int keep = p_.max_candidates - 1;
     const double threshold = 0.5 * p_.voicing_threshold;
@@ -201,26 +205,18 @@ class FrameCorrelator {
         which == 0 ? std::min(kSearchDepth, p_.interpolation_depth) : p_.interpolation_depth;
     const WindowSteps& steps = steps_[which == 0 && p_.interpolation_depth >= kSearchDepth ? 0 : 1];
     auto left = static_cast<int>(std::floor(x));
-    if (x == std::floor(x)) return r_[std::abs(left)];  // Exactly on a sample.
+    if (x == std::floor(x)) return r_[left];  // Exactly on a sample.
     // Stay inside the range computed, using the symmetry on the left.
     int lo = std::max(left - depth + 1, -top_);
     int hi = std::min(left + depth, top_);
     double s = std::sin(kPi * x) / kPi;
     // The window 0.5 + 0.5 cos(pi d / (depth + 0.5)) at d = x - j = (x - lo) - m for
     // m = j - lo: cos(a - m delta) = cos a cos(m delta) + sin a sin(m delta), from the table,
-    // so that no term waits on the one before. Two running sums for the same reason.
+    // so that no term waits on the one before.
     const double angle = (x - lo) * steps.delta;
-    const double ca = std::cos(angle), sa = std::sin(angle);
-    const double* cos_m = steps.cos_m.data();
-    const double* sin_m = steps.sin_m.data();
-    double sums[2] = {0.0, 0.0};
-    for (int j = lo; j <= hi; ++j) {
-      const int m = j - lo;
-      const double window = 0.5 + 0.5 * (ca * cos_m[m] + sa * sin_m[m]);
-      const double sinc = ((j & 1) ? -s : s) / (x - j);
-      sums[m & 1] += r_[std::abs(j)] * sinc * window;
-    }
-    return sums[0] + sums[1];
+    return internal::WindowedSincSum(kernel_, r_ + lo, hi - lo + 1, x - lo, (lo & 1) ? -s : s,
+                                     std::cos(angle), std::sin(angle), steps.cos_m.data(),
+                                     steps.sin_m.data());
   }
 
   // Parabolic estimate, then two parabolic refinements on a short sinc interpolant (the
@@ -255,7 +251,9 @@ class FrameCorrelator {
   const WindowShape& shape_;
   int r_max_, min_lag_, max_lag_, top_;
   internal::FrameAutocorrelator autocorrelator_;
-  std::vector<float> inv_window_r_, r_;
+  internal::Kernel kernel_ = internal::BestKernel();
+  std::vector<float> inv_window_r_, mirrored_;
+  float* r_ = nullptr;  // mirrored_[top_]: r_[lag] for |lag| <= top_.
   std::vector<WindowSteps> steps_;
 };
 

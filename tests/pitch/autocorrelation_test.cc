@@ -74,11 +74,12 @@ TEST(AutocorrelationTest, KnownSignalsGiveTheirAutocorrelation) {
 
 TEST(AutocorrelationTest, TheCheaperRouteIsChosenBySize) {
   // Short windows need few lags: the direct sum wins wherever AVX2 runs; very long windows
-  // (a 30 Hz floor at 48 kHz) go through the FFT whatever the processor.
+  // (a 30 Hz floor at 96 kHz) go through the FFT whatever the processor.
   EXPECT_EQ(CheaperRoute(640, 286, Kernel::kAvx512), Route::kDirect);
   EXPECT_EQ(CheaperRoute(640, 286, Kernel::kAvx2), Route::kDirect);
   EXPECT_EQ(CheaperRoute(640, 286, Kernel::kBaseline), Route::kFft);
-  EXPECT_EQ(CheaperRoute(4800, 1673, Kernel::kAvx512), Route::kFft);
+  EXPECT_EQ(CheaperRoute(9600, 3273, Kernel::kAvx512), Route::kFft);
+  EXPECT_EQ(CheaperRoute(9600, 3273, Kernel::kAvx2), Route::kFft);
   EXPECT_EQ(CheaperRoute(4800, 1673, Kernel::kAvx2), Route::kFft);
   EXPECT_EQ(SupportedKernels().front(), Kernel::kBaseline);
   EXPECT_EQ(BestKernel(), SupportedKernels().back());
