@@ -213,6 +213,14 @@ int Run(const SynthArgs& args) {
       if (ec) return cli::ReportError(MakeError(ErrorCode::kIo, f.string(), "", ec.message()));
     }
   }
+  // Unwritable outputs are refused before any work (an hours-long recording would otherwise
+  // be analysed first).
+  for (const Job& j : *jobs) {
+    for (const std::string* path : {&j.output, &j.explain}) {
+      if (path->empty()) continue;
+      if (Status ok = CheckWritable(*path); !ok) return cli::ReportError(ok.error());
+    }
+  }
 
   synthesis::SynthesisParams params;
   params.output.fps = args.fps;

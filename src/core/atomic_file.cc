@@ -52,6 +52,11 @@ Status AtomicFile::Open(const std::string& path, bool binary) {
   return Status::Ok();
 }
 
+Status CheckWritable(const std::string& path) {
+  AtomicFile probe;  // Its temporary file is removed when it goes out of scope.
+  return probe.Open(path);
+}
+
 std::ostream& AtomicFile::stream() {
   if (to_stdout_) return std::cout;
   return file_;

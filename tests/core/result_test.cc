@@ -1,6 +1,7 @@
 #include "headmotion/core/result.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 
@@ -61,6 +62,28 @@ TEST(AtomicFileTest, MissingFolderAndDirectoryTargetFail) {
   Status d = WriteFileAtomic(dir.string(), "x");
   ASSERT_FALSE(d.ok());
   EXPECT_NE(d.error().ToString().find("directory"), std::string::npos);
+}
+
+TEST(AtomicFileTest, CheckWritableFailsAsOpenWouldAndLeavesNothing) {
+  auto dir = testing::TempDir();
+  EXPECT_TRUE(CheckWritable((dir / "out.bvh").string()).ok());
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  Status missing = CheckWritable((dir / "no" / "out.bvh").string());
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.error().file, (dir / "no" / "out.bvh").string());
+  EXPECT_NE(missing.error().message.find("does not exist"), std::string::npos);
+  Status directory = CheckWritable(dir.string());
+  ASSERT_FALSE(directory.ok());
+  EXPECT_NE(directory.error().message.find("directory"), std::string::npos);
+  if (geteuid() != 0) {  // root writes anywhere
+    std::filesystem::create_directory(dir / "locked");
+    std::filesystem::permissions(
+        dir / "locked", std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+    Status locked = CheckWritable((dir / "locked" / "out.bvh").string());
+    EXPECT_FALSE(locked.ok());
+    std::filesystem::permissions(dir / "locked", std::filesystem::perms::owner_all);
+  }
+  EXPECT_TRUE(CheckWritable("-").ok());
 }
 
 TEST(TextTest, ParsesNumbersStrictly) {

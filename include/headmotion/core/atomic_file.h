@@ -43,6 +43,11 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// Fails as AtomicFile::Open(path) would (folder missing or unwritable, target a directory)
+// without leaving anything behind, so that a command can refuse an unwritable output before
+// its work rather than after it. "-" (standard output) always passes.
+Status CheckWritable(const std::string& path);
+
 // Writes `contents` to `path` atomically.
 Status WriteFileAtomic(const std::string& path, std::string_view contents, bool binary = false);
 
