@@ -12,33 +12,6 @@
 namespace headmotion::pitch::internal {
 namespace {
 
-// Eight lags at a time, each accumulated in one vector of W floats, so that every load of the
-// frame feeds eight multiply-adds. Terms past the frame's end multiply zero padding.
-template <typename V, int W>
-__attribute__((always_inline)) inline void DirectSum(const float* x, int n, int lags, float* r) {
-  constexpr int kLagBlock = 8;
-  for (int l0 = 0; l0 < lags; l0 += kLagBlock) {
-    V acc[kLagBlock] = {};
-    const int end = n - l0;  // x[i] x[i + tau] vanishes for i >= n - tau.
-    for (int i = 0; i < end; i += W) {
-      V a;
-      __builtin_memcpy(&a, x + i, sizeof(V));
-#pragma GCC unroll 8
-      for (int k = 0; k < kLagBlock; ++k) {
-        V b;
-        __builtin_memcpy(&b, x + i + l0 + k, sizeof(V));
-        acc[k] += a * b;
-      }
-    }
-    const int count = std::min(kLagBlock, lags - l0);
-    for (int k = 0; k < count; ++k) {
-      float sum = 0.0f;
-      for (int j = 0; j < W; ++j) sum += acc[k][j];
-      r[l0 + k] = sum;
-    }
-  }
-}
-
 // W terms of the windowed sinc sum at a time, then the rest one by one.
 template <typename VD, typename VF, int W>
 __attribute__((always_inline)) inline double SincSum(const float* r, int count, double offset,
@@ -77,28 +50,13 @@ using V4F = float __attribute__((vector_size(16)));
 using V8D = double __attribute__((vector_size(64)));
 using V8F = float __attribute__((vector_size(32)));
 
-using V8 = float __attribute__((vector_size(32)));
-using V16 = float __attribute__((vector_size(64)));
+using V16F = float __attribute__((vector_size(64)));
 
-void DirectBaseline(const float* x, int n, int lags, float* r) { DirectSum<V8, 8>(x, n, lags, r); }
 double SincBaseline(const float* r, int count, double offset, double s, double ca, double sa,
                     const double* cos_m, const double* sin_m) {
   return SincSum<V2D, V2F, 2>(r, count, offset, s, ca, sa, cos_m, sin_m);
 }
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#define HEADMOTION_X86_KERNELS 1
-__attribute__((target("avx2,fma"))) double SincAvx2(const float* r, int count, double offset,
-                                                    double s, double ca, double sa,
-                                                    const double* cos_m, const double* sin_m) {
-  return SincSum<V4D, V4F, 4>(r, count, offset, s, ca, sa, cos_m, sin_m);
-}
-__attribute__((target("avx512f,avx2,fma"))) double SincAvx512(const float* r, int count,
-                                                              double offset, double s, double ca,
-                                                              double sa, const double* cos_m,
-                                                              const double* sin_m) {
-  return SincSum<V8D, V8F, 8>(r, count, offset, s, ca, sa, cos_m, sin_m);
-}
 // Each unaligned load of x[i + tau ..] serves lags tau, tau + W, tau + 2W, .. (kGroups of
 // them), paired with the aligned x[i ..], x[i - W ..], .. (zero before the frame), so that
 // a pass over the frame yields kGroups * kLags lags for kGroups + kLags loads per step.
@@ -124,7 +82,7 @@ __attribute__((always_inline)) inline void DirectBlocked(const float* x, int n, 
           // Held in a register: otherwise GCC folds the load into each group's multiply-add
           // and loads it kGroups times. (Clang checks the constraint against the template's
           // own target, which lacks the vector registers, so it goes without.)
-          asm("" : "+v"(b));
+          if constexpr (kGroups > 1) asm("" : "+v"(b));
 #endif
 #pragma GCC unroll 4
           for (int g = 0; g < kGroups; ++g) acc[g][k] += a[g] * b;
@@ -143,13 +101,31 @@ __attribute__((always_inline)) inline void DirectBlocked(const float* x, int n, 
   }
 }
 
+// The portable kernel: one group of eight lags, two SSE registers per vector on x86-64.
+void DirectBaseline(const float* x, int n, int lags, float* r) {
+  DirectBlocked<V8F, 8, 8, 1>(x, n, lags, r);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define HEADMOTION_X86_KERNELS 1
+__attribute__((target("avx2,fma"))) double SincAvx2(const float* r, int count, double offset,
+                                                    double s, double ca, double sa,
+                                                    const double* cos_m, const double* sin_m) {
+  return SincSum<V4D, V4F, 4>(r, count, offset, s, ca, sa, cos_m, sin_m);
+}
+__attribute__((target("avx512f,avx2,fma"))) double SincAvx512(const float* r, int count,
+                                                              double offset, double s, double ca,
+                                                              double sa, const double* cos_m,
+                                                              const double* sin_m) {
+  return SincSum<V8D, V8F, 8>(r, count, offset, s, ca, sa, cos_m, sin_m);
+}
 // 32 registers: 3 groups of 8 lags; 16 registers: 2 groups of 4.
 __attribute__((target("avx512f,avx2,fma"))) void DirectAvx512(const float* x, int n, int lags,
                                                               float* r) {
-  DirectBlocked<V16, 16, 8, 3>(x, n, lags, r);
+  DirectBlocked<V16F, 16, 8, 3>(x, n, lags, r);
 }
 __attribute__((target("avx2,fma"))) void DirectAvx2(const float* x, int n, int lags, float* r) {
-  DirectBlocked<V8, 8, 4, 2>(x, n, lags, r);
+  DirectBlocked<V8F, 8, 4, 2>(x, n, lags, r);
 }
 #endif
 
