@@ -359,7 +359,9 @@ class Parser {
     f.analog_per_frame = h.analog_per_frame;
     if (const C3dParameter* analog_used = f.Find("ANALOG", "USED")) {
       std::optional<double> channels = analog_used->Unsigned(0);
-      if (channels && *channels > 0 && h.analog_per_frame % static_cast<int>(*channels) != 0) {
+      // Whole channel counts only: a fractional or absurd value must not reach the modulo.
+      if (channels && *channels >= 1.0 && *channels <= 65535.0 &&
+          h.analog_per_frame % static_cast<int>(*channels) != 0) {
         f.notes.push_back("the header's " + std::to_string(h.analog_per_frame) +
                           " analog samples per frame are not a multiple of ANALOG:USED (" +
                           FormatDouble(*channels) + ")");
