@@ -6,7 +6,9 @@
 //
 //   pitch_accuracy [--praat] [--per-file] [--time-step S] [DIR]
 //
-// --time-step sets the tracker's frame interval (default 1/120 s, the motion frame rate).
+// Scores the tracker as it runs by default (with the speaker range, PitchParams::speaker_range)
+// and in Praat's single pass. --per-file prints the default's per-file scores. --time-step sets
+// the tracker's frame interval (default 1/120 s, the motion frame rate).
 // --praat also runs Praat's "To Pitch (ac)" (same range, 5 ms step, standard settings) as a
 // peer in the same run and prints both rows.
 #include <algorithm>
@@ -15,6 +17,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -109,20 +112,28 @@ int main(int argc, char** argv) {
   params.floor_hz = 60.0;
   params.ceiling_hz = 500.0;
   params.time_step_s = time_step;
-  Score ours_total, praat_total;
+  pitch::PitchParams single = params;
+  single.speaker_range = false;
+  Score ours_total, single_total, praat_total;
   for (const std::string& name : names) {
     std::vector<double> ref;
     std::ifstream in(dir + "/" + name + ".f0ref");
     for (double v; in >> v;) ref.push_back(v);
-    auto track = bench::TrackFile(dir + "/" + name + ".wav", params);
-    if (!track) return 1;
-    std::vector<double> times, f0;
-    for (const auto& f : track->frames) {
-      times.push_back(f.time_s);
-      f0.push_back(f.f0_hz);
-    }
-    Score s = ScoreTrack(ref, times, f0);
+    auto score = [&](const pitch::PitchParams& p) -> std::optional<Score> {
+      auto track = bench::TrackFile(dir + "/" + name + ".wav", p);
+      if (!track) return std::nullopt;
+      std::vector<double> times, f0;
+      for (const auto& f : track->frames) {
+        times.push_back(f.time_s);
+        f0.push_back(f.f0_hz);
+      }
+      return ScoreTrack(ref, times, f0);
+    };
+    std::optional<Score> ours = score(params), one = score(single);
+    if (!ours || !one) return 1;
+    const Score& s = *ours;
     ours_total.Add(s);
+    single_total.Add(*one);
     if (per_file) {
       std::printf("%-8s VDE %6.2f %%  GPE %6.2f %%  FPE %6.1f c\n", name.c_str(), s.vde(), s.gpe(),
                   s.fpe());
@@ -144,12 +155,15 @@ int main(int argc, char** argv) {
   }
   std::printf("%zu files, %.0f reference frames, range 60-500 Hz\n", names.size(),
               ours_total.frames);
-  const std::string ours_label =
-      "headmotion (" + headmotion::FormatDouble(1000.0 * time_step, 4) + " ms)";
-  std::printf("%-28s VDE %6.2f %%  GPE %6.2f %%  FPE %6.1f cents\n", ours_label.c_str(),
+  const std::string step = headmotion::FormatDouble(1000.0 * time_step, 4) + " ms";
+  const std::string ours_label = "headmotion (" + step + ")";
+  const std::string single_label = "headmotion single pass (" + step + ")";
+  std::printf("%-34s VDE %6.2f %%  GPE %6.2f %%  FPE %6.1f cents\n", ours_label.c_str(),
               ours_total.vde(), ours_total.gpe(), ours_total.fpe());
+  std::printf("%-34s VDE %6.2f %%  GPE %6.2f %%  FPE %6.1f cents\n", single_label.c_str(),
+              single_total.vde(), single_total.gpe(), single_total.fpe());
   if (with_praat) {
-    std::printf("%-28s VDE %6.2f %%  GPE %6.2f %%  FPE %6.1f cents\n", "praat ac (5 ms, peer)",
+    std::printf("%-34s VDE %6.2f %%  GPE %6.2f %%  FPE %6.1f cents\n", "praat ac (5 ms, peer)",
                 praat_total.vde(), praat_total.gpe(), praat_total.fpe());
   }
   std::printf("required: VDE <= 5.00 %%, GPE <= 1.00 %%\n");

@@ -2,8 +2,10 @@
 // same parameters and time step (1/120 s by default), on the given recordings (by default the
 // LibriVox clips of Debian's pocketsphinx-testdata).
 //
-//   pitch_agreement [--floor HZ] [--ceiling HZ] [FILE.wav ...]
+//   pitch_agreement [--floor HZ] [--ceiling HZ] [--single-pass] [FILE.wav ...]
 //
+// By default the tracker searches the speaker's range (PitchParams::speaker_range);
+// --single-pass compares Praat's own single pass.
 // Prints per file and in total: the share of frames whose voicing decision agrees, and among
 // frames voiced in both, the share whose F0 lies within 5 % of Praat's.
 #include <algorithm>
@@ -27,6 +29,8 @@ int main(int argc, char** argv) {
       params.floor_hz = std::atof(argv[++i]);
     } else if (a == "--ceiling" && i + 1 < argc) {
       params.ceiling_hz = std::atof(argv[++i]);
+    } else if (a == "--single-pass") {
+      params.speaker_range = false;
     } else {
       files.push_back(a);
     }

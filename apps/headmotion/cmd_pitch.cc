@@ -1,6 +1,7 @@
 // `headmotion pitch AUDIO [-o OUT] [--floor HZ] [--ceiling HZ] [--time-step S]
-//                   [--format csv|json|pitchtier]`
-// Extracts the pitch contour (Boersma 1993 autocorrelation, Praat's defaults, 120 frames/s).
+//                   [--format csv|json|pitchtier] [--single-pass]`
+// Extracts the pitch contour (Boersma 1993 autocorrelation, Praat's defaults, 120 frames/s),
+// searching the speaker's own range within floor-ceiling unless --single-pass.
 #include <memory>
 
 #include "command.h"
@@ -15,13 +16,16 @@ struct PitchArgs {
   std::string output = "-";
   std::string format = "csv";
   headmotion::pitch::PitchParams params;
+  bool single_pass = false;
 };
 
 int Run(const PitchArgs& args) {
   using namespace headmotion;
   auto format = pitch::ParsePitchFormat(args.format);
   if (!format) return cli::ReportError(format.error());
-  auto track = pitch::TrackPitchFile(args.audio, args.params);
+  pitch::PitchParams params = args.params;
+  params.speaker_range = !args.single_pass;
+  auto track = pitch::TrackPitchFile(args.audio, params);
   if (!track) return cli::ReportError(track.error().InFile(args.audio));
   if (track->voiced_count() == 0) {
     cli::ReportWarning(args.audio + ": no voiced speech found; every frame is unvoiced");
@@ -53,5 +57,8 @@ HM_REGISTER_COMMAND(pitch, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   sub->add_option("--voiced-unvoiced-cost", args->params.voiced_unvoiced_cost)
       ->capture_default_str();
   sub->add_option("--max-candidates", args->params.max_candidates)->capture_default_str();
+  sub->add_flag("--single-pass", args->single_pass,
+                "Search the whole floor-ceiling range in one pass, as Praat does, instead of "
+                "first finding the speaker's own range within it");
   return [args] { return Run(*args); };
 });

@@ -122,7 +122,7 @@ Status Database::Load() {
   }
 
   // Build parameters.
-  Result<BuildInfo> build = ParseBuildInfo(*build_text, a.path());
+  Result<BuildInfo> build = ParseBuildInfo(*build_text, a.path(), a.format_version());
   if (!build) return build.error();
   build_ = std::move(*build);
   if (normalizer->size() != 2 * prosody::kPhraseFeatureCount) {

@@ -17,8 +17,9 @@ archive::ArchiveFormat ArchiveFormatOf() {
 namespace {
 
 // Field tables: one line per parameter, so writer and reader cannot disagree.
+// `version`: the database format the fields are read from or written to.
 template <typename Visit>
-void VisitPitch(pitch::PitchParams& p, Visit&& visit) {
+void VisitPitch(pitch::PitchParams& p, uint32_t version, Visit&& visit) {
   visit("time_step_s", p.time_step_s);
   visit("floor_hz", p.floor_hz);
   visit("ceiling_hz", p.ceiling_hz);
@@ -30,6 +31,11 @@ void VisitPitch(pitch::PitchParams& p, Visit&& visit) {
   visit("voiced_unvoiced_cost", p.voiced_unvoiced_cost);
   visit("periods_per_window", p.periods_per_window);
   visit("interpolation_depth", p.interpolation_depth);
+  if (version >= 2) {
+    visit("speaker_range", p.speaker_range);
+  } else {
+    p.speaker_range = false;
+  }
 }
 
 template <typename Visit>
@@ -141,7 +147,8 @@ Result<json> ParseObjectOrArray(std::string_view text, const std::string& path,
 std::string BuildInfoToJson(const BuildInfo& info) {
   BuildInfo copy = info;
   json pitch = json::object();
-  VisitPitch(copy.params.pitch, [&](const char* name, auto& v) { pitch[name] = v; });
+  VisitPitch(copy.params.pitch, kFormatVersion,
+             [&](const char* name, auto& v) { pitch[name] = v; });
   json seg = json::object();
   VisitSegmentation(copy.params.segmentation, [&](const char* name, auto& v) { seg[name] = v; });
   json doc = {
@@ -163,7 +170,7 @@ std::string BuildInfoToJson(const BuildInfo& info) {
   return doc.dump(2) + "\n";
 }
 
-Result<BuildInfo> ParseBuildInfo(std::string_view text, const std::string& path) {
+Result<BuildInfo> ParseBuildInfo(std::string_view text, const std::string& path, uint32_t version) {
   Result<json> doc = ParseObjectOrArray(text, path, kBuildSection);
   if (!doc) return doc.error();
   if (!doc->is_object()) {
@@ -181,7 +188,7 @@ Result<BuildInfo> ParseBuildInfo(std::string_view text, const std::string& path)
   top("velocity_frames", info.params.velocity_frames);
   if (const json* p = top.Object("pitch")) {
     FieldReader r(*p, "build.pitch.", path);
-    VisitPitch(info.params.pitch, r);
+    VisitPitch(info.params.pitch, version, r);
     top.Adopt(r);
   }
   if (const json* s = top.Object("segmentation")) {

@@ -39,8 +39,9 @@ inline constexpr size_t kTakeTimeFields = 2;
 archive::ArchiveFormat ArchiveFormatOf();
 
 std::string BuildInfoToJson(const BuildInfo& info);
-// Parses and validates the build section (the normaliser is stored separately).
-Result<BuildInfo> ParseBuildInfo(std::string_view text, const std::string& path);
+// Parses and validates the build section (the normaliser is stored separately) of a file of
+// format `version`.
+Result<BuildInfo> ParseBuildInfo(std::string_view text, const std::string& path, uint32_t version);
 
 // The string fields and flags of every take (the numbers live in the take arrays).
 std::string TakesToJson(const std::vector<TakeInfo>& takes);

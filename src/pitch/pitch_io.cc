@@ -50,7 +50,10 @@ void WriteJson(const PitchTrack& track, const std::string& source, std::ostream&
                  {"octave_cost", p.octave_cost},
                  {"octave_jump_cost", p.octave_jump_cost},
                  {"voiced_unvoiced_cost", p.voiced_unvoiced_cost},
-                 {"periods_per_window", p.periods_per_window}};
+                 {"periods_per_window", p.periods_per_window},
+                 {"speaker_range", p.speaker_range}};
+  j["search_floor_hz"] = track.search_floor_hz;
+  j["search_ceiling_hz"] = track.search_ceiling_hz;
   std::vector<double> t, f0, s, db;
   for (const PitchFrame& f : track.frames) {
     t.push_back(f.time_s);

@@ -4,8 +4,9 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
-#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/large_buffer.h"
 #include "headmotion/pitch/path_finder.h"
@@ -463,56 +464,194 @@ std::vector<int> ChoosePath(const std::vector<FrameAnalysis>& analysis, const Pi
   return Backtrack(RunForward(BuildLattice(analysis, params)));
 }
 
+// PitchParams::speaker_range, after De Looze & Hirst (2008).
+constexpr double kFloorPerQ1 = 0.75;
+constexpr double kCeilingPerQ3 = 1.5;
+constexpr double kMinVoicedS = 0.25;      // Voiced time the first pass needs to narrow the range.
+constexpr double kFirstPassMostS = 60.0;  // Frames the first pass analyses at most...
+constexpr double kFirstPassPieceS = 2.0;  // ...in pieces this long, when the file is longer.
+
+// Frames [first, second) of `grid` that the first pass analyses: all, or for long recordings
+// pieces spread evenly over it.
+std::vector<std::pair<int64_t, int64_t>> FirstPassPieces(const FrameGrid& grid) {
+  const int64_t most = std::max<int64_t>(1, std::llround(kFirstPassMostS / grid.step_s));
+  if (grid.count <= most) return {{0, grid.count}};
+  const int64_t piece = std::max<int64_t>(1, std::llround(kFirstPassPieceS / grid.step_s));
+  const int64_t n = std::max<int64_t>(2, most / piece);
+  std::vector<std::pair<int64_t, int64_t>> pieces;
+  for (int64_t i = 0; i < n; ++i) {
+    const int64_t k0 = (grid.count - piece) * i / (n - 1);
+    pieces.emplace_back(k0, k0 + piece);
+  }
+  return pieces;
+}
+
+// The voiced F0 of the first pass over [floor_hz, ceiling_hz]; `hold(from, to)` gives a span
+// holding samples [from, to) of the signal.
+template <typename Hold>
+Result<std::vector<float>> FirstPassF0(const PitchParams& params, double fs, double global_peak,
+                                       const FrameGrid& grid, int64_t total, Hold&& hold) {
+  RangeAnalyzer analyzer(params, fs);
+  std::vector<FrameAnalysis> frames;
+  std::vector<float> f0;
+  for (const auto& [k0, k1] : FirstPassPieces(grid)) {
+    const auto [from, to] = analyzer.Needs(grid, k0, k1, total);
+    Result<SampleSpan> x = hold(from, to);
+    if (!x) return x.error();
+    analyzer.Analyze(*x, global_peak, grid, k0, k1, frames);
+    const std::vector<int> chosen = ChoosePath(frames, params);
+    for (size_t k = 0; k < frames.size(); ++k) {
+      const float hz = frames[k].candidates[static_cast<size_t>(chosen[k])].frequency_hz;
+      if (hz > 0.0f) f0.push_back(hz);
+    }
+  }
+  return f0;
+}
+
+// The parameters of the final pass: `params` with the speaker's range when the first pass
+// found enough voiced frames (`voiced_f0`, reordered here).
+PitchParams SearchParams(const PitchParams& params, std::vector<float> voiced_f0) {
+  PitchParams search = params;
+  search.speaker_range = false;
+  if (static_cast<double>(voiced_f0.size()) * params.time_step_s < kMinVoicedS) return search;
+  auto quantile = [&](double q) {
+    auto at = voiced_f0.begin() +
+              static_cast<std::ptrdiff_t>(q * static_cast<double>(voiced_f0.size() - 1));
+    std::nth_element(voiced_f0.begin(), at, voiced_f0.end());
+    return static_cast<double>(*at);
+  };
+  const double q1 = quantile(0.25), q3 = quantile(0.75);
+  // Voiced F0 lies within [floor, ceiling], so the narrowed floor stays below the ceiling.
+  search.floor_hz = std::max(params.floor_hz, kFloorPerQ1 * q1);
+  search.ceiling_hz = std::min(params.ceiling_hz, kCeilingPerQ3 * q3);
+  return search;
+}
+
+// The samples of a streamed file that the current piece reads, held in memory.
+struct StreamWindow {
+  StreamWindow(std::string p, audio::MonoStream s, int64_t n)
+      : path(std::move(p)), stream(std::move(s)), total(n) {}
+  std::string path;
+  audio::MonoStream stream;
+  int64_t total;               // Samples in the file.
+  std::vector<float> samples;  // samples[i] is sample `offset` + i.
+  int64_t offset = 0;
+  bool exhausted = false;
+
+  // Holds samples [from, to) (clipped to the file), dropping those before `from` as it reads,
+  // so that memory holds the range and one block; ranges go forward through the file.
+  Result<SampleSpan> Hold(int64_t from, int64_t to) {
+    while (true) {
+      const int64_t drop = std::min<int64_t>(from - offset, std::ssize(samples));
+      if (drop > 0) {
+        samples.erase(samples.begin(), samples.begin() + drop);
+        offset += drop;
+      }
+      if (exhausted || offset + std::ssize(samples) >= to) break;
+      Result<bool> more = stream.Read(samples);
+      if (!more) return more.error();
+      exhausted = !*more;
+    }
+    if (offset + std::ssize(samples) < to) {
+      return MakeError(ErrorCode::kData, path, "", "the file changed while it was read");
+    }
+    return SampleSpan{samples.data(), offset, std::ssize(samples), total};
+  }
+};
+
+Result<StreamWindow> OpenWindow(const std::string& path, const audio::DecodeOptions& decode,
+                                int64_t total) {
+  Result<audio::MonoStream> stream = audio::MonoStream::Open(path, decode);
+  if (!stream) return stream.error();
+  return StreamWindow(path, std::move(*stream), total);
+}
+
+}  // namespace
+
+namespace {
+
+// A whole signal ready for analysis: Praat's frame grid and the global peak.
+struct WholeSignal {
+  FrameGrid grid;
+  double global_peak = 0.0;
+  SampleSpan all;
+};
+
+Result<WholeSignal> Prepare(const audio::Signal& signal, const PitchParams& params) {
+  HM_RETURN_IF_ERROR(params.Validate(signal.sample_rate));
+  const auto n = static_cast<int64_t>(signal.samples.size());
+  WholeSignal whole;
+  whole.grid = MakeFrameGrid(signal.duration_s(), params.window_s(), params.time_step_s);
+  if (whole.grid.count == 0) return TooShort(signal.duration_s(), params);
+  const SignalLevels levels = MeasureLevels(signal.samples.data(), n);
+  const double mean = levels.sum / static_cast<double>(std::max<int64_t>(n, 1));
+  whole.global_peak = GlobalPeak(mean, levels.lo, levels.hi);
+  whole.all = {signal.samples.data(), 0, n, n};
+  return whole;
+}
+
 }  // namespace
 
 Result<std::vector<FrameAnalysis>> AnalyzeFrames(const audio::Signal& signal,
                                                  const PitchParams& params, FrameGrid* grid_out) {
-  HM_RETURN_IF_ERROR(params.Validate(signal.sample_rate));
-  const auto n = static_cast<int64_t>(signal.samples.size());
-  FrameGrid grid = MakeFrameGrid(signal.duration_s(), params.window_s(), params.time_step_s);
-  if (grid.count == 0) return TooShort(signal.duration_s(), params);
-  const SignalLevels levels = MeasureLevels(signal.samples.data(), n);
-  const double mean = levels.sum / static_cast<double>(std::max<int64_t>(n, 1));
+  Result<WholeSignal> whole = Prepare(signal, params);
+  if (!whole) return whole.error();
   RangeAnalyzer analyzer(params, signal.sample_rate);
   std::vector<FrameAnalysis> frames;
-  analyzer.Analyze({signal.samples.data(), 0, n, n}, GlobalPeak(mean, levels.lo, levels.hi), grid,
-                   0, grid.count, frames);
-  if (grid_out) *grid_out = grid;
+  analyzer.Analyze(whole->all, whole->global_peak, whole->grid, 0, whole->grid.count, frames);
+  if (grid_out) *grid_out = whole->grid;
   return frames;
 }
 
 Result<PitchTrack> TrackPitch(const audio::Signal& signal, const PitchParams& params,
                               const TrackOptions& options) {
+  Result<WholeSignal> whole = Prepare(signal, params);
+  if (!whole) return whole.error().InFile(signal.source.path);
+  const double fs = signal.sample_rate;
   PitchTrack track;
-  auto analysis = AnalyzeFrames(signal, params, &track.grid);
-  if (!analysis) return analysis.error().InFile(signal.source.path);
   track.params = params;
-  track.sample_rate = signal.sample_rate;
+  track.sample_rate = fs;
   track.duration_s = signal.duration_s();
-  const std::vector<int> chosen = ChoosePath(*analysis, params);
-  headmotion::internal::ReserveLarge(track.frames, analysis->size());
-  AppendChosen(*analysis, chosen, 0, analysis->size(), track.frames);
-  if (options.keep_candidates) track.analysis = std::move(*analysis);
+  track.grid = whole->grid;
+  PitchParams search = params;
+  if (params.speaker_range) {
+    Result<std::vector<float>> f0 =
+        FirstPassF0(params, fs, whole->global_peak, track.grid, whole->all.total,
+                    [&](int64_t, int64_t) -> Result<SampleSpan> { return whole->all; });
+    if (!f0) return f0.error();
+    search = SearchParams(params, std::move(*f0));
+  }
+  track.search_floor_hz = search.floor_hz;
+  track.search_ceiling_hz = search.ceiling_hz;
+  RangeAnalyzer analyzer(search, fs);
+  std::vector<FrameAnalysis> analysis;
+  analyzer.Analyze(whole->all, whole->global_peak, track.grid, 0, track.grid.count, analysis);
+  const std::vector<int> chosen = ChoosePath(analysis, search);
+  headmotion::internal::ReserveLarge(track.frames, analysis.size());
+  AppendChosen(analysis, chosen, 0, analysis.size(), track.frames);
+  if (options.keep_candidates) track.analysis = std::move(analysis);
   return track;
 }
 
 struct PitchFileStream::State {
-  State(const std::string& p, const PitchParams& pp, const FileTrackOptions& o, double fs)
-      : path(p), params(pp), options(o), sample_rate(fs), analyzer(params, fs) {}
-  std::string path;
+  State(const PitchParams& pp, const PitchParams& search_params, const FileTrackOptions& o,
+        double fs, StreamWindow w)
+      : params(pp),
+        search(search_params),
+        options(o),
+        sample_rate(fs),
+        analyzer(search, fs),
+        window(std::move(w)) {}
   PitchParams params;
+  PitchParams search;  // The final pass's parameters.
   FileTrackOptions options;
   double sample_rate;
-  RangeAnalyzer analyzer;  // Refers to `params`: State stays where it was allocated.
-  std::optional<audio::MonoStream> stream;
+  RangeAnalyzer analyzer;  // Refers to `search`: State stays where it was allocated.
+  StreamWindow window;
   FrameGrid grid;
   double duration_s = 0.0;
   double global_peak = 0.0;
-  int64_t total = 0;           // Samples in the file.
-  int64_t next = 0;            // First frame of the next piece.
-  std::vector<float> samples;  // samples[i] is sample `offset` + i.
-  int64_t offset = 0;
-  bool exhausted = false;
+  int64_t next = 0;  // First frame of the next piece.
   std::vector<FrameAnalysis> analysis;
 };
 
@@ -522,13 +661,15 @@ PitchFileStream& PitchFileStream::operator=(PitchFileStream&&) noexcept = defaul
 PitchFileStream::~PitchFileStream() = default;
 const FrameGrid& PitchFileStream::grid() const { return state_->grid; }
 const PitchParams& PitchFileStream::params() const { return state_->params; }
+double PitchFileStream::search_floor_hz() const { return state_->search.floor_hz; }
+double PitchFileStream::search_ceiling_hz() const { return state_->search.ceiling_hz; }
 double PitchFileStream::sample_rate() const { return state_->sample_rate; }
 double PitchFileStream::duration_s() const { return state_->duration_s; }
 int64_t PitchFileStream::next_frame() const { return state_->next; }
 
 Result<PitchFileStream> PitchFileStream::Open(const std::string& path, const PitchParams& params,
                                               const FileTrackOptions& options) {
-  // Pass 1: the length, mean and extremes that the frame grid and the silence threshold
+  // Reading 1: the length, mean and extremes that the frame grid and the silence threshold
   // need (Praat's global peak is over the whole sound).
   Result<audio::MonoStream> first = audio::MonoStream::Open(path, options.decode);
   if (!first) return first.error();
@@ -547,16 +688,28 @@ Result<PitchFileStream> PitchFileStream::Open(const std::string& path, const Pit
     total += size;
   }
   const double mean = levels.sum / static_cast<double>(std::max<int64_t>(total, 1));
-  auto state = std::make_unique<State>(path, params, options, fs);
-  state->total = total;
-  state->duration_s = static_cast<double>(total) / fs;
-  state->grid = MakeFrameGrid(state->duration_s, params.window_s(), params.time_step_s);
-  if (state->grid.count == 0) return TooShort(state->duration_s, params).InFile(path);
-  state->global_peak = GlobalPeak(mean, levels.lo, levels.hi);
-  // Pass 2 reads as the pieces go.
-  Result<audio::MonoStream> second = audio::MonoStream::Open(path, options.decode);
-  if (!second) return second.error();
-  state->stream.emplace(std::move(*second));
+  const double duration_s = static_cast<double>(total) / fs;
+  const FrameGrid grid = MakeFrameGrid(duration_s, params.window_s(), params.time_step_s);
+  if (grid.count == 0) return TooShort(duration_s, params).InFile(path);
+  const double global_peak = GlobalPeak(mean, levels.lo, levels.hi);
+  // Reading 2, with speaker_range: the first pass, over pieces in file order.
+  PitchParams search = params;
+  if (params.speaker_range) {
+    Result<StreamWindow> window = OpenWindow(path, options.decode, total);
+    if (!window) return window.error();
+    Result<std::vector<float>> f0 =
+        FirstPassF0(params, fs, global_peak, grid, total,
+                    [&](int64_t from, int64_t to) { return window->Hold(from, to); });
+    if (!f0) return f0.error();
+    search = SearchParams(params, std::move(*f0));
+  }
+  // The last reading goes with the pieces.
+  Result<StreamWindow> window = OpenWindow(path, options.decode, total);
+  if (!window) return window.error();
+  auto state = std::make_unique<State>(params, search, options, fs, std::move(*window));
+  state->duration_s = duration_s;
+  state->grid = grid;
+  state->global_peak = global_peak;
   return PitchFileStream(std::move(state));
 }
 
@@ -573,22 +726,11 @@ Result<bool> PitchFileStream::Next(std::vector<PitchFrame>& out) {
   const int64_t k1 = std::min(grid.count, k0 + piece);
   const int64_t a = std::max<int64_t>(0, k0 - overlap);
   const int64_t b = std::min(grid.count, k1 + overlap);
-  const auto [need_from, need_to] = s.analyzer.Needs(grid, a, b, s.total);
-  while (!s.exhausted && s.offset + static_cast<int64_t>(s.samples.size()) < need_to) {
-    Result<bool> more = s.stream->Read(s.samples);
-    if (!more) return more.error();
-    s.exhausted = !*more;
-  }
-  if (s.offset + static_cast<int64_t>(s.samples.size()) < need_to) {
-    return MakeError(ErrorCode::kData, s.path, "", "the file changed while it was read");
-  }
-  if (need_from > s.offset) {
-    s.samples.erase(s.samples.begin(), s.samples.begin() + (need_from - s.offset));
-    s.offset = need_from;
-  }
-  s.analyzer.Analyze({s.samples.data(), s.offset, static_cast<int64_t>(s.samples.size()), s.total},
-                     s.global_peak, grid, a, b, s.analysis);
-  const std::vector<int> chosen = ChoosePath(s.analysis, s.params);
+  const auto [need_from, need_to] = s.analyzer.Needs(grid, a, b, s.window.total);
+  Result<SampleSpan> x = s.window.Hold(need_from, need_to);
+  if (!x) return x.error();
+  s.analyzer.Analyze(*x, s.global_peak, grid, a, b, s.analysis);
+  const std::vector<int> chosen = ChoosePath(s.analysis, s.search);
   AppendChosen(s.analysis, chosen, static_cast<size_t>(k0 - a), static_cast<size_t>(k1 - a), out);
   s.next = k1;
   return true;
@@ -607,6 +749,8 @@ Result<PitchTrack> TrackPitchFile(const std::string& path, const PitchParams& pa
   if (!stream) return stream.error();
   PitchTrack track;
   track.params = params;
+  track.search_floor_hz = stream->search_floor_hz();
+  track.search_ceiling_hz = stream->search_ceiling_hz();
   track.sample_rate = stream->sample_rate();
   track.duration_s = stream->duration_s();
   track.grid = stream->grid();

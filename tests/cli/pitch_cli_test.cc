@@ -68,6 +68,16 @@ TEST(PitchCliTest, OptionsAndFormats) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(ReadFile(json).find("\"floor_hz\":60.0"), std::string::npos);
   EXPECT_NE(ReadFile(json).find("\"time_step_s\":0.01"), std::string::npos);
+  // The speaker's range (150 Hz voice: 0.75 * 150 .. 1.5 * 150), or with --single-pass the
+  // range given.
+  EXPECT_NE(ReadFile(json).find("\"speaker_range\":true"), std::string::npos);
+  EXPECT_NE(ReadFile(json).find("\"search_floor_hz\":112."), std::string::npos) << ReadFile(json);
+  EXPECT_NE(ReadFile(json).find("\"search_ceiling_hz\":22"), std::string::npos);
+  r = RunCli({"pitch", wav, "-o", json, "--format", "json", "--floor", "60", "--single-pass"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(ReadFile(json).find("\"speaker_range\":false"), std::string::npos);
+  EXPECT_NE(ReadFile(json).find("\"search_floor_hz\":60.0"), std::string::npos);
+  EXPECT_NE(ReadFile(json).find("\"search_ceiling_hz\":600.0"), std::string::npos);
   r = RunCli({"pitch", wav, "-o", tier, "--format", "pitchtier"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(ReadFile(tier).find("Object class = \"PitchTier\""), std::string::npos);

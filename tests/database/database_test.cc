@@ -247,6 +247,27 @@ TEST(Database, TruncatedAndNewerFilesAreRefused) {
   EXPECT_TRUE(same.ok()) << same.error().ToString();
 }
 
+TEST(Database, VersionOneFilesAreReadAsBuiltWithoutTheSpeakerRange) {
+  const Database db = SyntheticDatabase(false);
+  ASSERT_TRUE(db.build().params.pitch.speaker_range);
+  auto drop_field = [](std::string& text) {
+    const std::string field = "\"speaker_range\": true,";
+    const size_t at = text.find(field);
+    ASSERT_NE(at, std::string::npos) << text;
+    text.erase(at, field.size());
+  };
+  // Format 1 did not record the field: its databases were built with Praat's single pass.
+  Result<Database> v1 = Load(Rewrite(db, kBuildSection, drop_field, 1));
+  ASSERT_TRUE(v1.ok()) << v1.error().ToString();
+  EXPECT_FALSE(v1->build().params.pitch.speaker_range);
+  EXPECT_EQ(v1->build().params.pitch.floor_hz, db.build().params.pitch.floor_hz);
+  // Format 2 must have it.
+  Result<Database> v2 = Load(Rewrite(db, kBuildSection, drop_field));
+  ASSERT_FALSE(v2.ok());
+  EXPECT_NE(v2.error().ToString().find("build.pitch.speaker_range"), std::string::npos)
+      << v2.error().ToString();
+}
+
 TEST(Database, StructuralDefectsAreReportedWithTheirLocation) {
   const Database db = SyntheticDatabase(false);
   struct Case {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <string>
 
 #include "headmotion/pitch/path_finder.h"
 #include "support/test_audio.h"
@@ -158,6 +159,45 @@ TEST(TrackerTest, IntensityFollowsLevel) {
   EXPECT_NEAR(a->frames[mid].intensity_db - b->frames[mid].intensity_db, 20.0, 0.1);
 }
 
+TEST(TrackerTest, SpeakerRangeNarrowsTheSearchToTheVoice) {
+  // A voice gliding 100 -> 160 Hz, tracked with Praat's default range 75-600 Hz.
+  auto f0 = [](double t) { return (t > 0.2 && t < 1.8) ? 100.0 + 60.0 * (t - 0.2) / 1.6 : 0.0; };
+  PitchParams single;
+  single.speaker_range = false;
+  PitchTrack praat = Track(f0, 16000, 2.0, 30.0, single);
+  PitchTrack track = Track(f0, 16000, 2.0, 30.0);
+  EXPECT_EQ(praat.search_floor_hz, 75.0);
+  EXPECT_EQ(praat.search_ceiling_hz, 600.0);
+  // The speaker's range holds the voice with a margin and little else: 0.75 Q1 = 86 Hz,
+  // 1.5 Q3 = 218 Hz.
+  EXPECT_NEAR(track.search_floor_hz, 0.75 * 115.0, 2.0);
+  EXPECT_NEAR(track.search_ceiling_hz, 1.5 * 145.0, 3.0);
+  // Frames stay on the grid of the floor the caller gave, and the voice is tracked as well.
+  ASSERT_EQ(track.frames.size(), praat.frames.size());
+  EXPECT_EQ(track.grid.first_time_s, praat.grid.first_time_s);
+  Agreement a = Score(track, f0, 0.03);
+  EXPECT_GT(a.voiced_share, 0.98);
+  EXPECT_GT(a.unvoiced_share, 0.98);
+  EXPECT_EQ(a.gross_share, 0.0);
+  EXPECT_LT(a.median_error, 0.01);
+}
+
+TEST(TrackerTest, SpeakerRangeNeedsAQuarterSecondOfVoice) {
+  PitchParams single;
+  single.speaker_range = false;
+  for (double voiced_s : {0.0, 0.15}) {
+    auto f0 = [voiced_s](double t) { return (t > 0.5 && t < 0.5 + voiced_s) ? 180.0 : 0.0; };
+    PitchTrack track = Track(f0, 16000, 1.5, 1e9);
+    PitchTrack praat = Track(f0, 16000, 1.5, 1e9, single);
+    EXPECT_EQ(track.search_floor_hz, 75.0) << voiced_s;
+    EXPECT_EQ(track.search_ceiling_hz, 600.0) << voiced_s;
+    ASSERT_EQ(track.frames.size(), praat.frames.size());
+    for (size_t k = 0; k < track.frames.size(); ++k) {
+      EXPECT_EQ(track.frames[k].f0_hz, praat.frames[k].f0_hz) << k;
+    }
+  }
+}
+
 TEST(TrackerTest, RejectsBadParametersAndShortOrLowRateAudio) {
   auto voice = MakeSignal(testing::SynthVoice(16000, 0.5, [](double) { return 120.0; }), 16000);
   PitchParams p;
@@ -239,21 +279,31 @@ TEST(PathFinderTest, TiesBreakTowardTheLowestIndex) {
 
 // --- Real utterances with laryngograph reference (FDA-UE): per-file accuracy floors. ---
 
-TEST(TrackerRealDataTest, FdaUeAccuracy) {
-  if (!testing::HaveShared()) GTEST_SKIP() << "shared data not present";
-  PitchParams params;
+struct FdaUeScore {
+  double frames = 0, voicing_errors = 0, both = 0, gross = 0;
+  double worst_vde = 0, worst_gpe = 0;  // Of one file.
+  std::string worst_vde_file, worst_gpe_file;
+  double vde() const { return voicing_errors / frames; }
+  double gpe() const { return gross / both; }
+};
+
+// Scores the tracker (range 60-500 Hz as in the published peer figures) frame by frame against
+// the laryngograph: reference frame k at k * 15 ms, the nearest tracker frame.
+FdaUeScore ScoreFdaUe(PitchParams params) {
   params.floor_hz = 60;
   params.ceiling_hz = 500;
-  double frames = 0, voicing_errors = 0, both = 0, gross = 0;
+  FdaUeScore score;
   for (const char* speaker : {"rl", "sb"}) {
     for (int i = 1; i <= 25; ++i) {
       char name[16];
       std::snprintf(name, sizeof name, "%s%03d", speaker, i);
       std::string base = testing::SharedPath(std::string("pitch/fda_ue/") + name);
       auto signal = audio::DecodeMono(base + ".wav");
-      ASSERT_TRUE(signal.ok()) << signal.error().ToString();
+      EXPECT_TRUE(signal.ok()) << signal.error().ToString();
+      if (!signal) return score;
       auto track = TrackPitch(*signal, params);
-      ASSERT_TRUE(track.ok());
+      EXPECT_TRUE(track.ok());
+      if (!track) return score;
       std::ifstream in(base + ".f0ref");
       double file_frames = 0, file_errors = 0, file_both = 0, file_gross = 0;
       const double step = track->grid.step_s, first = track->grid.first_time_s;
@@ -270,18 +320,43 @@ TEST(TrackerRealDataTest, FdaUeAccuracy) {
           if (std::abs(est / ref - 1) > 0.2) ++file_gross;
         }
       }
-      // Floors per file: the worst files here are creaky male endings (VDE up to 18 %).
-      EXPECT_LT(file_errors / file_frames, 0.20) << name;
-      EXPECT_LT(file_gross / std::max(file_both, 1.0), 0.08) << name;
-      frames += file_frames;
-      voicing_errors += file_errors;
-      both += file_both;
-      gross += file_gross;
+      if (file_errors / file_frames > score.worst_vde) {
+        score.worst_vde = file_errors / file_frames;
+        score.worst_vde_file = name;
+      }
+      if (file_gross / std::max(file_both, 1.0) > score.worst_gpe) {
+        score.worst_gpe = file_gross / std::max(file_both, 1.0);
+        score.worst_gpe_file = name;
+      }
+      score.frames += file_frames;
+      score.voicing_errors += file_errors;
+      score.both += file_both;
+      score.gross += file_gross;
     }
   }
-  // Over all 50 files (Praat ac on these: VDE 5.12 %, GPE 0.64 %).
-  EXPECT_LT(voicing_errors / frames, 0.0520);
-  EXPECT_LT(gross / both, 0.0070);
+  return score;
+}
+
+// Over all 50 files Praat (ac) scores VDE 5.12 %, GPE 0.64 %.
+TEST(TrackerRealDataTest, FdaUeAccuracyBeatsPraatWithTheSpeakerRange) {
+  if (!testing::HaveShared()) GTEST_SKIP() << "shared data not present";
+  const FdaUeScore s = ScoreFdaUe(PitchParams{});
+  EXPECT_LT(s.vde(), 0.0475);
+  EXPECT_LT(s.gpe(), 0.0060);
+  // The worst files are creaky male endings, voiced below the speaker's range.
+  EXPECT_LT(s.worst_vde, 0.25) << s.worst_vde_file;
+  EXPECT_LT(s.worst_gpe, 0.08) << s.worst_gpe_file;
+}
+
+TEST(TrackerRealDataTest, FdaUeAccuracyOfTheSinglePassIsPraats) {
+  if (!testing::HaveShared()) GTEST_SKIP() << "shared data not present";
+  PitchParams single;
+  single.speaker_range = false;
+  const FdaUeScore s = ScoreFdaUe(single);
+  EXPECT_LT(s.vde(), 0.0520);
+  EXPECT_LT(s.gpe(), 0.0070);
+  EXPECT_LT(s.worst_vde, 0.20) << s.worst_vde_file;
+  EXPECT_LT(s.worst_gpe, 0.08) << s.worst_gpe_file;
 }
 
 }  // namespace
@@ -308,6 +383,10 @@ TEST(TrackerRealDataTest, FileTrackedInPiecesAgreesWithTheWholeFile) {
     EXPECT_EQ(streamed->grid.count, whole->grid.count);
     EXPECT_DOUBLE_EQ(streamed->grid.first_time_s, whole->grid.first_time_s);
     EXPECT_DOUBLE_EQ(streamed->duration_s, whole->duration_s);
+    // Over a minute long: the speaker's range comes from pieces spread over the recording.
+    EXPECT_GT(whole->search_floor_hz, params.floor_hz);
+    EXPECT_EQ(streamed->search_floor_hz, whole->search_floor_hz);
+    EXPECT_EQ(streamed->search_ceiling_hz, whole->search_ceiling_hz);
     ASSERT_EQ(streamed->frames.size(), whole->frames.size());
     int64_t differ = 0;
     for (size_t k = 0; k < whole->frames.size(); ++k) {

@@ -42,7 +42,9 @@ namespace headmotion::database {
 
 // File identity: 8-byte magic and the format versions this build reads and writes.
 inline constexpr std::string_view kMagic{"HMDB\r\n\x1a\n", 8};
-inline constexpr uint32_t kFormatVersion = 1;
+// Version 2 records pitch.speaker_range; version 1 files were built without it (Praat's
+// single pass) and are read so.
+inline constexpr uint32_t kFormatVersion = 2;
 inline constexpr uint32_t kMinFormatVersion = 1;
 // The usual file extension.
 inline constexpr const char* kExtension = ".hmdb";

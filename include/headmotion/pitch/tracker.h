@@ -10,6 +10,9 @@
 //   2. FindPath (path_finder.h): a Viterbi path through the candidates that pays for
 //      voiced/unvoiced switches and octave jumps, scaled by the time step as Praat does.
 //
+// TrackPitch runs them over the range the user gives, or first finds the speaker's own range
+// within it (PitchParams::speaker_range).
+//
 //   pitch::PitchParams params;                   // Praat's defaults, 120 frames per second
 //   params.floor_hz = 60; params.ceiling_hz = 500;
 //   Result<pitch::PitchTrack> track = pitch::TrackPitch(signal, params);
@@ -27,7 +30,8 @@
 namespace headmotion::pitch {
 
 // Every default is Praat's "To Pitch (ac)" default except the time step, which matches the
-// 120 Hz motion frame rate of the head-motion database.
+// 120 Hz motion frame rate of the head-motion database, and the speaker range, a second pass
+// Praat does not make (speaker_range = false gives Praat's analysis).
 struct PitchParams {
   double time_step_s = 1.0 / 120.0;    // Frame interval (s).
   double floor_hz = 75.0;              // Lowest F0 considered; sets the window: 3 periods of it.
@@ -42,6 +46,14 @@ struct PitchParams {
   double voiced_unvoiced_cost = 0.14;  // For each voicing switch between consecutive frames.
   double periods_per_window = 3.0;     // Window length in periods of the floor.
   int interpolation_depth = 70;        // Sinc interpolation half-width (samples) at the peaks.
+  // Search the speaker's own range (De Looze & Hirst 2008): a first pass over [floor_hz,
+  // ceiling_hz] finds the quartiles Q1 and Q3 of the voiced F0, and the final pass searches
+  // [max(floor_hz, 0.75 Q1), min(ceiling_hz, 1.5 Q3)] with a window of periods_per_window
+  // periods of that floor, on the frame grid of floor_hz. A wide range fitted to a voice wastes
+  // candidates below and above it and, through the long window, blurs voicing onsets and
+  // offsets. The first pass reads at most 60 s, spread over the recording, and the range stays
+  // as given when it finds less than 0.25 s voiced. false: Praat's single pass.
+  bool speaker_range = true;
 
   // Checks ranges and that the ceiling lies below the Nyquist frequency of `sample_rate`.
   Status Validate(double sample_rate) const;
@@ -87,6 +99,8 @@ struct PitchTrack {
   FrameGrid grid;
   std::vector<PitchFrame> frames;
   PitchParams params;
+  double search_floor_hz = 0.0;    // The range the final pass searched: params' own, or the
+  double search_ceiling_hz = 0.0;  // speaker's within it (PitchParams::speaker_range).
   double sample_rate = 0.0;
   double duration_s = 0.0;
   // Filled only when TrackOptions::keep_candidates is set (for diagnostics).
@@ -99,8 +113,8 @@ struct TrackOptions {
   bool keep_candidates = false;
 };
 
-// Step 1 for every frame. Fails if the signal is shorter than one window or the parameters
-// do not fit the sample rate.
+// Step 1 for every frame, over params' range as given (one pass, whatever speaker_range says).
+// Fails if the signal is shorter than one window or the parameters do not fit the sample rate.
 Result<std::vector<FrameAnalysis>> AnalyzeFrames(const audio::Signal& signal,
                                                  const PitchParams& params, FrameGrid* grid);
 
@@ -111,8 +125,9 @@ Result<PitchTrack> TrackPitch(const audio::Signal& signal, const PitchParams& pa
 // How TrackPitchFile reads a file.
 struct FileTrackOptions {
   // Files up to this long (s) are decoded whole and tracked by TrackPitch. Longer ones are
-  // read twice as a stream (the first pass finds the length, mean and peak the analysis
-  // needs) and tracked in pieces, so that memory holds the samples of one piece, not of the
+  // read as a stream, twice or with speaker_range three times (the first reading finds the
+  // length, mean and peak the analysis needs, the second the speaker's range) and tracked in
+  // pieces, so that memory holds the samples of one piece, not of the
   // file: about 4 bytes per sample of piece_s + 2 overlap_s at the file's rate, plus the
   // 32-byte pitch frames (13.8 MB per hour at 120 frames per second).
   double whole_below_s = 600.0;
@@ -130,9 +145,9 @@ Result<PitchTrack> TrackPitchFile(const std::string& path, const PitchParams& pa
 
 // A file's pitch frames piece by piece, for callers that use them as they come (the streamed
 // reading of TrackPitchFile, whatever the file's length): Open reads the file once for its
-// length, mean and peak; each Next appends the frames of the next piece of
-// FileTrackOptions::piece_s, each the same as in the whole file's track (see TrackPitchFile).
-// Memory holds one piece's samples and frames. Errors name the file.
+// length, mean and peak, and with speaker_range once more for the first pass; each Next appends the
+// frames of the next piece of FileTrackOptions::piece_s, each the same as in the whole file's track
+// (see TrackPitchFile). Memory holds one piece's samples and frames. Errors name the file.
 class PitchFileStream {
  public:
   static Result<PitchFileStream> Open(const std::string& path, const PitchParams& params,
@@ -143,6 +158,8 @@ class PitchFileStream {
 
   const FrameGrid& grid() const;  // Every frame of the file.
   const PitchParams& params() const;
+  double search_floor_hz() const;  // As in PitchTrack.
+  double search_ceiling_hz() const;
   double sample_rate() const;
   double duration_s() const;
   int64_t next_frame() const;  // Grid index of the first frame the next call gives.
