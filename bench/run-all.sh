@@ -5,6 +5,7 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 b="$root/build/release/bench"
 echo "== pitch accuracy on FDA-UE (with Praat as peer)"; "$b/pitch_accuracy" --praat
 echo "== agreement with Praat on LibriVox"; "$b/pitch_agreement"
+echo "== agreement with Praat on LibriVox, single pass"; "$b/pitch_agreement" --single-pass
 echo "== frame autocorrelation by route and kernel"; "$b/autocorrelation_bench"
 echo "== speed against Praat"; "$root/bench/pitch_speed.sh"
 echo "== ball-head renderer, one core"; taskset -c 0 "$b/render_bench"

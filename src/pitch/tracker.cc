@@ -24,6 +24,19 @@ Error ParamError(const std::string& message) {
   return MakeError(ErrorCode::kInvalidArgument, message);
 }
 
+// Sum of term(i) over i in [0, n) in four running sums (i mod 4, the tail in the first), so
+// that the additions do not wait on each other.
+template <typename Term>
+double ChainedSum(int64_t n, Term&& term) {
+  double part[4] = {0.0, 0.0, 0.0, 0.0};
+  int64_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    for (int j = 0; j < 4; ++j) part[j] += term(i + j);
+  }
+  for (; i < n; ++i) part[0] += term(i);
+  return (part[0] + part[1]) + (part[2] + part[3]);
+}
+
 // The Hanning window of Boersma (1993) and its frame geometry at one sample rate:
 // window length 2 * half samples (a whole number of samples close to periods_per_window
 // periods of the floor), centred between samples half - 1 and half.
@@ -47,14 +60,7 @@ struct WindowShape {
   double LocalMean(const float* x) const {
     const float* from = x + half - half_period;
     const int count = 2 * half_period;
-    // Four running sums, so that the additions do not wait on each other.
-    double part[4] = {0.0, 0.0, 0.0, 0.0};
-    int i = 0;
-    for (; i + 4 <= count; i += 4) {
-      for (int j = 0; j < 4; ++j) part[j] += from[i + j];
-    }
-    for (; i < count; ++i) part[0] += from[i];
-    return ((part[0] + part[1]) + (part[2] + part[3])) / count;
+    return ChainedSum(count, [from](int64_t i) { return static_cast<double>(from[i]); }) / count;
   }
 
   int half = 0, n = 0, half_period = 0;
@@ -71,21 +77,13 @@ class FrameLevels {
   // Returns the local mean, which the correlation reuses.
   double Measure(const float* x, double global_peak, FrameAnalysis& out) const {
     const double mean = shape_.LocalMean(x);
-    // Four running sums, as in LocalMean (the window length is even, 2 * half).
-    double sums[4] = {0.0, 0.0, 0.0, 0.0};
     const float* w = shape_.window.data();
-    int k = 0;
-    for (; k + 4 <= shape_.n; k += 4) {
-      for (int j = 0; j < 4; ++j) {
-        const double v = x[k + j] - mean;
-        sums[j] += w[k + j] * v * v;
-      }
-    }
-    for (; k < shape_.n; ++k) {
-      const double v = x[k] - mean;
-      sums[0] += w[k] * v * v;
-    }
-    const double power = ((sums[0] + sums[1]) + (sums[2] + sums[3])) / shape_.sum;
+    const double power = ChainedSum(shape_.n,
+                                    [x, w, mean](int64_t k) {
+                                      const double v = x[k] - mean;
+                                      return w[k] * v * v;
+                                    }) /
+                         shape_.sum;
     // Local peak of the windowed frame within half a longest period of the centre.
     double peak = 0.0;
     int lo = std::max(0, shape_.half - shape_.half_period);
@@ -414,27 +412,16 @@ struct SignalLevels {
   float lo = 0.0f, hi = 0.0f;
 };
 
-// Levels of x[0, n) added to `levels` (whose extremes start at the first sample seen). Four
-// running sums, so that the additions do not wait on each other.
+// Levels of x[0, n) added to `levels` (whose extremes start at the first sample seen).
 SignalLevels MeasureLevels(const float* x, int64_t n, SignalLevels levels = {}, bool first = true) {
   if (n <= 0) return levels;
   if (first) levels.lo = levels.hi = x[0];
-  double part[4] = {0.0, 0.0, 0.0, 0.0};
   float lo = levels.lo, hi = levels.hi;
-  int64_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    for (int j = 0; j < 4; ++j) {
-      part[j] += x[i + j];
-      lo = std::min(lo, x[i + j]);
-      hi = std::max(hi, x[i + j]);
-    }
-  }
-  for (; i < n; ++i) {
-    part[0] += x[i];
+  levels.sum += ChainedSum(n, [x, &lo, &hi](int64_t i) {
     lo = std::min(lo, x[i]);
     hi = std::max(hi, x[i]);
-  }
-  levels.sum += (part[0] + part[1]) + (part[2] + part[3]);
+    return static_cast<double>(x[i]);
+  });
   levels.lo = lo;
   levels.hi = hi;
   return levels;

@@ -49,10 +49,11 @@ struct PitchParams {
   // Search the speaker's own range (De Looze & Hirst 2008): a first pass over [floor_hz,
   // ceiling_hz] finds the quartiles Q1 and Q3 of the voiced F0, and the final pass searches
   // [max(floor_hz, 0.75 Q1), min(ceiling_hz, 1.5 Q3)] with a window of periods_per_window
-  // periods of that floor, on the frame grid of floor_hz. A wide range fitted to a voice wastes
-  // candidates below and above it and, through the long window, blurs voicing onsets and
-  // offsets. The first pass reads at most 60 s, spread over the recording, and the range stays
-  // as given when it finds less than 0.25 s voiced. false: Praat's single pass.
+  // periods of that floor, on the frame grid of floor_hz. A range wide enough for any voice
+  // lets candidates an octave below or above this one compete and, through its long window,
+  // blurs voicing onsets and offsets. The first pass reads at most 60 s, spread over the
+  // recording, and the range stays as given when it finds less than 0.25 s voiced. false:
+  // Praat's single pass.
   bool speaker_range = true;
 
   // Checks ranges and that the ceiling lies below the Nyquist frequency of `sample_rate`.
