@@ -8,7 +8,9 @@
 #include <iostream>
 #include <memory>
 
+#include "cli_args.h"
 #include "command.h"
+#include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 #include "headmotion/corpus/manifest.h"
 #include "headmotion/database/build.h"
@@ -34,8 +36,17 @@ struct DbArgs {
 
 int RunBuild(const DbArgs& args) {
   const auto start = std::chrono::steady_clock::now();
+  cli::SetSubject(args.manifest);
   Result<corpus::Manifest> manifest = corpus::ReadManifest(args.manifest);
   if (!manifest) return cli::ReportError(manifest.error());
+  std::vector<FileUse> files = {{args.manifest, "the manifest", false}};
+  for (const corpus::Take& t : manifest->takes) {
+    files.push_back({t.audio_path, "the audio of take " + t.id, false});
+    files.push_back({t.motion_path, "the motion of take " + t.id, false});
+  }
+  files.push_back({args.output, "the database output (-o)", true});
+  if (int refused = cli::CheckFiles(files)) return refused;
+  if (Status ok = CheckWritable(args.output); !ok) return cli::ReportError(ok.error());
   database::BuildParams params;
   params.mirror = !args.no_mirror;
   database::BuildOptions options;
@@ -94,7 +105,7 @@ HM_REGISTER_COMMAND(db, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   args->build->add_option("--exclude", args->exclude, "Leave out these take ids");
   args->build->add_flag("--no-mirror", args->no_mirror, "Do not add mirrored copies of the takes");
   args->build->add_option("-j,--jobs", args->jobs, "Analysis threads (0 = one per core)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(headmotion::cli::WholeNumber(0, 4096));
   args->build->add_flag("-q,--quiet", args->quiet, "No progress and no summary line");
   args->info = db->add_subcommand("info", "Describe a motion database");
   args->info->add_option("database", args->database,

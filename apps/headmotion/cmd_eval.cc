@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli_args.h"
 #include "command.h"
 #include "headmotion/core/text.h"
 #include "headmotion/evaluation/evaluate.h"
@@ -41,6 +42,15 @@ Status PrepareFolder(const std::string& dir) {
 }
 
 int Run(const EvalArgs& args) {
+  namespace fs = std::filesystem;
+  std::vector<FileUse> files = {{args.request.manifest, "the manifest", false}};
+  if (!args.request.db_manifest.empty()) {
+    files.push_back({args.request.db_manifest, "the --db-manifest", false});
+  }
+  for (const char* name : {"report.json", "report.md"}) {
+    files.push_back({(fs::path(args.output) / name).string(), "the report", true});
+  }
+  if (int refused = cli::CheckFiles(files)) return refused;
   Status ready = PrepareFolder(args.output);
   if (!ready) return cli::ReportError(ready.error());
   evaluation::EvalParams params;
@@ -86,14 +96,14 @@ HM_REGISTER_COMMAND(eval, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   sub->add_option("--db-manifest", args->request.db_manifest,
                   "Build the databases from this manifest's takes (default: MANIFEST)");
   sub->add_option("--seeds", args->seeds, "Seeds per random system and headmotion variant")
-      ->check(CLI::Range(1, 100))
+      ->check(headmotion::cli::WholeNumber(1, 100))
       ->capture_default_str();
   sub->add_option("--write-motion", args->request.write_motion_dir,
                   "Write every system's motion as head-track CSV to DIR/<take>/<system>.csv");
   sub->add_option("--synthesis-param", args->synthesis_params,
                   "Override a synthesis default, NAME=VALUE (e.g. match.phrases=0); repeatable");
   sub->add_option("-j,--jobs", args->jobs, "Threads over held-out takes (0 = one per core)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(headmotion::cli::WholeNumber(0, 4096));
   sub->add_option("-o,--output", args->output, "Report folder")->required();
   sub->add_flag("-q,--quiet", args->quiet, "No progress and no summary line");
   return [args] { return Run(*args); };

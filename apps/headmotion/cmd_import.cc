@@ -5,7 +5,9 @@
 #include <iostream>
 #include <memory>
 
+#include "cli_args.h"
 #include "command.h"
+#include "headmotion/core/atomic_file.h"
 #include "export_options.h"
 #include "headmotion/core/text.h"
 #include "headmotion/corpus/manifest.h"
@@ -23,17 +25,36 @@ struct ImportArgs {
   std::string output;
 };
 
-Result<motion::HeadTrack> ImportTake(const std::string& manifest_path, const std::string& id) {
+std::string TakeIds(const corpus::Manifest& manifest) {
+  std::string ids;
+  for (const corpus::Take& t : manifest.takes) ids += (ids.empty() ? "" : ", ") + t.id;
+  return ids;
+}
+
+Result<motion::HeadTrack> ImportTake(const std::string& manifest_path, const std::string& id,
+                                     const std::string& output) {
   Result<corpus::Manifest> manifest = corpus::ReadManifest(manifest_path);
   if (!manifest) return manifest.error();
   const corpus::Take* take = manifest->Find(id);
   if (!take) {
-    std::string ids;
-    for (const corpus::Take& t : manifest->takes) ids += (ids.empty() ? "" : ", ") + t.id;
     return MakeError(ErrorCode::kNotFound, manifest_path, "",
-                     "no take '" + id + "' (takes: " + ids + ")");
+                     "no take '" + id + "' (takes: " + TakeIds(*manifest) + ")");
   }
+  HM_RETURN_IF_ERROR(CheckDistinctFiles({{manifest_path, "the manifest", false},
+                                         {take->motion_path, "the take's motion", false},
+                                         {output, "the output (-o)", true}}));
+  HM_RETURN_IF_ERROR(CheckWritable(output));
   return corpus::ImportTakeMotion(*manifest, *take);
+}
+
+// A corpus manifest given without --take: ask for the take rather than fail on its format.
+Status RefuseManifestWithoutTake(const std::string& path) {
+  if (!EndsWith(ToLower(path), ".json")) return Status::Ok();
+  Result<corpus::Manifest> manifest = corpus::ReadManifest(path);
+  if (!manifest) return Status::Ok();  // Not a manifest: the motion readers say what it is.
+  return MakeError(ErrorCode::kInvalidArgument, path, "",
+                   "is a corpus manifest: name the take to import with --take ID (takes: " +
+                       TakeIds(*manifest) + ")");
 }
 
 int Run(const ImportArgs& args) {
@@ -48,9 +69,19 @@ int Run(const ImportArgs& args) {
     if (!by_extension) return ReportError(by_extension.error());
     format = *by_extension;
   }
+  if (int refused = CheckFiles({{args.motion.input, "the input", false},
+                                 {args.output, "the output (-o)", true}})) {
+    return refused;
+  }
+  if (args.take.empty()) {
+    if (Status ok = CheckWritable(args.output); !ok) return ReportError(ok.error());
+    if (Status ok = RefuseManifestWithoutTake(args.motion.input); !ok) {
+      return ReportError(ok.error());
+    }
+  }
   Result<motion::HeadTrack> track = args.take.empty()
                                         ? motion::ImportHeadTrack(args.motion.input, *options)
-                                        : ImportTake(args.motion.input, args.take);
+                                        : ImportTake(args.motion.input, args.take, args.output);
   if (!track) return ReportError(track.error());
   Status written = motion::WriteHeadTrack(*track, args.output, format, *export_options);
   if (!written) return ReportError(written.error());
@@ -59,8 +90,9 @@ int Run(const ImportArgs& args) {
   if (args.output != "-") {
     std::cout << "imported " << track->size() << " frames (" << FormatDouble(track->fps, 6)
               << " fps, " << FormatDouble(track->duration_s(), 6) << " s) of " << track->info.format
-              << " head motion, head " << track->info.head << " relative to "
-              << track->info.reference << " -> " << args.output << " ("
+              << " head motion, head " << EscapeForTerminal(track->info.head) << " relative to "
+              << EscapeForTerminal(track->info.reference) << " -> " << EscapeForTerminal(args.output)
+              << " ("
               << motion::OutputFormatName(format) << ")\n";
   }
   return 0;

@@ -25,9 +25,9 @@ void PrintItems(const motion::InspectReport& report) {
   std::cout << label << report.items.size() << " (* = head candidate)\n";
   std::string line = "  ";
   for (size_t i = 0; i < report.items.size(); ++i) {
-    const std::string& item = report.items[i];
+    const std::string item = EscapeForTerminal(report.items[i]);  // Names from the file.
     bool head = false;
-    for (const std::string& h : report.head_items) head = head || h == item;
+    for (const std::string& h : report.head_items) head = head || h == report.items[i];
     std::string word = item + (head ? "*" : "") + (i + 1 < report.items.size() ? "," : "");
     if (line.size() + word.size() + 1 > 100 && line.size() > 2) {
       std::cout << line << "\n";
@@ -44,7 +44,7 @@ int Run(const MotionArgs& args) {
   Result<motion::InspectReport> report = motion::InspectMotionFile(args.input, *options);
   if (!report) return ReportError(report.error());
   const motion::InspectReport& r = *report;
-  std::cout << "file:     " << args.input << "\n";
+  std::cout << "file:     " << EscapeForTerminal(args.input) << "\n";
   std::cout << "format:   " << r.format << "\n";
   std::cout << "frames:   " << r.frames << "\n";
   if (r.fps > 0.0) {
@@ -72,7 +72,7 @@ int Run(const MotionArgs& args) {
   }
   if (!r.notes.empty()) {
     std::cout << "notes:\n";
-    for (const std::string& note : r.notes) std::cout << "  - " << note << "\n";
+    for (const std::string& note : r.notes) std::cout << "  - " << EscapeForTerminal(note) << "\n";
   }
   return 0;
 }

@@ -4,7 +4,9 @@
 // searching the speaker's own range within floor-ceiling unless --single-pass.
 #include <memory>
 
+#include "cli_args.h"
 #include "command.h"
+#include "headmotion/core/atomic_file.h"
 #include "headmotion/audio/decode.h"
 #include "headmotion/pitch/pitch_io.h"
 #include "headmotion/pitch/tracker.h"
@@ -25,8 +27,15 @@ int Run(const PitchArgs& args) {
   if (!format) return cli::ReportError(format.error());
   pitch::PitchParams params = args.params;
   params.speaker_range = !args.single_pass;
-  auto track = pitch::TrackPitchFile(args.audio, params);
-  if (!track) return cli::ReportError(track.error().InFile(args.audio));
+  if (int refused = cli::CheckFiles({{args.audio, "the audio input", false},
+                                     {args.output, "the pitch output (-o)", true}})) {
+    return refused;
+  }
+  if (Status ok = CheckWritable(args.output); !ok) return cli::ReportError(ok.error());
+  Result<ReadableInput> audio = cli::OpenAudioArgument(args.audio);
+  if (!audio) return cli::ReportError(audio.error());
+  auto track = pitch::TrackPitchFile(audio->path(), params);
+  if (!track) return cli::ReportError(audio->Attribute(track.error().InFile(audio->path())));
   if (track->voiced_count() == 0) {
     cli::ReportWarning(args.audio + ": no voiced speech found; every frame is unvoiced");
   }
@@ -41,11 +50,14 @@ HM_REGISTER_COMMAND(pitch, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   auto args = std::make_shared<PitchArgs>();
   auto* sub = app.add_subcommand("pitch", "Extract the pitch (F0) contour of a recording");
   sub->add_option("audio", args->audio, "Speech recording (WAV, FLAC, Ogg, MP3, ...)")->required();
-  sub->add_option("-o,--output", args->output, "Output file ('-' = stdout)");
+  sub->add_option("-o,--output", args->output,
+                  "Output file ('-' = stdout); an existing file is replaced atomically, a "
+                  "read-only one never");
   sub->add_option("--floor", args->params.floor_hz, "Pitch floor in Hz")->capture_default_str();
   sub->add_option("--ceiling", args->params.ceiling_hz, "Pitch ceiling in Hz")
       ->capture_default_str();
   sub->add_option("--time-step", args->params.time_step_s, "Frame interval in seconds")
+      ->check(headmotion::cli::Number(1e-4, 1))
       ->capture_default_str();
   sub->add_option("--format", args->format, "csv, json or pitchtier")
       ->check(CLI::IsMember({"csv", "json", "pitchtier"}))
@@ -56,7 +68,9 @@ HM_REGISTER_COMMAND(pitch, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   sub->add_option("--octave-jump-cost", args->params.octave_jump_cost)->capture_default_str();
   sub->add_option("--voiced-unvoiced-cost", args->params.voiced_unvoiced_cost)
       ->capture_default_str();
-  sub->add_option("--max-candidates", args->params.max_candidates)->capture_default_str();
+  sub->add_option("--max-candidates", args->params.max_candidates)
+      ->check(headmotion::cli::WholeNumber(2, 100))
+      ->capture_default_str();
   sub->add_flag("--single-pass", args->single_pass,
                 "Search the whole floor-ceiling range in one pass, as Praat does, instead of "
                 "first finding the speaker's own range within it");

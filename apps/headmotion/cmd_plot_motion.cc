@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 
+#include "cli_args.h"
 #include "command.h"
 #include "headmotion/audio/decode.h"
 #include "headmotion/motion/import.h"
@@ -28,6 +29,10 @@ int Run(const PlotMotionArgs& args) {
   // The output name is checked first so that a wrong extension costs no analysis.
   auto format = prosody::ImageFormatFromPath(args.output);
   if (!format) return ReportError(format.error());
+  std::vector<FileUse> files = {{args.motion, "the motion input", false},
+                                {args.output, "the figure (-o)", true}};
+  if (!args.audio.empty()) files.push_back({args.audio, "the audio (--audio)", false});
+  if (int refused = CheckFiles(files)) return refused;
   Result<motion::HeadTrack> track = motion::ImportHeadTrack(args.motion, {});
   if (!track) return ReportError(track.error().InFile(args.motion));
   std::optional<prosody::Segmentation> segmentation;

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "cli_args.h"
 #include "command.h"
 #include "headmotion/audio/decode.h"
 #include "headmotion/pitch/tracker.h"
@@ -22,6 +23,10 @@ int Run(const PlotPitchArgs& args) {
   // The output name is checked first so that a wrong extension costs no analysis.
   auto format = prosody::ImageFormatFromPath(args.output);
   if (!format) return cli::ReportError(format.error());
+  if (int refused = cli::CheckFiles({{args.audio, "the audio input", false},
+                                     {args.output, "the figure (-o)", true}})) {
+    return refused;
+  }
   auto signal = audio::DecodeMono(args.audio);
   if (!signal) return cli::ReportError(signal.error());
   auto track = pitch::TrackPitch(*signal, args.params);

@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 
+#include "cli_args.h"
 #include "command.h"
 #include "headmotion/core/text.h"
 #include "headmotion/motion/import.h"
@@ -37,9 +39,13 @@ Status ParseSize(const std::string& text, int* width, int* height) {
     w = ParseInt(parts[0]);
     h = ParseInt(parts[1]);
   }
-  if (!w || !h || *w <= 0 || *h <= 0 || *w > 16384 || *h > 16384) {
+  if (!w || !h || *w <= 0 || *h <= 0) {
     return MakeError(ErrorCode::kInvalidArgument,
                      "--size '" + text + "' must be WIDTHxHEIGHT in pixels, e.g. 640x480");
+  }
+  if (*w > 16384 || *h > 16384) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "--size '" + text + "' is too large: width and height are at most 16384");
   }
   *width = static_cast<int>(*w);
   *height = static_cast<int>(*h);
@@ -58,12 +64,21 @@ int Run(const RenderArgs& args) {
                                      " labels for " + std::to_string(args.motions.size()) +
                                      " motion files (give one per file)"));
   }
-  if (args.fps < 0.0) {
-    return ReportError(MakeError(ErrorCode::kInvalidArgument, "--fps must be positive"));
+  std::vector<FileUse> files;
+  for (const std::string& m : args.motions) files.push_back({m, "a motion input", false});
+  if (!args.audio.empty()) files.push_back({args.audio, "the audio (--audio)", false});
+  files.push_back({args.output, "the output (-o)", true});
+  if (int refused = CheckFiles(files)) return refused;
+  // A pipe or device as audio is read once (ffmpeg and the decoder both read it).
+  std::optional<ReadableInput> audio;
+  if (!args.audio.empty()) {
+    Result<ReadableInput> opened = OpenAudioArgument(args.audio);
+    if (!opened) return ReportError(opened.error());
+    audio.emplace(std::move(*opened));
   }
   options.fps = args.fps;
   options.labels = args.labels;
-  options.audio_path = args.audio;
+  options.audio_path = audio ? audio->path() : std::string();
   options.crf = args.crf;
   options.preset = args.preset;
   options.ffmpeg = args.ffmpeg;
@@ -77,7 +92,7 @@ int Run(const RenderArgs& args) {
     // A still: the frame at --time.
     Result<render::Image> image =
         render::RenderStill(std::move(tracks), args.still_time_s, options);
-    if (!image) return ReportError(image.error());
+    if (!image) return ReportError(audio ? audio->Attribute(image.error()) : image.error());
     Status written = render::WritePng(*image, args.output);
     if (!written) return ReportError(written.error());
     return 0;
@@ -94,7 +109,7 @@ int Run(const RenderArgs& args) {
   }
   Result<render::VideoReport> report = render::WriteVideo(std::move(tracks), args.output, options);
   if (progress) std::fprintf(stderr, "\r\033[K");
-  if (!report) return ReportError(report.error());
+  if (!report) return ReportError(audio ? audio->Attribute(report.error()) : report.error());
   std::cout << "rendered " << report->frames << " frames (" << FormatDouble(report->fps, 6)
             << " fps, " << FormatDouble(report->duration_s, 6) << " s, " << report->width << "x"
             << report->height << (report->has_audio ? ", with audio" : ", no audio") << ") -> "
@@ -123,8 +138,10 @@ HM_REGISTER_COMMAND(render, [](CLI::App& app) -> headmotion::cli::CommandRunner 
       ->delimiter(',');
   sub->add_option("--size", args->size,
                   "Frame size WxH, even (default 640x480 for one track, 480N x 480 for N)");
-  sub->add_option("--fps", args->fps, "Frame rate (default: the first track's)");
+  sub->add_option("--fps", args->fps, "Frame rate (default: the first track's)")
+      ->check(headmotion::cli::Number(0.1, 1000));
   sub->add_option("--crf", args->crf, "H.264 quality, 0 - 51 (lower is better)")
+      ->check(headmotion::cli::WholeNumber(0, 51))
       ->capture_default_str();
   sub->add_option("--preset", args->preset, "x264 speed preset")->capture_default_str();
   sub->add_option("--ffmpeg", args->ffmpeg, "The ffmpeg program (name on PATH or path)")

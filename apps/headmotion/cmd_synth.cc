@@ -17,6 +17,7 @@
 #include <optional>
 #include <set>
 
+#include "cli_args.h"
 #include "command.h"
 #include "export_options.h"
 #include "headmotion/audio/decode.h"
@@ -198,6 +199,14 @@ int Run(const SynthArgs& args) {
     if (!found) return cli::ReportError(found.error());
     db_path = *found;
   }
+  // No output may be an input or another output (before the database is even opened).
+  std::vector<FileUse> files = {{db_path, "the database", false}};
+  for (const Job& j : *jobs) files.push_back({j.audio, "the audio input", false});
+  for (const Job& j : *jobs) {
+    files.push_back({j.output, "the motion output", true});
+    if (!j.explain.empty()) files.push_back({j.explain, "the --explain output", true});
+  }
+  if (int refused = cli::CheckFiles(files)) return refused;
   Result<database::Database> db = database::Database::Open(db_path);
   if (!db) return cli::ReportError(db.error());
   const bool batch = jobs->size() > 1;
@@ -247,12 +256,19 @@ int Run(const SynthArgs& args) {
   ParallelFor(
       jobs->size(), args.jobs,
       [&](size_t i) {
-        const Job& job = (*jobs)[i];
+        Job job = (*jobs)[i];
         synthesis::SynthesisParams p = params;
         p.output.seed = job.seed;
+        // A pipe or device is read once into a temporary file; errors name the argument.
+        Result<ReadableInput> audio = cli::OpenAudioArgument(job.audio);
+        if (!audio) {
+          errors[i] = audio.error();
+          return;
+        }
+        job.audio = audio->path();
         Result<synthesis::Explanation> r = SynthesizeJob(job, *db, p, options, *export_options);
         if (!r) {
-          errors[i] = r.error();
+          errors[i] = audio->Attribute(r.error());
           return;
         }
         Status written = Status::Ok();
@@ -298,18 +314,25 @@ int Run(const SynthArgs& args) {
 HM_REGISTER_COMMAND(synth, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   auto args = std::make_shared<SynthArgs>();
   auto* sub = app.add_subcommand("synth", "Synthesise head motion for speech recordings");
-  sub->add_option("audio", args->inputs, "Speech recordings or folders of them")->required();
+  sub->add_option("audio", args->inputs,
+                  "Speech recordings or folders of them (a pipe or /dev/stdin works too)")
+      ->required();
   sub->add_option("-o,--output", args->output,
-                  "Motion file to write (.bvh, .csv, .json, .gltf, .glb); a folder with several "
-                  "inputs or variants");
+                  "Motion file to write (.bvh, .csv, .json, .gltf, .glb; default STEM.bvh in the "
+                  "current folder); a folder with several inputs or variants. An existing file "
+                  "is replaced atomically, a read-only one never");
   sub->add_option("--db", args->database, "Motion database (default: the built-in one)");
-  sub->add_option("--fps", args->fps, "Output frame rate")->capture_default_str();
+  sub->add_option("--fps", args->fps, "Output frame rate")
+      ->check(headmotion::cli::Number(1, 1000))
+      ->capture_default_str();
   sub->add_option("--seed", args->seed, "0: the best path; other values: other plausible motion")
+      ->check(headmotion::cli::Unsigned64())
       ->capture_default_str();
   sub->add_option("--variants", args->variants, "Write this many variants (seeds S, S+1, ...)")
-      ->check(CLI::Range(1, 1000))
+      ->check(headmotion::cli::WholeNumber(1, 1000))
       ->capture_default_str();
   sub->add_option("--intensity", args->intensity, "Scale the motion around the neutral pose")
+      ->check(headmotion::cli::Number(0, 10))
       ->capture_default_str();
   sub->add_flag("--still", args->still, "Write a still head");
   headmotion::cli::AddExportOptions(sub, &args->export_args);
@@ -319,7 +342,7 @@ HM_REGISTER_COMMAND(synth, [](CLI::App& app) -> headmotion::cli::CommandRunner {
                   "Output format in batch mode: bvh, csv, json, gltf, glb")
       ->capture_default_str();
   sub->add_option("-j,--jobs", args->jobs, "Parallel files (0 = one per core)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(headmotion::cli::WholeNumber(0, 4096));
   sub->add_flag("-q,--quiet", args->quiet, "No progress and no summary line");
   return [args] { return Run(*args); };
 });

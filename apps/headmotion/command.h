@@ -36,8 +36,11 @@ struct CommandRegistrar {
 
 // Prints "headmotion: error: <error>" on stderr; returns the exit code for the error.
 int ReportError(const Error& error);
-// Prints "headmotion: warning: <message>" on stderr.
+// Prints "headmotion: warning: <message>" on stderr (control characters escaped).
 void ReportWarning(const std::string& message);
+// The file the command is working on, named by the message of an out-of-memory failure (the
+// one failure that carries no Error); set by commands as they move from file to file.
+void SetSubject(const std::string& subject);
 
 }  // namespace headmotion::cli
 

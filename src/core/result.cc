@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "headmotion/core/text.h"
+
 namespace headmotion {
 
 const char* ErrorCodeName(ErrorCode code) {
@@ -32,7 +34,8 @@ std::string Error::ToString() const {
   if (!file.empty()) out += file + ": ";
   if (!location.empty()) out += location + ": ";
   out += message;
-  return out;
+  // Names and values quoted from input may hold control characters: one line, always.
+  return EscapeForTerminal(out);
 }
 
 Error Error::InFile(const std::string& path) const {

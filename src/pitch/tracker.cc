@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/large_buffer.h"
+#include "headmotion/core/text.h"
 #include "headmotion/pitch/path_finder.h"
 #include "pitch/autocorrelation.h"
 
@@ -350,6 +351,20 @@ int64_t PitchTrack::voiced_count() const {
 
 namespace {
 
+// Frames are held in memory (with their candidates while the path is searched): a grid of
+// more frames than this comes from an absurd time step, refused before any allocation.
+constexpr double kMaxFrames = 20e6;  // 46 hours at 120 frames per second.
+
+Status CheckFrameCount(double duration_s, const PitchParams& params) {
+  const double frames = duration_s / params.time_step_s;
+  if (frames <= kMaxFrames) return Status::Ok();
+  return MakeError(ErrorCode::kInvalidArgument,
+                   "a time step of " + FormatDouble(params.time_step_s, 6) + " s gives " +
+                       FormatDouble(frames, 3) + " frames for " + FormatDouble(duration_s, 6) +
+                       " s of audio, more than the limit of 20 million (use a time step of at "
+                       "least " + FormatDouble(duration_s / kMaxFrames, 3) + " s)");
+}
+
 Error TooShort(double duration_s, const PitchParams& params) {
   return MakeError(ErrorCode::kData, "audio is " + std::to_string(duration_s) +
                                          " s long, shorter than one pitch analysis window (" +
@@ -567,6 +582,7 @@ struct WholeSignal {
 Result<WholeSignal> Prepare(const audio::Signal& signal, const PitchParams& params) {
   HM_RETURN_IF_ERROR(params.Validate(signal.sample_rate));
   const auto n = static_cast<int64_t>(signal.samples.size());
+  HM_RETURN_IF_ERROR(CheckFrameCount(signal.duration_s(), params));
   WholeSignal whole;
   whole.grid = MakeFrameGrid(signal.duration_s(), params.window_s(), params.time_step_s);
   if (whole.grid.count == 0) return TooShort(signal.duration_s(), params);
@@ -676,6 +692,9 @@ Result<PitchFileStream> PitchFileStream::Open(const std::string& path, const Pit
   }
   const double mean = levels.sum / static_cast<double>(std::max<int64_t>(total, 1));
   const double duration_s = static_cast<double>(total) / fs;
+  if (Status frames = CheckFrameCount(duration_s, params); !frames) {
+    return frames.error().InFile(path);
+  }
   const FrameGrid grid = MakeFrameGrid(duration_s, params.window_s(), params.time_step_s);
   if (grid.count == 0) return TooShort(duration_s, params).InFile(path);
   const double global_peak = GlobalPeak(mean, levels.lo, levels.hi);

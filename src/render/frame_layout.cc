@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "headmotion/core/text.h"
 #include "render/overlay.h"
 
 namespace headmotion::render {
@@ -143,7 +144,7 @@ Result<TrackPoses> TrackPoses::Create(std::vector<motion::HeadTrack> tracks, dou
   if (!std::isfinite(fps) || fps > 1000.0) {
     return MakeError(
         ErrorCode::kInvalidArgument,
-        "frame rate must be > 0 and at most 1000 fps (got " + std::to_string(fps) + ")");
+        "frame rate must be > 0 and at most 1000 fps (got " + FormatDouble(fps, 6) + ")");
   }
   TrackPoses poses;
   poses.fps_ = fps;

@@ -100,6 +100,9 @@ Status Subprocess::Start(const std::string& executable, const std::vector<std::s
                      std::string("cannot start: ") + std::strerror(rc));
   }
   pid_ = pid;
+  // SIGINT / SIGTERM of this process end the child too: it runs in its own process group,
+  // out of reach of a terminal's Ctrl-C, and would otherwise finish writing its output.
+  kill_on_interrupt_ = std::make_unique<KillOnInterrupt>(pid);
   input_fd_ = input[1];
   // Non-blocking, so that a child that stops reading is noticed by the timeout in Write.
   fcntl(input_fd_, F_SETFL, fcntl(input_fd_, F_GETFL) | O_NONBLOCK);
@@ -178,6 +181,7 @@ Result<int> Subprocess::Finish(double timeout_s) {
     usleep(5000);
   }
   pid_ = -1;
+  kill_on_interrupt_.reset();
   JoinReader();
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
@@ -194,6 +198,7 @@ void Subprocess::Kill() {
   while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
   }
   pid_ = -1;
+  kill_on_interrupt_.reset();
   JoinReader();
 }
 

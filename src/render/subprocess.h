@@ -13,10 +13,12 @@
 
 #include <sys/types.h>
 
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "headmotion/core/file_safety.h"
 #include "headmotion/core/result.h"
 
 namespace headmotion::render {
@@ -56,6 +58,7 @@ class Subprocess {
   void JoinReader();
 
   pid_t pid_ = -1;
+  std::unique_ptr<KillOnInterrupt> kill_on_interrupt_;
   int input_fd_ = -1;
   std::thread reader_;
   std::string error_output_;

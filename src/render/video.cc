@@ -12,6 +12,7 @@
 #include <filesystem>
 
 #include "headmotion/audio/decode.h"
+#include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 #include "render/subprocess.h"
 
@@ -20,67 +21,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The temporary output beside the target; removed unless Keep() renamed it into place.
-class TempOutput {
- public:
-  TempOutput() = default;
-  TempOutput(const TempOutput&) = delete;
-  TempOutput& operator=(const TempOutput&) = delete;
-  ~TempOutput() {
-    if (!path_.empty()) std::remove(path_.c_str());
-  }
-
-  Status Create(const std::string& target) {
-    fs::path t(target);
-    fs::path dir = t.has_parent_path() ? t.parent_path() : fs::path(".");
-    std::string pattern = (dir / ("." + t.filename().string() + ".XXXXXX.mp4")).string();
-    std::vector<char> buffer(pattern.begin(), pattern.end());
-    buffer.push_back('\0');
-    const int fd = mkstemps(buffer.data(), 4);
-    if (fd < 0) {
-      return MakeError(ErrorCode::kIo, target, "",
-                       std::string("cannot write: ") + std::strerror(errno));
-    }
-    // mkstemps makes the file private; give it the permissions a new file would get.
-    const mode_t mask = umask(0);
-    umask(mask);
-    fchmod(fd, 0666 & ~mask);
-    close(fd);
-    path_ = buffer.data();
-    return Status::Ok();
-  }
-
-  Status Keep(const std::string& target) {
-    if (std::rename(path_.c_str(), target.c_str()) != 0) {
-      return MakeError(ErrorCode::kIo, target, "",
-                       std::string("cannot rename into place: ") + std::strerror(errno));
-    }
-    path_.clear();
-    return Status::Ok();
-  }
-
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
-
 Status CheckOutputPath(const std::string& path) {
-  std::error_code ec;
   if (!EndsWith(ToLower(path), ".mp4")) {
     return MakeError(ErrorCode::kInvalidArgument, path, "",
                      "unsupported video format (the name must end in .mp4)");
   }
-  if (fs::is_directory(path, ec)) {
-    return MakeError(ErrorCode::kInvalidArgument, path, "", "is a directory, not a file");
-  }
-  fs::path target(path);
-  fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  if (!fs::is_directory(dir, ec)) {
-    return MakeError(ErrorCode::kIo, path, "",
-                     "cannot write: folder " + dir.string() + " does not exist");
-  }
-  return Status::Ok();
+  return CheckWritable(path);
 }
 
 Status CheckOptions(const VideoOptions& options, size_t tracks, int width, int height) {
@@ -197,8 +143,9 @@ Result<VideoReport> WriteVideo(std::vector<motion::HeadTrack> tracks, const std:
   report.width = width;
   report.height = height;
 
-  TempOutput temp;
-  HM_RETURN_IF_ERROR(temp.Create(path));
+  // ffmpeg writes a temporary file beside the target, renamed over it once complete.
+  ExternalOutput temp;
+  HM_RETURN_IF_ERROR(temp.Open(path, ".mp4"));
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   std::vector<std::string> args = {"-hide_banner",
                                    "-nostdin",
@@ -235,12 +182,12 @@ Result<VideoReport> WriteVideo(std::vector<motion::HeadTrack> tracks, const std:
   args.insert(args.end(),
               {"-c:v", "libx264", "-preset", options.preset, "-crf", std::to_string(options.crf),
                "-pix_fmt", "yuv420p", "-t", FormatDouble(report.duration_s, 12), "-movflags",
-               "+faststart", "-f", "mp4", temp.path()});
+               "+faststart", "-f", "mp4", temp.temp_path()});
 
   Subprocess encoder;
   HM_RETURN_IF_ERROR(encoder.Start(*ffmpeg, args));
   auto ffmpeg_error = [&](const std::string& what) {
-    std::string line = ReplaceAll(encoder.LastErrorLine(), temp.path(), path);
+    std::string line = ReplaceAll(encoder.LastErrorLine(), temp.temp_path(), path);
     return MakeError(ErrorCode::kIo, path, "", what + (line.empty() ? std::string() : ": " + line));
   };
 
@@ -263,10 +210,10 @@ Result<VideoReport> WriteVideo(std::vector<motion::HeadTrack> tracks, const std:
   if (!code) return code.error().InFile(path);
   if (*code != 0) return ffmpeg_error("ffmpeg failed (exit " + std::to_string(*code) + ")");
   std::error_code ec;
-  if (fs::file_size(temp.path(), ec) == 0 || ec) {
+  if (fs::file_size(temp.temp_path(), ec) == 0 || ec) {
     return MakeError(ErrorCode::kIo, path, "", "ffmpeg wrote no output");
   }
-  HM_RETURN_IF_ERROR(temp.Keep(path));
+  HM_RETURN_IF_ERROR(temp.Commit());
   return report;
 }
 

@@ -41,7 +41,11 @@ void WriteFile(const fs::path& path, const std::string& bytes) {
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
-CommandResult RunCli(const std::vector<std::string>& args) {
+std::string CliPath() { return HEADMOTION_CLI_PATH; }
+
+CommandResult RunCli(const std::vector<std::string>& args) { return RunCliWithInput(args, ""); }
+
+CommandResult RunCliWithInput(const std::vector<std::string>& args, const std::string& stdin_path) {
   CommandResult result;
   fs::path dir = fs::temp_directory_path() / ("headmotion-cli-" + std::to_string(getpid()));
   fs::create_directories(dir);
@@ -53,6 +57,7 @@ CommandResult RunCli(const std::vector<std::string>& args) {
     FILE* o = std::freopen(out_path.c_str(), "w", stdout);
     FILE* e = std::freopen(err_path.c_str(), "w", stderr);
     if (!o || !e) _exit(127);
+    if (!stdin_path.empty() && !std::freopen(stdin_path.c_str(), "r", stdin)) _exit(127);
     std::vector<char*> argv;
     std::string cli = HEADMOTION_CLI_PATH;
     argv.push_back(cli.data());

@@ -25,6 +25,10 @@ struct CommandResult {
 };
 // Runs the headmotion CLI with `args` (no shell involved) and captures its output.
 CommandResult RunCli(const std::vector<std::string>& args);
+// The same with standard input read from `stdin_path` (a file or a FIFO).
+CommandResult RunCliWithInput(const std::vector<std::string>& args, const std::string& stdin_path);
+// The built headmotion binary.
+std::string CliPath();
 
 std::string ReadFile(const std::filesystem::path& path);
 void WriteFile(const std::filesystem::path& path, const std::string& bytes);

@@ -39,7 +39,8 @@ struct Error {
   std::string location;  // "line 12, column 4", "byte 1024", "field poses"; empty when none.
   std::string message;   // What is wrong, in words a user understands.
 
-  // "FILE: LOCATION: MESSAGE" with empty parts left out.
+  // "FILE: LOCATION: MESSAGE" with empty parts left out, on one line: control characters
+  // quoted from the input are escaped ("\n", "\x1b"; core/text.h EscapeForTerminal).
   std::string ToString() const;
 
   // Returns a copy that names `path` if no file is named yet.

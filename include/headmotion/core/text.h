@@ -1,6 +1,7 @@
 // headmotion core: small text helpers shared by the readers and writers.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -18,5 +19,12 @@ std::string_view Trim(std::string_view text);
 std::vector<std::string_view> Split(std::string_view text, char separator);
 std::string ToLower(std::string_view text);
 bool EndsWith(std::string_view text, std::string_view suffix);
+// Text safe to print on one terminal line: control characters and bytes that are not UTF-8
+// are written as escapes ("\n", "\t", "\x1b").
+std::string EscapeForTerminal(std::string_view text);
+// A byte count for people: "512 bytes", "1.5 MiB", "4 GiB".
+std::string FormatByteSize(uint64_t bytes);
+// File permission bits as chmod writes them: "0644".
+std::string FormatOctalMode(unsigned mode);
 
 }  // namespace headmotion
