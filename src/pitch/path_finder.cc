@@ -7,6 +7,13 @@
 
 namespace headmotion::pitch {
 
+float LocalScore(const Candidate& c, const PitchParams& params) {
+  return c.frequency_hz > 0.0f
+             ? static_cast<float>(c.strength -
+                                  params.octave_cost * std::log2(params.ceiling_hz / c.frequency_hz))
+             : c.strength;
+}
+
 PathLattice BuildLattice(const std::vector<FrameAnalysis>& frames, const PitchParams& params) {
   PathLattice lattice;
   lattice.frames = static_cast<int64_t>(frames.size());
@@ -25,11 +32,7 @@ PathLattice BuildLattice(const std::vector<FrameAnalysis>& frames, const PitchPa
       const Candidate& c = candidates[j];
       size_t node = k * lattice.width + j;
       lattice.frequency_hz[node] = c.frequency_hz;
-      lattice.local_score[node] =
-          c.frequency_hz > 0.0f
-              ? static_cast<float>(c.strength - params.octave_cost *
-                                                    std::log2(params.ceiling_hz / c.frequency_hz))
-              : c.strength;
+      lattice.local_score[node] = LocalScore(c, params);
     }
   }
   return lattice;

@@ -11,6 +11,7 @@
 #include "core/large_buffer.h"
 #include "headmotion/pitch/path_finder.h"
 #include "pitch/autocorrelation.h"
+#include "pitch/frame_analyzer.h"
 
 namespace headmotion::pitch {
 namespace {
@@ -374,28 +375,35 @@ class RangeAnalyzer {
   void Analyze(const SampleSpan& x, double global_peak, const FrameGrid& grid, int64_t k0,
                int64_t k1, std::vector<FrameAnalysis>& frames) {
     const WindowShape& ls = levels_.shape();
+    headmotion::internal::AssignLarge(frames, static_cast<size_t>(k1 - k0), FrameAnalysis{});
+    for (int64_t k = k0; k < k1; ++k) {
+      const double t = grid.time_s(k);
+      const float* xs = FrameSamples(x, WindowStart(t, fs_, ls.half), ls.n, ls.extra(), scratch_);
+      AnalyzeFrame(xs, t, global_peak, frames[static_cast<size_t>(k - k0)]);
+    }
+  }
+
+  const WindowShape& shape() const { return levels_.shape(); }
+
+  // The frame centred at t whose window starts at xs (xs[-extra, n + extra) readable); `out`
+  // holds no candidates yet.
+  void AnalyzeFrame(const float* xs, double t, double global_peak, FrameAnalysis& out) {
     // A frame whose unvoiced strength beats the best possible voiced score by more than two
     // voicing switches is unvoiced on every path, so its autocorrelation is not needed.
     const double vt = params_.voicing_threshold;
     const double switch_cost = params_.voiced_unvoiced_cost * 0.01 / params_.time_step_s;
     const double sure_unvoiced = 1.0 + 2.0 * switch_cost;
-    headmotion::internal::AssignLarge(frames, static_cast<size_t>(k1 - k0), FrameAnalysis{});
-    for (int64_t k = k0; k < k1; ++k) {
-      FrameAnalysis& out = frames[static_cast<size_t>(k - k0)];
-      const double t = grid.time_s(k);
-      out.time_s = t;
-      const float* xs = FrameSamples(x, WindowStart(t, fs_, ls.half), ls.n, ls.extra(), scratch_);
-      const double local_mean = levels_.Measure(xs, global_peak, out);
-      double unvoiced = params_.silence_threshold > 0.0
-                            ? 2.0 - out.local_peak / (params_.silence_threshold / (1.0 + vt))
-                            : 0.0;
-      unvoiced = vt + std::max(0.0, unvoiced);
-      const bool correlate = out.local_peak > 0.0f && unvoiced <= sure_unvoiced;
-      out.candidates.reserve(correlate ? static_cast<size_t>(params_.max_candidates) : 1);
-      out.candidates.push_back({0.0f, static_cast<float>(unvoiced)});
-      if (!correlate) continue;
-      correlator_.Correlate(xs, local_mean, out);
-    }
+    out.time_s = t;
+    const double local_mean = levels_.Measure(xs, global_peak, out);
+    double unvoiced = params_.silence_threshold > 0.0
+                          ? 2.0 - out.local_peak / (params_.silence_threshold / (1.0 + vt))
+                          : 0.0;
+    unvoiced = vt + std::max(0.0, unvoiced);
+    const bool correlate = out.local_peak > 0.0f && unvoiced <= sure_unvoiced;
+    out.candidates.reserve(correlate ? static_cast<size_t>(params_.max_candidates) : 1);
+    out.candidates.push_back({0.0f, static_cast<float>(unvoiced)});
+    if (!correlate) return;
+    correlator_.Correlate(xs, local_mean, out);
   }
 
  private:
@@ -431,6 +439,37 @@ SignalLevels MeasureLevels(const float* x, int64_t n, SignalLevels levels = {}, 
 double GlobalPeak(double mean, float lo, float hi) {
   return std::max(static_cast<double>(hi) - mean, mean - static_cast<double>(lo));
 }
+
+}  // namespace
+
+// The per-frame analysis of RangeAnalyzer for pitch/frame_analyzer.h.
+struct internal::FrameAnalyzer::Impl {
+  Impl(const PitchParams& p, double fs) : params(p), analyzer(params, fs) {}
+  PitchParams params;
+  RangeAnalyzer analyzer;  // Refers to `params`: Impl stays where it was allocated.
+};
+
+internal::FrameAnalyzer::FrameAnalyzer(const PitchParams& params, double fs)
+    : impl_(std::make_unique<Impl>(params, fs)), fs_(fs) {}
+internal::FrameAnalyzer::~FrameAnalyzer() = default;
+int internal::FrameAnalyzer::window_samples() const { return impl_->analyzer.shape().n; }
+int internal::FrameAnalyzer::extra() const { return impl_->analyzer.shape().extra(); }
+int64_t internal::FrameAnalyzer::WindowStart(double t) const {
+  return pitch::WindowStart(t, fs_, impl_->analyzer.shape().half);
+}
+void internal::FrameAnalyzer::Analyze(const float* x, double t, double global_peak,
+                                      FrameAnalysis& out) {
+  out.local_peak = out.intensity_db = out.periodicity = 0.0f;
+  out.candidates.clear();
+  impl_->analyzer.AnalyzeFrame(x, t, global_peak, out);
+}
+double internal::SignalPeak(double mean, float lo, float hi) { return GlobalPeak(mean, lo, hi); }
+double internal::WholeSignalPeak(const float* x, int64_t n) {
+  const SignalLevels levels = MeasureLevels(x, n);
+  return GlobalPeak(levels.sum / static_cast<double>(std::max<int64_t>(n, 1)), levels.lo, levels.hi);
+}
+
+namespace {
 
 // The chosen candidates of `analysis` as pitch frames appended to `out`, frames [from, to).
 void AppendChosen(const std::vector<FrameAnalysis>& analysis, const std::vector<int>& chosen,

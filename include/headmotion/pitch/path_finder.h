@@ -38,6 +38,8 @@ struct ForwardPass {
   std::vector<int> back;      // Best predecessor of each node (-1 in frame 0).
 };
 
+// The local score of a candidate (above).
+float LocalScore(const Candidate& c, const PitchParams& params);
 PathLattice BuildLattice(const std::vector<FrameAnalysis>& frames, const PitchParams& params);
 float TransitionCost(const PathLattice& lattice, float f1, float f2);
 ForwardPass RunForward(const PathLattice& lattice);
