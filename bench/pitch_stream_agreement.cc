@@ -2,7 +2,8 @@
 // frame, as a function of the lag, on real speech: the LibriVox clips of Debian's
 // pocketsphinx-testdata, the corpus recordings and the FDA-UE utterances of ../shared.
 //
-//   pitch_stream_agreement [--lags 5,10,...] [--chunk N] [--warmup S] [--verbose] [FILE.wav ...]
+//   pitch_stream_agreement [--lags 5,10,...] [--chunk N] [--warmup S] [--range-min-voiced S]
+//                          [--range-update S] [--verbose] [FILE.wav ...]
 //
 // Each recording is tracked whole (TrackPitch) and pushed through a PitchStream in chunks of N
 // samples (160 by default) on the whole-file frame grid (StreamParams::first_frame_s). Four
@@ -97,6 +98,8 @@ int main(int argc, char** argv) {
   size_t chunk = 160;
   bool verbose = false;
   double warmup_s = pitch::StreamParams{}.peak_warmup_s;
+  double range_min_voiced_s = pitch::StreamParams{}.range_min_voiced_s;
+  double range_update_s = pitch::StreamParams{}.range_update_s;
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -107,6 +110,10 @@ int main(int argc, char** argv) {
       }
     } else if (a == "--warmup" && i + 1 < argc) {
       warmup_s = std::atof(argv[++i]);
+    } else if (a == "--range-min-voiced" && i + 1 < argc) {
+      range_min_voiced_s = std::atof(argv[++i]);
+    } else if (a == "--range-update" && i + 1 < argc) {
+      range_update_s = std::atof(argv[++i]);
     } else if (a == "--verbose") {
       verbose = true;
     } else if (a == "--chunk" && i + 1 < argc) {
@@ -151,6 +158,8 @@ int main(int argc, char** argv) {
         sp.lag_frames = lags[li];
         sp.first_frame_s = whole->grid.first_time_s;
         sp.peak_warmup_s = warmup_s;
+        sp.range_min_voiced_s = range_min_voiced_s;
+        sp.range_update_s = range_update_s;
         if (setting % 2 == 1) {
           sp.peak_hint = pitch::internal::WholeSignalPeak(
               signal->samples.data(), static_cast<int64_t>(signal->samples.size()));
@@ -166,8 +175,10 @@ int main(int argc, char** argv) {
     }
   }
   const pitch::PitchParams defaults;
-  std::printf("%zu recordings, %.1f s, chunks of %zu samples, peak warm-up %.2f s\n",
-              files.size(), seconds, chunk, warmup_s);
+  std::printf(
+      "%zu recordings, %.1f s, chunks of %zu samples, peak warm-up %.2f s, range after %.2f s "
+      "voiced, updated every %.2f s\n",
+      files.size(), seconds, chunk, warmup_s, range_min_voiced_s, range_update_s);
   std::printf("%-12s %5s %9s %9s %9s %9s\n", "setting", "lag", "delay_ms", "frames", "voicing%",
               "f0<1%");
   for (int setting = 0; setting < kSettings; ++setting) {

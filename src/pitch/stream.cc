@@ -21,6 +21,8 @@ constexpr double kCeilingPerQ3 = 1.5;
 // Resolution of the online F0 histogram: 1/48 octave (25 cents, 1.5 %), far finer than the
 // factors above, and a few hundred bins for any range.
 constexpr int kBinsPerOctave = 48;
+// The range changes when a bound moves by more than this many bins (1/16 octave, 4.4 %).
+constexpr double kHysteresisBins = 3.0;
 
 Error StreamError(const std::string& message) {
   return MakeError(ErrorCode::kInvalidArgument, message);
@@ -344,7 +346,17 @@ void PitchStream::State::UpdateRange() {
   PitchParams next = search;
   next.floor_hz = std::max(params.floor_hz, kFloorPerQ1 * histogram->Quantile(0.25));
   next.ceiling_hz = std::min(params.ceiling_hz, kCeilingPerQ3 * histogram->Quantile(0.75));
-  if (next.floor_hz == search.floor_hz && next.ceiling_hz == search.ceiling_hz) return;
+  // A new range means a new analysis window: only for a change of more than kHysteresisBins
+  // (or back to the given range), so that a quartile wavering at a bin edge does not rebuild
+  // the analysis every update.
+  auto moved = [](double a, double b) {
+    return std::abs(std::log2(a / b)) * kBinsPerOctave > kHysteresisBins;
+  };
+  const bool narrowed_now = search.floor_hz != params.floor_hz || search.ceiling_hz != params.ceiling_hz;
+  if (narrowed_now && !moved(next.floor_hz, search.floor_hz) &&
+      !moved(next.ceiling_hz, search.ceiling_hz)) {
+    return;
+  }
   if (!next.Validate(sample_rate)) return;  // A window too short for the rate: keep the range.
   search = next;
   if (search.floor_hz == params.floor_hz && search.ceiling_hz == params.ceiling_hz) {

@@ -45,7 +45,7 @@ namespace headmotion::pitch {
 struct StreamParams {
   // Frames between a frame's analysis and its decision. Frame k is returned once frame
   // k + lag has been analysed: the delay is lag * time_step_s plus half the window.
-  int lag_frames = 10;
+  int lag_frames = 5;
   // Centre of frame 0 (s); frame k lies at first_frame_s + k * time_step_s. Negative: half the
   // window of floor_hz, the earliest frame whose window fits. A caller who knows the length of
   // the recording can pass MakeFrameGrid(...).first_time_s to get Praat's grid exactly.
@@ -64,7 +64,7 @@ struct StreamParams {
   // PitchParams::speaker_range online: voiced time the first pass needs before the range
   // narrows, and how often (s of audio) the range is re-estimated from all F0 heard.
   double range_min_voiced_s = 0.25;
-  double range_update_s = 1.0;
+  double range_update_s = 0.25;
 
   Status Validate() const;
 };
