@@ -4,11 +4,12 @@
 // deviation in cents of the other errors). Reference frame i lies at t = i * 0.015 s; the
 // tracker's nearest frame is compared. Range 60-500 Hz as in the published peer figures.
 //
-//   pitch_accuracy [--praat] [--per-file] [--time-step S] [DIR]
+//   pitch_accuracy [--praat] [--per-file] [--time-step S] [--stream LAG] [DIR]
 //
 // Scores the tracker as it runs by default (with the speaker range, PitchParams::speaker_range)
 // and in Praat's single pass. --per-file prints the default's per-file scores. --time-step sets
-// the tracker's frame interval (default 1/120 s, the motion frame rate).
+// the tracker's frame interval (default 1/120 s, the motion frame rate). --stream LAG also
+// scores the streamed tracker (pitch/stream.h) with that lag, both ways.
 // --praat also runs Praat's "To Pitch (ac)" (same range, 5 ms step, standard settings) as a
 // peer in the same run and prints both rows.
 #include <algorithm>
@@ -18,10 +19,12 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "headmotion/audio/decode.h"
+#include "headmotion/pitch/stream.h"
 #include "headmotion/pitch/tracker.h"
 #include "pitch_common.h"
 
@@ -84,6 +87,7 @@ Score ScoreTrack(const std::vector<double>& ref, const std::vector<double>& time
 int main(int argc, char** argv) {
   using namespace headmotion;
   bool with_praat = false, per_file = false;
+  int stream_lag = -1;
   double time_step = headmotion::pitch::PitchParams{}.time_step_s;
   std::string dir = std::string(HEADMOTION_SHARED_DIR) + "/pitch/fda_ue";
   for (int i = 1; i < argc; ++i) {
@@ -94,6 +98,8 @@ int main(int argc, char** argv) {
       per_file = true;
     } else if (a == "--time-step" && i + 1 < argc) {
       time_step = std::atof(argv[++i]);
+    } else if (a == "--stream" && i + 1 < argc) {
+      stream_lag = std::atoi(argv[++i]);
     } else {
       dir = a;
     }
@@ -114,7 +120,7 @@ int main(int argc, char** argv) {
   params.time_step_s = time_step;
   pitch::PitchParams single = params;
   single.speaker_range = false;
-  Score ours_total, single_total, praat_total;
+  Score ours_total, single_total, praat_total, stream_total, stream_single_total;
   for (const std::string& name : names) {
     std::vector<double> ref;
     std::ifstream in(dir + "/" + name + ".f0ref");
@@ -129,8 +135,36 @@ int main(int argc, char** argv) {
       }
       return ScoreTrack(ref, times, f0);
     };
+    // The streamed tracker (pitch/stream.h), pushed 10 ms at a time on its own grid.
+    auto score_stream = [&](const pitch::PitchParams& p) -> std::optional<Score> {
+      auto signal = audio::DecodeMono(dir + "/" + name + ".wav");
+      if (!signal) return std::nullopt;
+      pitch::StreamParams sp;
+      sp.lag_frames = stream_lag;
+      pitch::PitchStream stream(signal->sample_rate, p, sp);
+      std::vector<pitch::PitchFrame> frames;
+      const std::span<const float> x(signal->samples);
+      for (size_t i = 0; i < x.size(); i += 160) {
+        if (!stream.Push(x.subspan(i, std::min<size_t>(160, x.size() - i)), frames)) {
+          return std::nullopt;
+        }
+      }
+      if (!stream.Finish(frames)) return std::nullopt;
+      std::vector<double> times, f0;
+      for (const auto& f : frames) {
+        times.push_back(f.time_s);
+        f0.push_back(f.f0_hz);
+      }
+      return ScoreTrack(ref, times, f0);
+    };
     std::optional<Score> ours = score(params), one = score(single);
     if (!ours || !one) return 1;
+    if (stream_lag >= 0) {
+      std::optional<Score> streamed = score_stream(params), streamed_one = score_stream(single);
+      if (!streamed || !streamed_one) return 1;
+      stream_total.Add(*streamed);
+      stream_single_total.Add(*streamed_one);
+    }
     const Score& s = *ours;
     ours_total.Add(s);
     single_total.Add(*one);
@@ -162,6 +196,15 @@ int main(int argc, char** argv) {
               ours_total.vde(), ours_total.gpe(), ours_total.fpe());
   std::printf("%-34s VDE %6.2f %%  GPE %6.2f %%  FPE %6.1f cents\n", single_label.c_str(),
               single_total.vde(), single_total.gpe(), single_total.fpe());
+  if (stream_lag >= 0) {
+    const std::string lag = " (lag " + std::to_string(stream_lag) + ")";
+    std::printf("%-34s VDE %6.2f %%  GPE %6.2f %%  FPE %6.1f cents\n",
+                ("stream, online range" + lag).c_str(), stream_total.vde(), stream_total.gpe(),
+                stream_total.fpe());
+    std::printf("%-34s VDE %6.2f %%  GPE %6.2f %%  FPE %6.1f cents\n",
+                ("stream, range given" + lag).c_str(), stream_single_total.vde(),
+                stream_single_total.gpe(), stream_single_total.fpe());
+  }
   if (with_praat) {
     std::printf("%-34s VDE %6.2f %%  GPE %6.2f %%  FPE %6.1f cents\n", "praat ac (5 ms, peer)",
                 praat_total.vde(), praat_total.gpe(), praat_total.fpe());

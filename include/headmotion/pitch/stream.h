@@ -63,7 +63,7 @@ struct StreamParams {
   double peak_warmup_s = 0.5;
   // PitchParams::speaker_range online: voiced time the first pass needs before the range
   // narrows, and how often (s of audio) the range is re-estimated from all F0 heard.
-  double range_min_voiced_s = 0.25;
+  double range_min_voiced_s = 1.0;
   double range_update_s = 0.25;
 
   Status Validate() const;
