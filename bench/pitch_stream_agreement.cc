@@ -124,8 +124,8 @@ int main(int argc, char** argv) {
   }
   if (files.empty()) {
     for (const std::string& dir : {std::string("/usr/share/pocketsphinx/test/data/librivox"),
-                                  std::string(HEADMOTION_SHARED_DIR) + "/corpus",
-                                  std::string(HEADMOTION_SHARED_DIR) + "/pitch"}) {
+                                   std::string(HEADMOTION_SHARED_DIR) + "/corpus",
+                                   std::string(HEADMOTION_SHARED_DIR) + "/pitch"}) {
       for (std::string& f : WavsIn(dir)) files.push_back(std::move(f));
     }
   }

@@ -9,8 +9,8 @@ namespace headmotion::pitch {
 
 float LocalScore(const Candidate& c, const PitchParams& params) {
   return c.frequency_hz > 0.0f
-             ? static_cast<float>(c.strength -
-                                  params.octave_cost * std::log2(params.ceiling_hz / c.frequency_hz))
+             ? static_cast<float>(c.strength - params.octave_cost *
+                                                   std::log2(params.ceiling_hz / c.frequency_hz))
              : c.strength;
 }
 

@@ -39,7 +39,8 @@ class F0Histogram {
 
   void Add(double f0_hz) {
     const double bin = std::floor(std::log2(f0_hz / floor_hz_) * kBinsPerOctave);
-    const auto i = static_cast<size_t>(std::clamp(bin, 0.0, static_cast<double>(counts_.size() - 1)));
+    const auto i =
+        static_cast<size_t>(std::clamp(bin, 0.0, static_cast<double>(counts_.size() - 1)));
     ++counts_[i];
     ++total_;
   }
@@ -111,9 +112,9 @@ int FixedLagPath::Push(const float* frequency_hz, const float* local_score) {
   const size_t w = static_cast<size_t>(width_);
   const size_t ring = static_cast<size_t>(lag_ + 1);
   const size_t cur = static_cast<size_t>(frames_ % static_cast<int64_t>(ring)) * w;
-  const size_t prev = static_cast<size_t>((frames_ + static_cast<int64_t>(ring) - 1) %
-                                          static_cast<int64_t>(ring)) *
-                      w;
+  const size_t prev =
+      static_cast<size_t>((frames_ + static_cast<int64_t>(ring) - 1) % static_cast<int64_t>(ring)) *
+      w;
   std::copy(frequency_hz, frequency_hz + w, frequency_.begin() + static_cast<std::ptrdiff_t>(cur));
   for (size_t j2 = 0; j2 < w; ++j2) {
     next_score_[j2] = -kInf;
@@ -186,13 +187,13 @@ struct PitchStream::State {
   }
 
   double sample_rate;
-  PitchParams params;   // As given.
+  PitchParams params;  // As given.
   StreamParams stream;
-  PitchParams search;   // The final pass's range (== params' when not narrowed).
+  PitchParams search;  // The final pass's range (== params' when not narrowed).
   Status status;
   bool finished = false;
 
-  FrameGrid grid;       // count unused: the stream's length is not known.
+  FrameGrid grid;  // count unused: the stream's length is not known.
   double window_s = 0.0;
   int width = 0;
   int lag = 0;
@@ -325,8 +326,7 @@ const float* PitchStream::State::Window(const internal::FrameAnalyzer& a, double
 }
 
 void PitchStream::State::FillNodes(const FrameAnalysis& a, const PitchParams& p,
-                                   std::vector<float>& frequency,
-                                   std::vector<float>& score) const {
+                                   std::vector<float>& frequency, std::vector<float>& score) const {
   // As BuildLattice: unused nodes hold frequency -1 and are never chosen.
   std::fill(frequency.begin(), frequency.end(), -1.0f);
   std::fill(score.begin(), score.end(), -std::numeric_limits<float>::infinity());
@@ -352,7 +352,8 @@ void PitchStream::State::UpdateRange() {
   auto moved = [](double a, double b) {
     return std::abs(std::log2(a / b)) * kBinsPerOctave > kHysteresisBins;
   };
-  const bool narrowed_now = search.floor_hz != params.floor_hz || search.ceiling_hz != params.ceiling_hz;
+  const bool narrowed_now =
+      search.floor_hz != params.floor_hz || search.ceiling_hz != params.ceiling_hz;
   if (narrowed_now && !moved(next.floor_hz, search.floor_hz) &&
       !moved(next.ceiling_hz, search.ceiling_hz)) {
     return;
@@ -369,7 +370,8 @@ void PitchStream::State::UpdateRange() {
 void PitchStream::State::Emit(int64_t k, int node, std::vector<PitchFrame>& out) {
   HM_ASSERT(k == returned);
   const size_t slot = static_cast<size_t>(k % (lag + 1));
-  const Candidate& c = slot_candidates[slot * static_cast<size_t>(width) + static_cast<size_t>(node)];
+  const Candidate& c =
+      slot_candidates[slot * static_cast<size_t>(width) + static_cast<size_t>(node)];
   PitchFrame f;  // As AppendChosen (tracker.cc).
   f.time_s = slot_time[slot];
   f.f0_hz = c.frequency_hz;
@@ -402,8 +404,7 @@ void PitchStream::State::AnalyzeNext(std::vector<PitchFrame>& out) {
   const size_t slot = static_cast<size_t>(k % (lag + 1));
   std::fill_n(slot_candidates.begin() + static_cast<std::ptrdiff_t>(slot * width), width,
               Candidate{});
-  std::copy_n(a->candidates.begin(),
-              std::min(a->candidates.size(), static_cast<size_t>(width)),
+  std::copy_n(a->candidates.begin(), std::min(a->candidates.size(), static_cast<size_t>(width)),
               slot_candidates.begin() + static_cast<std::ptrdiff_t>(slot * width));
   slot_time[slot] = a->time_s;
   slot_intensity[slot] = a->intensity_db;
@@ -413,8 +414,7 @@ void PitchStream::State::AnalyzeNext(std::vector<PitchFrame>& out) {
   if (node >= 0) Emit(k - lag, node, out);
 }
 
-PitchStream::PitchStream(double sample_rate, const PitchParams& params,
-                         const StreamParams& stream)
+PitchStream::PitchStream(double sample_rate, const PitchParams& params, const StreamParams& stream)
     : state_(std::make_unique<State>(sample_rate, params, stream)) {
   State& s = *state_;
   s.status = params.Validate(sample_rate);

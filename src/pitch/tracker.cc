@@ -466,7 +466,8 @@ void internal::FrameAnalyzer::Analyze(const float* x, double t, double global_pe
 double internal::SignalPeak(double mean, float lo, float hi) { return GlobalPeak(mean, lo, hi); }
 double internal::WholeSignalPeak(const float* x, int64_t n) {
   const SignalLevels levels = MeasureLevels(x, n);
-  return GlobalPeak(levels.sum / static_cast<double>(std::max<int64_t>(n, 1)), levels.lo, levels.hi);
+  return GlobalPeak(levels.sum / static_cast<double>(std::max<int64_t>(n, 1)), levels.lo,
+                    levels.hi);
 }
 
 namespace {

@@ -108,8 +108,8 @@ std::vector<int> FixedLagChoices(const PathLattice& lattice, int lag) {
   std::vector<int> chosen;
   const size_t w = static_cast<size_t>(lattice.width);
   for (int64_t k = 0; k < lattice.frames; ++k) {
-    const int node = path.Push(lattice.frequency_hz.data() + k * w,
-                               lattice.local_score.data() + k * w);
+    const int node =
+        path.Push(lattice.frequency_hz.data() + k * w, lattice.local_score.data() + k * w);
     if (k >= lag) {
       EXPECT_GE(node, 0);
       chosen.push_back(node);
@@ -233,8 +233,8 @@ TEST(PitchStreamTest, AgreesWithTheWholeFileTrackOnRealSpeechAtTheDefaultLag) {
   std::vector<std::string> files;
   if (!LibriVox().samples.empty()) files.push_back(testing::kLibriVoxClip);
   if (testing::HaveShared()) {
-    for (const char* name : {"pitch/fda_ue/rl001.wav", "pitch/fda_ue/sb001.wav",
-                             "corpus/styletalk/Obama_clip1.wav"}) {
+    for (const char* name :
+         {"pitch/fda_ue/rl001.wav", "pitch/fda_ue/sb001.wav", "corpus/styletalk/Obama_clip1.wav"}) {
       files.push_back(testing::SharedPath(name));
     }
   }
@@ -302,9 +302,9 @@ TEST(PitchStreamTest, FramesComeWithTheLagAndOnTheGrid) {
   const size_t step = static_cast<size_t>(16000.0 * p.time_step_s);
   ASSERT_TRUE(stream.Push(std::span(x).first(window + sp.lag_frames * step - step), frames).ok());
   EXPECT_TRUE(frames.empty());
-  ASSERT_TRUE(stream.Push(std::span(x).subspan(window + sp.lag_frames * step - step, 2 * step),
-                          frames)
-                  .ok());
+  ASSERT_TRUE(
+      stream.Push(std::span(x).subspan(window + sp.lag_frames * step - step, 2 * step), frames)
+          .ok());
   EXPECT_EQ(frames.size(), 1u);
   EXPECT_NEAR(stream.latency_s(), sp.lag_frames * p.time_step_s + 0.5 * p.window_s(), 1e-12);
   ASSERT_TRUE(stream.Push(std::span(x).subspan(window + sp.lag_frames * step + step), frames).ok());
@@ -336,8 +336,8 @@ TEST(PitchStreamTest, FinishOnEmptyAndShortInput) {
     PitchStream stream(16000.0, p);
     ASSERT_TRUE(stream.Push(std::span(x).first(n), frames).ok());
     ASSERT_TRUE(stream.Finish(frames).ok());
-    const FrameGrid grid = MakeFrameGrid(static_cast<double>(n) / 16000.0, p.window_s(),
-                                         p.time_step_s);
+    const FrameGrid grid =
+        MakeFrameGrid(static_cast<double>(n) / 16000.0, p.window_s(), p.time_step_s);
     EXPECT_EQ(static_cast<int64_t>(frames.size()), grid.count);
   }
 }
@@ -390,7 +390,8 @@ TEST(PitchStreamTest, NonFiniteSampleStopsTheStreamNamingItsTime) {
   const Status bad = stream.Push(std::span(x).subspan(5000), frames);
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.error().code, ErrorCode::kData);
-  EXPECT_NE(bad.error().ToString().find("sample 8000"), std::string::npos) << bad.error().ToString();
+  EXPECT_NE(bad.error().ToString().find("sample 8000"), std::string::npos)
+      << bad.error().ToString();
   EXPECT_NE(bad.error().ToString().find("0.5 s"), std::string::npos) << bad.error().ToString();
   EXPECT_EQ(stream.samples_pushed(), 8000);
   EXPECT_FALSE(stream.Push(std::span(x).first(10), frames).ok());  // The stream stays stopped.

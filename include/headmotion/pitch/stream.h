@@ -97,7 +97,7 @@ class FixedLagPath {
   int64_t frames_ = 0;
   std::vector<float> frequency_;  // (lag + 1) x width, ring by frame.
   std::vector<double> score_, next_score_;
-  std::vector<int> back_;         // (lag + 1) x width, ring by frame.
+  std::vector<int> back_;  // (lag + 1) x width, ring by frame.
 };
 
 class PitchStream {
