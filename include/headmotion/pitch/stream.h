@@ -41,10 +41,12 @@
 namespace headmotion::pitch {
 
 // How PitchStream makes the whole-signal parts of the analysis causal. Defaults are chosen from
-// bench/pitch_stream_agreement (docs/pitch.md, "Streaming").
+// bench/pitch_stream_agreement and bench/pitch_accuracy --stream (docs/pitch.md, "Streaming").
 struct StreamParams {
   // Frames between a frame's analysis and its decision. Frame k is returned once frame
-  // k + lag has been analysed: the delay is lag * time_step_s plus half the window.
+  // k + lag has been analysed: the delay is lag * time_step_s plus half the window. 5 is the
+  // smallest lag whose frames agree with the whole-file track on 99 % of frames (voicing, and
+  // F0 within 1 %); 10 removes a quarter of the gross errors left, for 42 ms more.
   int lag_frames = 5;
   // Centre of frame 0 (s); frame k lies at first_frame_s + k * time_step_s. Negative: half the
   // window of floor_hz, the earliest frame whose window fits. A caller who knows the length of
@@ -62,7 +64,8 @@ struct StreamParams {
   // delay of every later frame is unchanged. The samples of the warm-up are held meanwhile.
   double peak_warmup_s = 0.5;
   // PitchParams::speaker_range online: voiced time the first pass needs before the range
-  // narrows, and how often (s of audio) the range is re-estimated from all F0 heard.
+  // narrows (a range from less is often too narrow for what follows), and how often (s of
+  // audio) the range is re-estimated from all F0 heard.
   double range_min_voiced_s = 1.0;
   double range_update_s = 0.25;
 
