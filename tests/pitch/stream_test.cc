@@ -202,6 +202,24 @@ TEST(PitchStreamTest, ChunkingDoesNotChangeAFrame) {
   }
 }
 
+TEST(PitchStreamTest, ChunkingDoesNotChangeAFrameWhileTheRangeNarrows) {
+  // 44.1 kHz, a voice whose range is narrowed and moved by the online rule mid-stream.
+  const double fs = 44100.0;
+  const std::vector<float> x = GlidingVoice(fs, 6.0);
+  const PitchParams p;
+  const StreamParams sp;
+  PitchStream probe(fs, p, sp);
+  std::vector<PitchFrame> reference;
+  ASSERT_TRUE(probe.Push(x, reference).ok());
+  ASSERT_TRUE(probe.Finish(reference).ok());
+  EXPECT_GT(probe.search_floor_hz(), p.floor_hz);
+  EXPECT_LT(probe.search_ceiling_hz(), p.ceiling_hz);
+  for (size_t chunk : {size_t{1}, size_t{37}, size_t{441}, size_t{4096}}) {
+    SCOPED_TRACE(chunk);
+    ExpectSameFrames(StreamInChunks(x, fs, p, sp, {chunk}), reference);
+  }
+}
+
 TEST(PitchStreamTest, RunsAreDeterministic) {
   const std::vector<float> x = GlidingVoice(16000.0, 6.0);
   const PitchParams p;
