@@ -1,16 +1,15 @@
-// `headmotion plot-motion MOTION [--audio AUDIO] -o FIG.png|svg`
-// Draws yaw, pitch and roll over time; with speech, its segmented pitch contour below.
+// `headmotion plot-motion MOTION [--audio AUDIO] -o FIG.png|svg [--db DB]`
+// Draws yaw, pitch and roll over time; with speech, its segmented pitch contour below
+// (analysed as the motion database analyses speech).
 #include <filesystem>
 #include <memory>
 #include <optional>
 
 #include "command.h"
-#include "headmotion/audio/decode.h"
 #include "headmotion/motion/import.h"
-#include "headmotion/pitch/tracker.h"
-#include "headmotion/prosody/plot.h"
-#include "headmotion/prosody/segmentation.h"
+#include "headmotion/prosody/analysis.h"
 #include "headmotion/render/motion_plot.h"
+#include "speech_options.h"
 
 namespace headmotion::cli {
 namespace {
@@ -21,27 +20,25 @@ struct PlotMotionArgs {
   std::string output;
   int width = 0;
   int height = 0;
-  pitch::PitchParams params;
+  SpeechArgs speech;
 };
 
 int Run(const PlotMotionArgs& args) {
   // The output name is checked first so that a wrong extension costs no analysis.
-  auto format = prosody::ImageFormatFromPath(args.output);
+  auto format = render::ImageFormatFromPath(args.output);
   if (!format) return ReportError(format.error());
   Result<motion::HeadTrack> track = motion::ImportHeadTrack(args.motion, {});
   if (!track) return ReportError(track.error().InFile(args.motion));
   std::optional<prosody::Segmentation> segmentation;
   if (!args.audio.empty()) {
-    auto signal = audio::DecodeMono(args.audio);
-    if (!signal) return ReportError(signal.error());
-    auto pitch_track = pitch::TrackPitch(*signal, args.params);
-    if (!pitch_track) return ReportError(pitch_track.error().InFile(args.audio));
-    auto segments = prosody::SegmentPitch(*pitch_track, {});
-    if (!segments) return ReportError(segments.error().InFile(args.audio));
-    if (segments->segments().empty()) {
+    Result<prosody::SpeechParams> params = ToSpeechParams(args.speech);
+    if (!params) return ReportError(params.error());
+    Result<prosody::SpeechAnalysis> speech = prosody::AnalyzeSpeechFile(args.audio, *params);
+    if (!speech) return ReportError(speech.error());
+    if (speech->segmentation.segments().empty()) {
       ReportWarning(args.audio + ": no voiced speech found; the pitch panel has no segments");
     }
-    segmentation = std::move(*segments);
+    segmentation = std::move(speech->segmentation);
   }
   render::MotionPlotOptions options;
   options.title = std::filesystem::path(args.motion).filename().string();
@@ -72,9 +69,6 @@ HM_REGISTER_NAMED_COMMAND(
       sub->add_option("-o,--output", args->output, "Figure to write (.png or .svg)")->required();
       sub->add_option("--width", args->width, "Figure width in px (default: by duration)");
       sub->add_option("--height", args->height, "Figure height in px (default: by panels)");
-      sub->add_option("--floor", args->params.floor_hz, "Pitch tracker floor in Hz")
-          ->capture_default_str();
-      sub->add_option("--ceiling", args->params.ceiling_hz, "Pitch tracker ceiling in Hz")
-          ->capture_default_str();
+      AddSpeechOptions(sub, &args->speech);
       return [args] { return headmotion::cli::Run(*args); };
     });

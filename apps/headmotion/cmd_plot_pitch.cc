@@ -1,39 +1,38 @@
-// `headmotion plot-pitch AUDIO -o FIG.png|svg [--floor HZ] [--ceiling HZ]`
-// Draws the raw pitch contour above the cleaned and segmented one (the paper's Figure 2).
+// `headmotion plot-pitch AUDIO -o FIG.png|svg [--db DB] [--floor HZ] [--ceiling HZ]`
+// Draws the raw pitch contour above the cleaned and segmented one (the paper's Figure 2),
+// analysed as the motion database analyses speech.
 #include <filesystem>
 #include <memory>
 
 #include "command.h"
-#include "headmotion/audio/decode.h"
-#include "headmotion/pitch/tracker.h"
-#include "headmotion/prosody/plot.h"
-#include "headmotion/prosody/segmentation.h"
+#include "headmotion/prosody/analysis.h"
+#include "headmotion/render/pitch_plot.h"
+#include "speech_options.h"
 
 namespace {
 
 struct PlotPitchArgs {
   std::string audio;
   std::string output;
-  headmotion::pitch::PitchParams params;
+  headmotion::cli::SpeechArgs speech;
 };
 
 int Run(const PlotPitchArgs& args) {
   using namespace headmotion;
   // The output name is checked first so that a wrong extension costs no analysis.
-  auto format = prosody::ImageFormatFromPath(args.output);
+  auto format = render::ImageFormatFromPath(args.output);
   if (!format) return cli::ReportError(format.error());
-  auto signal = audio::DecodeMono(args.audio);
-  if (!signal) return cli::ReportError(signal.error());
-  auto track = pitch::TrackPitch(*signal, args.params);
-  if (!track) return cli::ReportError(track.error().InFile(args.audio));
-  auto segmentation = prosody::SegmentPitch(*track, {});
-  if (!segmentation) return cli::ReportError(segmentation.error().InFile(args.audio));
-  if (segmentation->segments().empty()) {
+  Result<prosody::SpeechParams> params = cli::ToSpeechParams(args.speech);
+  if (!params) return cli::ReportError(params.error());
+  Result<prosody::SpeechAnalysis> speech = prosody::AnalyzeSpeechFile(args.audio, *params);
+  if (!speech) return cli::ReportError(speech.error());
+  if (speech->segmentation.segments().empty()) {
     cli::ReportWarning(args.audio + ": no voiced speech found; the figure has no segments");
   }
-  prosody::PitchPlotOptions options;
+  render::PitchPlotOptions options;
   options.title = std::filesystem::path(args.audio).filename().string();
-  Status written = prosody::WritePitchFigure(*track, *segmentation, args.output, options);
+  Status written =
+      render::WritePitchFigure(speech->pitch, speech->segmentation, args.output, options);
   if (!written) return cli::ReportError(written.error());
   return 0;
 }
@@ -48,9 +47,6 @@ HM_REGISTER_NAMED_COMMAND(
       sub->add_option("audio", args->audio, "Speech recording (WAV, FLAC, Ogg, MP3, ...)")
           ->required();
       sub->add_option("-o,--output", args->output, "Figure to write (.png or .svg)")->required();
-      sub->add_option("--floor", args->params.floor_hz, "Pitch tracker floor in Hz")
-          ->capture_default_str();
-      sub->add_option("--ceiling", args->params.ceiling_hz, "Pitch tracker ceiling in Hz")
-          ->capture_default_str();
+      headmotion::cli::AddSpeechOptions(sub, &args->speech);
       return [args] { return Run(*args); };
     });

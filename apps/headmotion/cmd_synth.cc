@@ -19,14 +19,12 @@
 
 #include "command.h"
 #include "export_options.h"
-#include "headmotion/audio/decode.h"
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/parallel.h"
 #include "headmotion/core/text.h"
 #include "headmotion/database/database.h"
 #include "headmotion/motion/export.h"
 #include "headmotion/synthesis/synthesize.h"
-#include "motion_writer.h"
 
 namespace {
 
@@ -39,11 +37,9 @@ struct SynthArgs {
   std::string database;
   std::string explain;
   std::string format = "bvh";
-  double fps = 30.0;
-  uint64_t seed = 0;
+  // --fps, --seed, --intensity, --still; the translation follows --no-translation.
+  synthesis::OutputParams params;
   int variants = 1;
-  double intensity = 1.0;
-  bool still = false;
   cli::ExportArgs export_args;
   bool quiet = false;
   int jobs = 0;
@@ -92,7 +88,7 @@ Result<std::vector<Job>> PlanJobs(const SynthArgs& args) {
     j.output =
         args.output.empty() ? fs::path(j.audio).stem().string() + "." + args.format : args.output;
     j.explain = args.explain;
-    j.seed = args.seed;
+    j.seed = args.params.seed;
     jobs.push_back(j);
     return jobs;
   }
@@ -116,72 +112,11 @@ Result<std::vector<Job>> PlanJobs(const SynthArgs& args) {
       j.output = (out_dir / (stem + "." + args.format)).string();
       if (!args.explain.empty())
         j.explain = (fs::path(args.explain) / (stem + ".explain.json")).string();
-      j.seed = args.seed + static_cast<uint64_t>(v);
+      j.seed = args.params.seed + static_cast<uint64_t>(v);
       jobs.push_back(j);
     }
   }
   return jobs;
-}
-
-// Recordings longer than this (s) are synthesised and written in parts (bounded memory).
-constexpr double kPartsAbove_s = 600.0;
-
-// Synthesised translation is an offset from the neutral head position; written files hold
-// the head's position relative to its parent joint, so the neck's rest offset is added (as a
-// captured take's translation would be).
-void AddNeckOffset(motion::HeadTrack& track, const motion::ExportOptions& options) {
-  for (Eigen::Vector3d& t : track.translations_m) t.y() += options.neck_offset_m;
-}
-
-// The parts of a long recording's motion, written as they come.
-class WriterSink : public synthesis::TrackSink {
- public:
-  WriterSink(const std::string& path, const motion::ExportOptions& options, bool translation)
-      : path_(path), options_(options), translation_(translation) {}
-  Status Begin(int64_t frames, double fps) override {
-    Result<motion::OutputFormat> format = motion::OutputFormatFromPath(path_);
-    if (!format) return format.error();
-    Result<std::unique_ptr<motion::HeadTrackWriter>> w =
-        motion::HeadTrackWriter::Open(path_, *format, options_, frames, fps, translation_);
-    if (!w) return w.error();
-    writer_ = std::move(*w);
-    return Status::Ok();
-  }
-  Status Append(const motion::HeadTrack& part) override {
-    motion::HeadTrack moved = part;
-    AddNeckOffset(moved, options_);
-    return writer_->Append(moved);
-  }
-  Status Commit() { return writer_ ? writer_->Commit() : Status::Ok(); }
-
- private:
-  std::string path_;
-  motion::ExportOptions options_;
-  bool translation_;
-  std::unique_ptr<motion::HeadTrackWriter> writer_;
-};
-
-// Synthesises one job and writes its motion; returns the explanation.
-Result<synthesis::Explanation> SynthesizeJob(const Job& job, const database::Database& db,
-                                             const synthesis::SynthesisParams& params,
-                                             const synthesis::SynthesisOptions& options,
-                                             const motion::ExportOptions& export_options) {
-  Result<audio::AudioInfo> info = audio::Probe(job.audio);
-  if (info && info->duration_s() > kPartsAbove_s) {
-    WriterSink sink(job.output, export_options, params.output.translation);
-    synthesis::PartParams parts;
-    parts.keep_explanation = !job.explain.empty();
-    Result<synthesis::Explanation> ex =
-        synthesis::SynthesizeFileInParts(job.audio, db, params, parts, sink, options);
-    if (!ex) return ex.error();
-    HM_RETURN_IF_ERROR(sink.Commit());
-    return ex;
-  }
-  Result<synthesis::SynthesisResult> r = synthesis::SynthesizeFile(job.audio, db, params, options);
-  if (!r) return r.error();
-  AddNeckOffset(r->motion, export_options);
-  HM_RETURN_IF_ERROR(cli::WriteMotion(r->motion, job.output, export_options));
-  return std::move(r->explanation);
 }
 
 int Run(const SynthArgs& args) {
@@ -223,9 +158,7 @@ int Run(const SynthArgs& args) {
   }
 
   synthesis::SynthesisParams params;
-  params.output.fps = args.fps;
-  params.output.intensity = args.intensity;
-  params.output.still = args.still;
+  params.output = args.params;
   params.output.translation = !args.export_args.no_translation;
   Result<motion::ExportOptions> export_options = cli::ToExportOptions(args.export_args);
   if (!export_options) return cli::ReportError(export_options.error());
@@ -250,7 +183,10 @@ int Run(const SynthArgs& args) {
         const Job& job = (*jobs)[i];
         synthesis::SynthesisParams p = params;
         p.output.seed = job.seed;
-        Result<synthesis::Explanation> r = SynthesizeJob(job, *db, p, options, *export_options);
+        synthesis::SynthesisOptions o = options;
+        o.parts.keep_explanation = !job.explain.empty();
+        Result<synthesis::Explanation> r =
+            synthesis::SynthesizeToFile(job.audio, *db, p, job.output, *export_options, o);
         if (!r) {
           errors[i] = r.error();
           return;
@@ -303,15 +239,17 @@ HM_REGISTER_COMMAND(synth, [](CLI::App& app) -> headmotion::cli::CommandRunner {
                   "Motion file to write (.bvh, .csv, .json, .gltf, .glb); a folder with several "
                   "inputs or variants");
   sub->add_option("--db", args->database, "Motion database (default: the built-in one)");
-  sub->add_option("--fps", args->fps, "Output frame rate")->capture_default_str();
-  sub->add_option("--seed", args->seed, "0: the best path; other values: other plausible motion")
+  sub->add_option("--fps", args->params.fps, "Output frame rate")->capture_default_str();
+  sub->add_option("--seed", args->params.seed,
+                  "0: the best path; other values: other plausible motion")
       ->capture_default_str();
   sub->add_option("--variants", args->variants, "Write this many variants (seeds S, S+1, ...)")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  sub->add_option("--intensity", args->intensity, "Scale the motion around the neutral pose")
+  sub->add_option("--intensity", args->params.intensity,
+                  "Scale the motion around the neutral pose")
       ->capture_default_str();
-  sub->add_flag("--still", args->still, "Write a still head");
+  sub->add_flag("--still", args->params.still, "Write a still head");
   headmotion::cli::AddExportOptions(sub, &args->export_args);
   sub->add_option("--explain", args->explain,
                   "Write the chosen path with every cost term (JSON; a folder in batch mode)");

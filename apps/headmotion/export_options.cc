@@ -5,9 +5,11 @@ namespace headmotion::cli {
 void AddExportOptions(CLI::App* command, ExportArgs* args) {
   command->add_flag("--no-translation", args->no_translation,
                     "Write the head rotation only, without its translation");
-  command->add_option("--joint", args->joint, "Head joint / node name in BVH, glTF and JSON")
+  command
+      ->add_option("--joint", args->options.joint_name,
+                   "Head joint / node name in BVH, glTF and JSON")
       ->capture_default_str();
-  command->add_option("--parent", args->parent, "Name of its parent joint / node")
+  command->add_option("--parent", args->options.parent_name, "Name of its parent joint / node")
       ->capture_default_str();
   command
       ->add_option("--rotation-order", args->rotation_order,
@@ -17,16 +19,19 @@ void AddExportOptions(CLI::App* command, ExportArgs* args) {
 }
 
 Result<motion::ExportOptions> ToExportOptions(const ExportArgs& args) {
-  motion::ExportOptions options;
+  motion::ExportOptions options = args.options;
   options.translation = !args.no_translation;
-  options.joint_name = args.joint;
-  options.parent_name = args.parent;
   Result<motion::RotationOrder> order = motion::ParseRotationOrder(args.rotation_order);
   if (!order) return order.error();
   options.rotation_order = *order;
   Status valid = motion::ValidateExportOptions(options);
   if (!valid) return valid.error();
   return options;
+}
+
+Status CheckMotionOutput(const std::string& path) {
+  Result<motion::OutputFormat> format = motion::OutputFormatFromPath(path);
+  return format ? Status::Ok() : Status(format.error());
 }
 
 }  // namespace headmotion::cli

@@ -92,15 +92,13 @@ TakeInfo InfoOf(const corpus::Take& take) {
 Result<AnalyzedTake> AnalyzeRecording(const std::string& audio_path, const motion::HeadTrack& track,
                                       TakeInfo info, const BuildParams& params) {
   HM_RETURN_IF_ERROR(params.Validate());
-  Result<pitch::PitchTrack> pitch = pitch::TrackPitchFile(audio_path, params.pitch);
-  if (!pitch) return pitch.error().InFile(audio_path);
-  Result<prosody::Segmentation> seg = prosody::SegmentPitch(*pitch, params.segmentation);
-  if (!seg) return seg.error().InFile(audio_path);
+  Result<prosody::SpeechAnalysis> speech = prosody::AnalyzeSpeechFile(audio_path, params.speech());
+  if (!speech) return speech.error();
   HM_RETURN_IF_ERROR(motion::Validate(track));
 
   AnalyzedTake out{.info = std::move(info),
-                   .pitch = std::move(*pitch),
-                   .segmentation = std::move(*seg),
+                   .pitch = std::move(speech->pitch),
+                   .segmentation = std::move(speech->segmentation),
                    .motion = {},
                    .notes = {}};
   out.info.audio_duration_s = out.pitch.duration_s;
@@ -158,14 +156,10 @@ Status AddAndRelease(archive::ArchiveWriter& writer, const char* name, std::vect
   return s;
 }
 
-// Everything of AssembleDatabase but the last step: the archive, ready to encode or write.
-Result<archive::ArchiveWriter> AssembleWriter(const std::vector<const AnalyzedTake*>& inputs,
-                                              const BuildParams& params,
-                                              const BuildSource& source) {
-  HM_RETURN_IF_ERROR(params.Validate());
-  if (inputs.empty()) return MakeError(ErrorCode::kData, "no takes to build a database from");
-
-  // Database-wide: contour length and feature normaliser.
+// The database-wide parts: the contour length and the phrase-feature normaliser over every
+// take; fails on takes analysed with other parameters, duplicate ids, or no voiced speech.
+Result<BuildInfo> DatabaseWide(const std::vector<const AnalyzedTake*>& inputs,
+                               const BuildParams& params, const BuildSource& source) {
   std::vector<const prosody::Segmentation*> segmentations;
   std::vector<prosody::PhraseFeatures> all_features;
   std::set<std::string> ids;
@@ -199,7 +193,11 @@ Result<archive::ArchiveWriter> AssembleWriter(const std::vector<const AnalyzedTa
   build.manifest = source.manifest;
   build.manifest_name = source.manifest_name;
   build.tool_version = HEADMOTION_VERSION;
+  return build;
+}
 
+// The database's arrays, filled take by take (see sections.h for their layout).
+struct Arrays {
   std::vector<TakeInfo> takes;
   std::vector<int64_t> take_ranges;
   std::vector<double> take_times;
@@ -208,109 +206,138 @@ Result<archive::ArchiveWriter> AssembleWriter(const std::vector<const AnalyzedTa
   std::vector<int64_t> phrase_take, phrase_range, segment_range;
   std::vector<double> phrase_features;
   int64_t frame_sum = 0, phrase_sum = 0, segment_sum = 0;
+};
 
-  auto add_take = [&](const AnalyzedTake& a, const motion::HeadTrack& m, bool mirrored) {
-    TakeInfo info = a.info;
-    info.mirrored = mirrored;
-    if (mirrored) info.id = a.info.id + "~mirror";
-    const prosody::Segmentation& seg = a.segmentation;
-    const int64_t frames = a.pitch.grid.count;
-    info.frame_begin = frame_sum;
-    info.frame_count = frames;
-    info.first_phrase = phrase_sum;
-    info.phrase_count = static_cast<int64_t>(seg.phrases().size());
-    info.first_segment = segment_sum;
-    info.segment_count = static_cast<int64_t>(seg.segments().size());
-    info.neutral = NeutralPose(m);
-    const int64_t take_index = static_cast<int64_t>(takes.size());
-    for (int64_t v : {info.frame_begin, info.frame_count, info.first_phrase, info.phrase_count,
-                      info.first_segment, info.segment_count, info.motion_frames}) {
-      take_ranges.push_back(v);
-    }
-    take_times.push_back(info.first_frame_time_s);
-    take_times.push_back(info.audio_duration_s);
-    for (float v : {info.neutral.rotation.w(), info.neutral.rotation.x(), info.neutral.rotation.y(),
-                    info.neutral.rotation.z(), info.neutral.translation.x(),
-                    info.neutral.translation.y(), info.neutral.translation.z()}) {
-      take_neutral.push_back(v);
-    }
-    for (int64_t i = 0; i < frames; ++i) {
-      const auto k = static_cast<size_t>(i);
-      const bool has = m.valid[k] != 0;
-      const Eigen::Quaterniond q = has ? m.rotations[k] : Eigen::Quaterniond::Identity();
-      const Eigen::Vector3d t =
-          has && m.has_translation() ? m.translations_m[k] : Eigen::Vector3d::Zero();
-      for (double v : {q.w(), q.x(), q.y(), q.z()}) rotation.push_back(static_cast<float>(v));
-      for (double v : {t.x(), t.y(), t.z()}) translation.push_back(static_cast<float>(v));
-      valid.push_back(has ? 1 : 0);
-      f0.push_back(static_cast<float>(seg.pitch().f0_hz(i)));
-      intensity.push_back(static_cast<float>(a.pitch.frames[k].intensity_db));
-    }
-    const std::vector<prosody::PhraseFeatures> features = prosody::AllPhraseFeatures(seg);
-    for (size_t p = 0; p < seg.phrases().size(); ++p) {
-      const prosody::Phrase& ph = seg.phrases()[p];
-      phrase_take.push_back(take_index);
-      for (int64_t v : {segment_sum + ph.first_segment, ph.segment_count, ph.begin, ph.end}) {
-        phrase_range.push_back(v);
-      }
-      for (double v : features[p].values) phrase_features.push_back(v);
-      for (int64_t s = ph.first_segment; s < ph.first_segment + ph.segment_count; ++s) {
-        const prosody::Segment& sg = seg.segments()[static_cast<size_t>(s)];
-        for (int64_t v :
-             {take_index, phrase_sum + static_cast<int64_t>(p), sg.begin, sg.voiced_end, sg.end}) {
-          segment_range.push_back(v);
-        }
-        bool complete = true;
-        for (int64_t i = sg.begin; i < sg.end && complete; ++i) {
-          complete = m.valid[static_cast<size_t>(i)] != 0;
-        }
-        segment_flags.push_back(complete ? kMotionComplete : 0);
-        const prosody::SegmentFeatures sf =
-            prosody::SegmentFeaturesOf(seg, static_cast<size_t>(s), build.contour_length);
-        for (double v : sf.contour) contour.push_back(static_cast<float>(v));
-        const int64_t w = std::min<int64_t>(params.velocity_frames, sg.length() - 1);
-        PutBoundary(m, sg.begin, sg.begin, sg.begin + w, a.pitch.grid.step_s, boundary);
-        PutBoundary(m, sg.end - 1, sg.end - 1 - w, sg.end - 1, a.pitch.grid.step_s, boundary);
-      }
-    }
-    frame_sum += frames;
-    phrase_sum += info.phrase_count;
-    segment_sum += info.segment_count;
-    takes.push_back(std::move(info));
-  };
-  for (const AnalyzedTake* t : inputs) {
-    add_take(*t, t->motion, false);
-    if (params.mirror) add_take(*t, motion::Mirror(t->motion), true);
+// Appends the frames of take `a` with motion `m` (its own or mirrored).
+void AddFrames(const AnalyzedTake& a, const motion::HeadTrack& m, Arrays& out) {
+  const prosody::Segmentation& seg = a.segmentation;
+  for (int64_t i = 0; i < a.pitch.grid.count; ++i) {
+    const auto k = static_cast<size_t>(i);
+    const bool has = m.valid[k] != 0;
+    const Eigen::Quaterniond q = has ? m.rotations[k] : Eigen::Quaterniond::Identity();
+    const Eigen::Vector3d t =
+        has && m.has_translation() ? m.translations_m[k] : Eigen::Vector3d::Zero();
+    for (double v : {q.w(), q.x(), q.y(), q.z()}) out.rotation.push_back(static_cast<float>(v));
+    for (double v : {t.x(), t.y(), t.z()}) out.translation.push_back(static_cast<float>(v));
+    out.valid.push_back(has ? 1 : 0);
+    out.f0.push_back(static_cast<float>(seg.pitch().f0_hz(i)));
+    out.intensity.push_back(static_cast<float>(a.pitch.frames[k].intensity_db));
   }
-  bool any_usable = false;
-  for (uint8_t f : segment_flags) any_usable = any_usable || (f & kMotionComplete) != 0;
-  if (!any_usable) {
-    return MakeError(ErrorCode::kData, "no segment has complete head motion");
-  }
+}
 
+// Appends the phrases and segments of take `a` (index `take_index`) with motion `m`.
+void AddPhrases(const AnalyzedTake& a, const motion::HeadTrack& m, int64_t take_index,
+                const BuildInfo& build, Arrays& out) {
+  const prosody::Segmentation& seg = a.segmentation;
+  const std::vector<prosody::PhraseFeatures> features = prosody::AllPhraseFeatures(seg);
+  for (size_t p = 0; p < seg.phrases().size(); ++p) {
+    const prosody::Phrase& ph = seg.phrases()[p];
+    out.phrase_take.push_back(take_index);
+    for (int64_t v : {out.segment_sum + ph.first_segment, ph.segment_count, ph.begin, ph.end}) {
+      out.phrase_range.push_back(v);
+    }
+    for (double v : features[p].values) out.phrase_features.push_back(v);
+    for (int64_t s = ph.first_segment; s < ph.first_segment + ph.segment_count; ++s) {
+      const prosody::Segment& sg = seg.segments()[static_cast<size_t>(s)];
+      for (int64_t v : {take_index, out.phrase_sum + static_cast<int64_t>(p), sg.begin,
+                        sg.voiced_end, sg.end}) {
+        out.segment_range.push_back(v);
+      }
+      bool complete = true;
+      for (int64_t i = sg.begin; i < sg.end && complete; ++i) {
+        complete = m.valid[static_cast<size_t>(i)] != 0;
+      }
+      out.segment_flags.push_back(complete ? kMotionComplete : 0);
+      const prosody::SegmentFeatures sf =
+          prosody::SegmentFeaturesOf(seg, static_cast<size_t>(s), build.contour_length);
+      for (double v : sf.contour) out.contour.push_back(static_cast<float>(v));
+      const int64_t w = std::min<int64_t>(build.params.velocity_frames, sg.length() - 1);
+      PutBoundary(m, sg.begin, sg.begin, sg.begin + w, a.pitch.grid.step_s, out.boundary);
+      PutBoundary(m, sg.end - 1, sg.end - 1 - w, sg.end - 1, a.pitch.grid.step_s, out.boundary);
+    }
+  }
+}
+
+// Appends take `a` with motion `m` (mirrored: the copy "<id>~mirror").
+void AddTake(const AnalyzedTake& a, const motion::HeadTrack& m, bool mirrored,
+             const BuildInfo& build, Arrays& out) {
+  TakeInfo info = a.info;
+  info.mirrored = mirrored;
+  if (mirrored) info.id = a.info.id + "~mirror";
+  const prosody::Segmentation& seg = a.segmentation;
+  info.frame_begin = out.frame_sum;
+  info.frame_count = a.pitch.grid.count;
+  info.first_phrase = out.phrase_sum;
+  info.phrase_count = static_cast<int64_t>(seg.phrases().size());
+  info.first_segment = out.segment_sum;
+  info.segment_count = static_cast<int64_t>(seg.segments().size());
+  info.neutral = NeutralPose(m);
+  const auto take_index = static_cast<int64_t>(out.takes.size());
+  for (int64_t v : {info.frame_begin, info.frame_count, info.first_phrase, info.phrase_count,
+                    info.first_segment, info.segment_count, info.motion_frames}) {
+    out.take_ranges.push_back(v);
+  }
+  out.take_times.push_back(info.first_frame_time_s);
+  out.take_times.push_back(info.audio_duration_s);
+  for (float v : {info.neutral.rotation.w(), info.neutral.rotation.x(), info.neutral.rotation.y(),
+                  info.neutral.rotation.z(), info.neutral.translation.x(),
+                  info.neutral.translation.y(), info.neutral.translation.z()}) {
+    out.take_neutral.push_back(v);
+  }
+  AddFrames(a, m, out);
+  AddPhrases(a, m, take_index, build, out);
+  out.frame_sum += info.frame_count;
+  out.phrase_sum += info.phrase_count;
+  out.segment_sum += info.segment_count;
+  out.takes.push_back(std::move(info));
+}
+
+// The archive of the build section and the arrays (released as they are added).
+Result<archive::ArchiveWriter> WriteSections(const BuildInfo& build, Arrays& a) {
   std::vector<double> normalizer_values(build.normalizer.mean.begin(), build.normalizer.mean.end());
   normalizer_values.insert(normalizer_values.end(), build.normalizer.scale.begin(),
                            build.normalizer.scale.end());
   archive::ArchiveWriter writer(kMagic, kFormatVersion);
   HM_RETURN_IF_ERROR(writer.AddText(kBuildSection, BuildInfoToJson(build)));
-  HM_RETURN_IF_ERROR(writer.AddText(kTakesSection, TakesToJson(takes)));
-  HM_RETURN_IF_ERROR(AddAndRelease(writer, kTakeRanges, take_ranges));
-  HM_RETURN_IF_ERROR(AddAndRelease(writer, kTakeTimes, take_times));
-  HM_RETURN_IF_ERROR(AddAndRelease(writer, kTakeNeutral, take_neutral));
+  HM_RETURN_IF_ERROR(writer.AddText(kTakesSection, TakesToJson(a.takes)));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kTakeRanges, a.take_ranges));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kTakeTimes, a.take_times));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kTakeNeutral, a.take_neutral));
   HM_RETURN_IF_ERROR(AddAndRelease(writer, kNormalizer, normalizer_values));
-  HM_RETURN_IF_ERROR(AddAndRelease(writer, kFrameRotation, rotation));
-  HM_RETURN_IF_ERROR(AddAndRelease(writer, kFrameTranslation, translation));
-  HM_RETURN_IF_ERROR(AddAndRelease(writer, kFrameValid, valid));
-  HM_RETURN_IF_ERROR(AddAndRelease(writer, kFrameF0, f0));
-  HM_RETURN_IF_ERROR(AddAndRelease(writer, kFrameIntensity, intensity));
-  HM_RETURN_IF_ERROR(AddAndRelease(writer, kPhraseTake, phrase_take));
-  HM_RETURN_IF_ERROR(AddAndRelease(writer, kPhraseRange, phrase_range));
-  HM_RETURN_IF_ERROR(AddAndRelease(writer, kPhraseFeatures, phrase_features));
-  HM_RETURN_IF_ERROR(AddAndRelease(writer, kSegmentRange, segment_range));
-  HM_RETURN_IF_ERROR(AddAndRelease(writer, kSegmentFlags, segment_flags));
-  HM_RETURN_IF_ERROR(AddAndRelease(writer, kSegmentContour, contour));
-  HM_RETURN_IF_ERROR(AddAndRelease(writer, kSegmentBoundary, boundary));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kFrameRotation, a.rotation));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kFrameTranslation, a.translation));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kFrameValid, a.valid));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kFrameF0, a.f0));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kFrameIntensity, a.intensity));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kPhraseTake, a.phrase_take));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kPhraseRange, a.phrase_range));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kPhraseFeatures, a.phrase_features));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kSegmentRange, a.segment_range));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kSegmentFlags, a.segment_flags));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kSegmentContour, a.contour));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kSegmentBoundary, a.boundary));
   return writer;
+}
+
+// Everything of AssembleDatabase but the last step: the archive, ready to encode or write.
+Result<archive::ArchiveWriter> AssembleWriter(const std::vector<const AnalyzedTake*>& inputs,
+                                              const BuildParams& params,
+                                              const BuildSource& source) {
+  HM_RETURN_IF_ERROR(params.Validate());
+  if (inputs.empty()) return MakeError(ErrorCode::kData, "no takes to build a database from");
+  Result<BuildInfo> build = DatabaseWide(inputs, params, source);
+  if (!build) return build.error();
+  Arrays arrays;
+  for (const AnalyzedTake* t : inputs) {
+    AddTake(*t, t->motion, false, *build, arrays);
+    if (params.mirror) AddTake(*t, motion::Mirror(t->motion), true, *build, arrays);
+  }
+  bool any_usable = false;
+  for (uint8_t f : arrays.segment_flags) any_usable = any_usable || (f & kMotionComplete) != 0;
+  if (!any_usable) {
+    return MakeError(ErrorCode::kData, "no segment has complete head motion");
+  }
+  return WriteSections(*build, arrays);
 }
 
 }  // namespace

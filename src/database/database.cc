@@ -15,16 +15,31 @@ namespace headmotion::database {
 
 using nlohmann::json;
 
+namespace {
+
+// `status` with its field named within `group` ("field floor_hz" -> "field pitch.floor_hz").
+Status InGroup(const char* group, Status status) {
+  if (status) return status;
+  Error e = status.error();
+  const std::string_view prefix = "field ";
+  std::string_view field = e.location;
+  if (field.substr(0, prefix.size()) == prefix) field.remove_prefix(prefix.size());
+  e.location = "field " + std::string(group) + "." + std::string(field);
+  return e;
+}
+
+}  // namespace
+
 Status BuildParams::Validate() const {
-  HM_RETURN_IF_ERROR(segmentation.Validate());
-  if (!(pitch.time_step_s > 0.0) || !std::isfinite(pitch.time_step_s)) {
-    return MakeError(ErrorCode::kInvalidArgument, "pitch time step must be positive");
-  }
+  HM_RETURN_IF_ERROR(InGroup("pitch", pitch.Validate()));
+  HM_RETURN_IF_ERROR(InGroup("segmentation", segmentation.Validate()));
   if (!(max_motion_gap_s >= 0.0) || !std::isfinite(max_motion_gap_s)) {
-    return MakeError(ErrorCode::kInvalidArgument, "motion gap limit must be >= 0 s");
+    return MakeError(ErrorCode::kInvalidArgument, "", "field max_motion_gap_s",
+                     "motion gap limit must be >= 0 s");
   }
   if (velocity_frames < 1 || velocity_frames > 120) {
-    return MakeError(ErrorCode::kInvalidArgument, "velocity frames must lie in [1, 120]");
+    return MakeError(ErrorCode::kInvalidArgument, "", "field velocity_frames",
+                     "velocity frames must lie in [1, 120]");
   }
   return Status::Ok();
 }
@@ -85,110 +100,158 @@ Result<Database> Database::FromArchive(archive::Archive archive) {
   return db;
 }
 
-Status Database::Load() {
-  const archive::Archive& a = archive_;
-  const Checker check(a.path());
+// Every section of the file, typed (views into the archive).
+struct Database::Sections {
+  std::string_view build, takes;
+  std::span<const int64_t> take_ranges;
+  std::span<const double> take_times;
+  std::span<const float> take_neutral;
+  std::span<const double> normalizer;
+  std::span<const float> rotation, translation;
+  std::span<const uint8_t> valid;
+  std::span<const float> f0, intensity;
+  std::span<const int64_t> phrase_take, phrase_range;
+  std::span<const double> phrase_features;
+  std::span<const int64_t> segment_range;
+  std::span<const uint8_t> segment_flags;
+  std::span<const float> segment_contour, segment_boundary;
+};
 
-  // Sections and their types.
+namespace {
+
+// Reads the section `name` of element type T into `out`, remembering the first failure.
+template <typename T>
+void GetSection(const archive::Archive& a, const char* name, std::span<const T>& out,
+                Status& status) {
+  if (!status) return;
+  auto got = a.Get<T>(name);
+  if (!got) {
+    status = got.error();
+    return;
+  }
+  out = *got;
+}
+
+}  // namespace
+
+Status Database::Load() {
+  Sections s;
+  HM_RETURN_IF_ERROR(ReadSections(s));
+  HM_RETURN_IF_ERROR(LoadBuild(s));
+  HM_RETURN_IF_ERROR(LoadTakes(s));
+  HM_RETURN_IF_ERROR(CheckTakeFrames(s));
+  HM_RETURN_IF_ERROR(CheckPhrases());
+  return CheckSegments();
+}
+
+// Sections and their types.
+Status Database::ReadSections(Sections& s) const {
+  const archive::Archive& a = archive_;
   Result<std::string_view> build_text = a.Text(kBuildSection);
   if (!build_text) return build_text.error();
   Result<std::string_view> takes_text = a.Text(kTakesSection);
   if (!takes_text) return takes_text.error();
-  auto take_ranges = a.Get<int64_t>(kTakeRanges);
-  auto take_times = a.Get<double>(kTakeTimes);
-  auto take_neutral = a.Get<float>(kTakeNeutral);
-  auto normalizer = a.Get<double>(kNormalizer);
-  auto rotation = a.Get<float>(kFrameRotation);
-  auto translation = a.Get<float>(kFrameTranslation);
-  auto valid = a.Get<uint8_t>(kFrameValid);
-  auto f0 = a.Get<float>(kFrameF0);
-  auto intensity = a.Get<float>(kFrameIntensity);
-  auto phrase_take = a.Get<int64_t>(kPhraseTake);
-  auto phrase_range = a.Get<int64_t>(kPhraseRange);
-  auto phrase_features = a.Get<double>(kPhraseFeatures);
-  auto segment_range = a.Get<int64_t>(kSegmentRange);
-  auto segment_flags = a.Get<uint8_t>(kSegmentFlags);
-  auto segment_contour = a.Get<float>(kSegmentContour);
-  auto segment_boundary = a.Get<float>(kSegmentBoundary);
-  for (const Status& s :
-       {Status(take_ranges.status()), Status(take_times.status()), Status(take_neutral.status()),
-        Status(normalizer.status()), Status(rotation.status()), Status(translation.status()),
-        Status(valid.status()), Status(f0.status()), Status(intensity.status()),
-        Status(phrase_take.status()), Status(phrase_range.status()),
-        Status(phrase_features.status()), Status(segment_range.status()),
-        Status(segment_flags.status()), Status(segment_contour.status()),
-        Status(segment_boundary.status())}) {
-    HM_RETURN_IF_ERROR(s);
-  }
+  s.build = *build_text;
+  s.takes = *takes_text;
+  Status status = Status::Ok();
+  GetSection(a, kTakeRanges, s.take_ranges, status);
+  GetSection(a, kTakeTimes, s.take_times, status);
+  GetSection(a, kTakeNeutral, s.take_neutral, status);
+  GetSection(a, kNormalizer, s.normalizer, status);
+  GetSection(a, kFrameRotation, s.rotation, status);
+  GetSection(a, kFrameTranslation, s.translation, status);
+  GetSection(a, kFrameValid, s.valid, status);
+  GetSection(a, kFrameF0, s.f0, status);
+  GetSection(a, kFrameIntensity, s.intensity, status);
+  GetSection(a, kPhraseTake, s.phrase_take, status);
+  GetSection(a, kPhraseRange, s.phrase_range, status);
+  GetSection(a, kPhraseFeatures, s.phrase_features, status);
+  GetSection(a, kSegmentRange, s.segment_range, status);
+  GetSection(a, kSegmentFlags, s.segment_flags, status);
+  GetSection(a, kSegmentContour, s.segment_contour, status);
+  GetSection(a, kSegmentBoundary, s.segment_boundary, status);
+  return status;
+}
 
-  // Build parameters.
-  Result<BuildInfo> build = ParseBuildInfo(*build_text, a.path(), a.format_version());
+// Build parameters (every one range-checked, ParseBuildInfo) and the feature normaliser.
+Status Database::LoadBuild(const Sections& s) {
+  const Checker check(archive_.path());
+  Result<BuildInfo> build = ParseBuildInfo(s.build, archive_.path(), archive_.format_version());
   if (!build) return build.error();
   build_ = std::move(*build);
-  if (normalizer->size() != 2 * prosody::kPhraseFeatureCount) {
-    return check.Fail(kNormalizer, "holds " + std::to_string(normalizer->size()) +
+  if (s.normalizer.size() != 2 * prosody::kPhraseFeatureCount) {
+    return check.Fail(kNormalizer, "holds " + std::to_string(s.normalizer.size()) +
                                        " values, expected " +
                                        std::to_string(2 * prosody::kPhraseFeatureCount));
   }
   for (size_t k = 0; k < prosody::kPhraseFeatureCount; ++k) {
-    build_.normalizer.mean[k] = (*normalizer)[k];
-    build_.normalizer.scale[k] = (*normalizer)[prosody::kPhraseFeatureCount + k];
+    build_.normalizer.mean[k] = s.normalizer[k];
+    build_.normalizer.scale[k] = s.normalizer[prosody::kPhraseFeatureCount + k];
   }
-  if (Status s = build_.normalizer.Validate(); !s) {
-    return check.Fail(kNormalizer, s.error().message);
+  if (Status v = build_.normalizer.Validate(); !v) {
+    return check.Fail(kNormalizer, v.error().message);
   }
+  return Status::Ok();
+}
 
-  // Takes.
-  Result<std::vector<TakeInfo>> takes = ParseTakes(*takes_text, a.path());
+// The take list and the array lengths it implies; keeps the views.
+Status Database::LoadTakes(const Sections& s) {
+  const Checker check(archive_.path());
+  Result<std::vector<TakeInfo>> takes = ParseTakes(s.takes, archive_.path());
   if (!takes) return takes.error();
   takes_ = std::move(*takes);
   const size_t take_count = takes_.size();
   if (take_count == 0) return check.Fail(kTakesSection, "the database has no takes");
-  if (take_ranges->size() != kTakeRangeFields * take_count ||
-      take_times->size() != kTakeTimeFields * take_count ||
-      take_neutral->size() != 7 * take_count) {
+  if (s.take_ranges.size() != kTakeRangeFields * take_count ||
+      s.take_times.size() != kTakeTimeFields * take_count ||
+      s.take_neutral.size() != 7 * take_count) {
     return check.Fail(kTakeRanges, "take arrays do not match the " + std::to_string(take_count) +
                                        " takes listed");
   }
-  const size_t frames = valid->size();
-  if (rotation->size() != 4 * frames || translation->size() != 3 * frames || f0->size() != frames ||
-      intensity->size() != frames) {
+  const size_t frames = s.valid.size();
+  if (s.rotation.size() != 4 * frames || s.translation.size() != 3 * frames ||
+      s.f0.size() != frames || s.intensity.size() != frames) {
     return check.Fail(kFrameRotation, "frame arrays differ in length");
   }
-  const size_t phrases = phrase_take->size();
-  if (phrase_range->size() != 4 * phrases ||
-      phrase_features->size() != prosody::kPhraseFeatureCount * phrases) {
+  const size_t phrases = s.phrase_take.size();
+  if (s.phrase_range.size() != 4 * phrases ||
+      s.phrase_features.size() != prosody::kPhraseFeatureCount * phrases) {
     return check.Fail(kPhraseRange, "phrase arrays differ in length");
   }
-  const size_t segments = segment_flags->size();
+  const size_t segments = s.segment_flags.size();
   const auto contour_length = static_cast<size_t>(build_.contour_length);
-  if (segment_range->size() != 5 * segments ||
-      segment_contour->size() != contour_length * segments ||
-      segment_boundary->size() != 2 * kBoundaryFloats * segments) {
+  if (s.segment_range.size() != 5 * segments ||
+      s.segment_contour.size() != contour_length * segments ||
+      s.segment_boundary.size() != 2 * kBoundaryFloats * segments) {
     return check.Fail(kSegmentRange, "segment arrays differ in length");
   }
+  frame_rotation_ = s.rotation;
+  frame_translation_ = s.translation;
+  frame_valid_ = s.valid;
+  frame_f0_ = s.f0;
+  frame_intensity_ = s.intensity;
+  phrase_take_ = s.phrase_take;
+  phrase_range_ = s.phrase_range;
+  phrase_features_ = s.phrase_features;
+  segment_range_ = s.segment_range;
+  segment_flags_ = s.segment_flags;
+  segment_contour_ = s.segment_contour;
+  segment_boundary_ = s.segment_boundary;
+  return Status::Ok();
+}
 
-  frame_rotation_ = *rotation;
-  frame_translation_ = *translation;
-  frame_valid_ = *valid;
-  frame_f0_ = *f0;
-  frame_intensity_ = *intensity;
-  phrase_take_ = *phrase_take;
-  phrase_range_ = *phrase_range;
-  phrase_features_ = *phrase_features;
-  segment_range_ = *segment_range;
-  segment_flags_ = *segment_flags;
-  segment_contour_ = *segment_contour;
-  segment_boundary_ = *segment_boundary;
-
-  // Per take: contiguous ranges, times, neutral pose.
+// Per take: contiguous ranges, times, neutral pose, frames.
+Status Database::CheckTakeFrames(const Sections& s) {
+  const Checker check(archive_.path());
+  const size_t frames = frame_valid_.size(), phrases = phrase_take_.size(),
+               segments = segment_flags_.size();
   std::set<std::string, std::less<>> ids;
   int64_t frame_sum = 0, phrase_sum = 0, segment_sum = 0;
-  for (size_t t = 0; t < take_count; ++t) {
+  for (size_t t = 0; t < takes_.size(); ++t) {
     TakeInfo& take = takes_[t];
     const std::string where = "take " + std::to_string(t) + " ('" + take.id + "')";
     if (!ids.insert(take.id).second) return check.Fail(where, "duplicate take id");
-    const int64_t* r = take_ranges->data() + kTakeRangeFields * t;
+    const int64_t* r = s.take_ranges.data() + kTakeRangeFields * t;
     take.frame_begin = r[0];
     take.frame_count = r[1];
     take.first_phrase = r[2];
@@ -211,14 +274,14 @@ Status Database::Load() {
     frame_sum += take.frame_count;
     phrase_sum += take.phrase_count;
     segment_sum += take.segment_count;
-    const double* times = take_times->data() + kTakeTimeFields * t;
+    const double* times = s.take_times.data() + kTakeTimeFields * t;
     take.first_frame_time_s = times[0];
     take.audio_duration_s = times[1];
     take.frame_step_s = build_.params.pitch.time_step_s;
     if (!std::isfinite(times[0]) || !std::isfinite(times[1]) || times[1] < 0.0) {
       return check.Fail(where, "frame times are not finite");
     }
-    const float* neutral = take_neutral->data() + 7 * t;
+    const float* neutral = s.take_neutral.data() + 7 * t;
     if (!Finite({neutral, 7}) || !UnitQuaternion(neutral)) {
       return check.Fail(where, "neutral pose is not a finite unit rotation");
     }
@@ -248,9 +311,13 @@ Status Database::Load() {
       segment_sum != static_cast<int64_t>(segments)) {
     return check.Fail(kTakeRanges, "takes do not cover every frame, phrase and segment");
   }
+  return Status::Ok();
+}
 
-  // Phrases: owned by their take, covering its segments in order.
-  for (size_t t = 0; t < take_count; ++t) {
+// Phrases: owned by their take, covering its segments in order.
+Status Database::CheckPhrases() const {
+  const Checker check(archive_.path());
+  for (size_t t = 0; t < takes_.size(); ++t) {
     const TakeInfo& take = takes_[t];
     int64_t next_segment = take.first_segment;
     for (int64_t p = take.first_phrase; p < take.first_phrase + take.phrase_count; ++p) {
@@ -279,9 +346,13 @@ Status Database::Load() {
       return check.Fail("take " + std::to_string(t), "phrases do not cover its segments");
     }
   }
+  return Status::Ok();
+}
 
-  // Segments: inside their take, ordered, finite contour and boundaries.
-  for (size_t t = 0; t < take_count; ++t) {
+// Segments: inside their take, ordered, finite contour and boundaries.
+Status Database::CheckSegments() const {
+  const Checker check(archive_.path());
+  for (size_t t = 0; t < takes_.size(); ++t) {
     const TakeInfo& take = takes_[t];
     int64_t previous_end = 0;
     for (int64_t p = take.first_phrase; p < take.first_phrase + take.phrase_count; ++p) {

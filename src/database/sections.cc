@@ -197,8 +197,12 @@ Result<BuildInfo> ParseBuildInfo(std::string_view text, const std::string& path,
     top.Adopt(r);
   }
   HM_RETURN_IF_ERROR(top.status());
+  // Every stored parameter within the range its Validate accepts, the field named.
   if (Status s = info.params.Validate(); !s) {
-    return MakeError(ErrorCode::kCorrupt, path, "section build", s.error().message);
+    std::string_view field = s.error().location;
+    if (field.substr(0, 6) == "field ") field.remove_prefix(6);
+    return MakeError(ErrorCode::kCorrupt, path, "build." + std::string(field),
+                     s.error().message);
   }
   if (info.contour_length < 1 || info.contour_length > 100000) {
     return MakeError(ErrorCode::kCorrupt, path, "build.contour_length", "out of range");

@@ -1,4 +1,4 @@
 headmotion_module(NAME evaluation
   SOURCES metrics.cc baselines.cc evaluate.cc report.cc
   PUBLIC_DEPS headmotion::synthesis headmotion::prosody headmotion::motion
-  PRIVATE_DEPS nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+  PRIVATE_DEPS headmotion::render nlohmann_json::nlohmann_json PkgConfig::CAIRO)

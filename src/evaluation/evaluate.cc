@@ -339,110 +339,81 @@ uint64_t SeedOf(const std::string& take_id, size_t system, int seed) {
   return h ^ (static_cast<uint64_t>(system) << 32) ^ static_cast<uint64_t>(seed + 1);
 }
 
-Result<TakeEvaluation> EvaluateTake(const corpus::Take& held,
-                                    const database::AnalyzedTake& analysed,
-                                    const std::vector<const database::AnalyzedTake*>& training,
-                                    const EvalRequest& request, const EvalParams& params) {
-  TakeEvaluation out;
-  out.take_id = held.id;
-  out.audio = held.audio_path;
-  const int64_t n = TimelineFrames(analysed, params.fps);
-  if (n < 8) {
-    return MakeError(ErrorCode::kData, held.audio_path, "",
-                     "take '" + held.id + "' is too short to evaluate");
-  }
-  out.frames = n;
-  out.duration_s = static_cast<double>(n) / params.fps;
-  const double t0 = analysed.pitch.grid.first_time_s;
-  for (const database::AnalyzedTake* t : training) out.database_takes.push_back(t->info.id);
-  if (training.empty()) {
-    return MakeError(ErrorCode::kInvalidArgument,
-                     "no database take left once '" + held.id + "' and its twins are left out");
-  }
-  Result<database::Database> db =
-      database::AssembleDatabase(training, params.build, {request.db_manifest, ""});
-  if (!db) return db.error();
-  // The training takes' motion on their own evaluation timelines.
-  std::vector<AngleSeries> train_angles;
-  for (const database::AnalyzedTake* t : training) {
-    Result<AngleSeries> a = EvalAngles(t->motion, t->pitch.grid.first_time_s, params.fps,
-                                       TimelineFrames(*t, params.fps));
-    if (!a) return a.error();
-    train_angles.push_back(std::move(*a));
-  }
-  std::vector<const AngleSeries*> train_ptrs;
-  for (const AngleSeries& a : train_angles) train_ptrs.push_back(&a);
-  Result<NoiseModel> noise = FitNoiseModel(train_ptrs, params.noise_order);
-  if (!noise) return noise.error();
-  noise->fps = params.fps;
+// What every system of one held-out take is run on.
+struct TakeContext {
+  const corpus::Take* held = nullptr;
+  const std::vector<const database::AnalyzedTake*>* training = nullptr;
+  const EvalParams* params = nullptr;
+  const database::Database* db = nullptr;
+  const synthesis::InputAnalysis* input = nullptr;
+  std::vector<const AngleSeries*> train_angles;
+  NoiseModel noise;
+  AngleSeries real;
+  Speech speech;
+  int64_t frames = 0;
+  double t0 = 0.0;  // The timeline's start on the take's audio (s).
+};
 
-  Result<AngleSeries> real_angles = EvalAngles(analysed.motion, t0, params.fps, n);
-  if (!real_angles) return real_angles.error();
-  const Kinematics real = KinematicsOf(*real_angles);
-  const Speech speech = SpeechOf(analysed, n, params);
-  out.speech_beats_s = speech.beats_s;
-  Result<synthesis::InputAnalysis> input = synthesis::AnalyzeInputPitch(analysed.pitch, *db);
-  if (!input) return input.error();
-
-  const int seeds = std::max(1, params.seeds);
-  std::vector<std::vector<SystemRun>> runs(kSystemCount);
-  for (size_t s = 0; s < kSystemCount; ++s) {
-    const int count = IsSeeded(s) ? seeds : 1;
-    for (int k = 0; k < count; ++k) {
-      SystemRun run;
-      const uint64_t seed = SeedOf(held.id, s, k);
-      switch (s) {
-        case kReal:
-          run.series = *real_angles;
-          break;
-        case kStill:
-          run.series = *real_angles;
-          std::fill(run.series.ypr.begin(), run.series.ypr.end(), Eigen::Vector3d::Zero());
-          std::fill(run.series.valid.begin(), run.series.valid.end(), uint8_t{1});
-          break;
-        case kNoise:
-          run.series = NoiseMotion(*noise, n, t0, seed);
-          break;
-        case kMismatched: {
-          // Pick the source take explicitly so that the report can name it.
-          const size_t pick = static_cast<size_t>(seed % train_ptrs.size());
-          Result<AngleSeries> m = MismatchedMotion({train_ptrs[pick]}, n, t0, seed);
-          if (!m) return m.error();
-          run.series = std::move(*m);
-          run.note = training[pick]->info.id;
-          out.mismatched_sources.push_back(run.note);
-          break;
-        }
-        case kProcedural:
-          run.series = ProceduralMotion(speech.intensity_db, params.fps, t0, noise->std_rad,
-                                        params.procedural, seed);
-          break;
-        default: {
-          synthesis::SynthesisParams sp = params.synthesis;
-          sp.output.fps = params.fps;
-          sp.output.translation = false;
-          sp.output.seed = static_cast<uint64_t>(k);
-          synthesis::SynthesisOptions options;
-          if (s == kGreedy) options.search = synthesis::SearchMode::kGreedy;
-          if (s == kNoStage1) sp.match.phrases = 0;
-          Result<synthesis::SynthesisResult> r = synthesis::Synthesize(*input, *db, sp, options);
-          if (!r) return r.error();
-          Result<AngleSeries> a = EvalAngles(r->motion, t0, params.fps, n);
-          if (!a) return a.error();
-          run.series = std::move(*a);
-          run.explanation = std::move(r->explanation);
-          break;
-        }
-      }
-      runs[s].push_back(std::move(run));
+// Run `k` of system `s`.
+Result<SystemRun> RunSystem(const TakeContext& c, size_t s, int k) {
+  const EvalParams& params = *c.params;
+  const int64_t n = c.frames;
+  SystemRun run;
+  const uint64_t seed = SeedOf(c.held->id, s, k);
+  switch (s) {
+    case kReal:
+      run.series = c.real;
+      break;
+    case kStill:
+      run.series = c.real;
+      std::fill(run.series.ypr.begin(), run.series.ypr.end(), Eigen::Vector3d::Zero());
+      std::fill(run.series.valid.begin(), run.series.valid.end(), uint8_t{1});
+      break;
+    case kNoise:
+      run.series = NoiseMotion(c.noise, n, c.t0, seed);
+      break;
+    case kMismatched: {
+      // Pick the source take explicitly so that the report can name it.
+      const size_t pick = static_cast<size_t>(seed % c.train_angles.size());
+      Result<AngleSeries> m = MismatchedMotion({c.train_angles[pick]}, n, c.t0, seed);
+      if (!m) return m.error();
+      run.series = std::move(*m);
+      run.note = (*c.training)[pick]->info.id;
+      break;
+    }
+    case kProcedural:
+      run.series = ProceduralMotion(c.speech.intensity_db, params.fps, c.t0, c.noise.std_rad,
+                                    params.procedural, seed);
+      break;
+    default: {
+      synthesis::SynthesisParams sp = params.synthesis;
+      sp.output.fps = params.fps;
+      sp.output.translation = false;
+      sp.output.seed = static_cast<uint64_t>(k);
+      synthesis::SynthesisOptions options;
+      if (s == kGreedy) options.search = synthesis::SearchMode::kGreedy;
+      if (s == kNoStage1) sp.match.phrases = 0;
+      Result<synthesis::SynthesisResult> r = synthesis::Synthesize(*c.input, *c.db, sp, options);
+      if (!r) return r.error();
+      Result<AngleSeries> a = EvalAngles(r->motion, c.t0, params.fps, n);
+      if (!a) return a.error();
+      run.series = std::move(*a);
+      run.explanation = std::move(r->explanation);
+      break;
     }
   }
+  return run;
+}
 
-  // Per run metrics, then the ones that compare runs.
+// Every system's scores over its runs: per-run metrics, the coupling gain against the real
+// and mismatched runs, and the distance between variants.
+std::vector<SystemScores> ScoreSystems(const std::vector<std::vector<SystemRun>>& runs,
+                                       const TakeContext& c, const Kinematics& real,
+                                       double duration_s) {
   std::vector<std::vector<std::vector<double>>> values(kSystemCount);
   for (size_t s = 0; s < kSystemCount; ++s) {
     for (const SystemRun& run : runs[s]) {
-      values[s].push_back(ScoreRun(run, speech, real, params, out.duration_s));
+      values[s].push_back(ScoreRun(run, c.speech, real, *c.params, duration_s));
     }
   }
   auto mean_of = [&](size_t s, size_t metric) {
@@ -458,6 +429,7 @@ Result<TakeEvaluation> EvaluateTake(const corpus::Take& held,
       r[kCouplingGainPooled] = r[kCouplingGain];
     }
   }
+  std::vector<SystemScores> out;
   for (size_t s = 0; s < kSystemCount; ++s) {
     SystemScores scores;
     scores.system = SystemNames()[s];
@@ -474,71 +446,99 @@ Result<TakeEvaluation> EvaluateTake(const corpus::Take& held,
       }
       scores.metrics.push_back(Aggregate(v));
     }
-    out.systems.push_back(std::move(scores));
-    out.curves.push_back(runs[s][0].series);
+    out.push_back(std::move(scores));
   }
+  return out;
+}
 
-  if (!request.write_motion_dir.empty()) {
-    const std::filesystem::path dir = std::filesystem::path(request.write_motion_dir) / held.id;
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) return MakeError(ErrorCode::kIo, dir.string(), "", "cannot create: " + ec.message());
-    for (size_t s = 0; s < kSystemCount; ++s) {
-      for (size_t k = 0; k < runs[s].size(); ++k) {
-        const std::string name =
-            SystemNames()[s] + (k == 0 ? std::string() : ".seed" + std::to_string(k)) + ".csv";
-        HM_RETURN_IF_ERROR(
-            motion::WriteHeadTrackCsv(TrackOf(runs[s][k].series), (dir / name).string()));
-      }
+// Every run's motion as head-track CSV in DIR/<take>/<system>[.seed<k>].csv.
+Status WriteRuns(const std::vector<std::vector<SystemRun>>& runs, const std::string& root,
+                 const std::string& take_id) {
+  const std::filesystem::path dir = std::filesystem::path(root) / take_id;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return MakeError(ErrorCode::kIo, dir.string(), "", "cannot create: " + ec.message());
+  for (size_t s = 0; s < kSystemCount; ++s) {
+    for (size_t k = 0; k < runs[s].size(); ++k) {
+      const std::string name =
+          SystemNames()[s] + (k == 0 ? std::string() : ".seed" + std::to_string(k)) + ".csv";
+      HM_RETURN_IF_ERROR(
+          motion::WriteHeadTrackCsv(TrackOf(runs[s][k].series), (dir / name).string()));
     }
+  }
+  return Status::Ok();
+}
+
+Result<TakeEvaluation> EvaluateTake(const corpus::Take& held,
+                                    const database::AnalyzedTake& analysed,
+                                    const std::vector<const database::AnalyzedTake*>& training,
+                                    const EvalRequest& request, const EvalParams& params) {
+  TakeEvaluation out;
+  out.take_id = held.id;
+  out.audio = held.audio_path;
+  const int64_t n = TimelineFrames(analysed, params.fps);
+  if (n < 8) {
+    return MakeError(ErrorCode::kData, held.audio_path, "",
+                     "take '" + held.id + "' is too short to evaluate");
+  }
+  out.frames = n;
+  out.duration_s = static_cast<double>(n) / params.fps;
+  for (const database::AnalyzedTake* t : training) out.database_takes.push_back(t->info.id);
+  if (training.empty()) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "no database take left once '" + held.id + "' and its twins are left out");
+  }
+  Result<database::Database> db =
+      database::AssembleDatabase(training, params.build, {request.db_manifest, ""});
+  if (!db) return db.error();
+  TakeContext c{.held = &held, .training = &training, .params = &params, .db = &*db,
+                .frames = n, .t0 = analysed.pitch.grid.first_time_s};
+  // The training takes' motion on their own evaluation timelines.
+  std::vector<AngleSeries> train_angles;
+  for (const database::AnalyzedTake* t : training) {
+    Result<AngleSeries> a = EvalAngles(t->motion, t->pitch.grid.first_time_s, params.fps,
+                                       TimelineFrames(*t, params.fps));
+    if (!a) return a.error();
+    train_angles.push_back(std::move(*a));
+  }
+  for (const AngleSeries& a : train_angles) c.train_angles.push_back(&a);
+  Result<NoiseModel> noise = FitNoiseModel(c.train_angles, params.noise_order);
+  if (!noise) return noise.error();
+  c.noise = std::move(*noise);
+  c.noise.fps = params.fps;
+
+  Result<AngleSeries> real_angles = EvalAngles(analysed.motion, c.t0, params.fps, n);
+  if (!real_angles) return real_angles.error();
+  c.real = std::move(*real_angles);
+  const Kinematics real = KinematicsOf(c.real);
+  c.speech = SpeechOf(analysed, n, params);
+  out.speech_beats_s = c.speech.beats_s;
+  Result<synthesis::InputAnalysis> input = synthesis::AnalyzeInputPitch(analysed.pitch, *db);
+  if (!input) return input.error();
+  c.input = &*input;
+
+  const int seeds = std::max(1, params.seeds);
+  std::vector<std::vector<SystemRun>> runs(kSystemCount);
+  for (size_t s = 0; s < kSystemCount; ++s) {
+    const int count = IsSeeded(s) ? seeds : 1;
+    for (int k = 0; k < count; ++k) {
+      Result<SystemRun> run = RunSystem(c, s, k);
+      if (!run) return run.error();
+      if (s == kMismatched) out.mismatched_sources.push_back(run->note);
+      runs[s].push_back(std::move(*run));
+    }
+  }
+  out.systems = ScoreSystems(runs, c, real, out.duration_s);
+  for (size_t s = 0; s < kSystemCount; ++s) out.curves.push_back(runs[s][0].series);
+  if (!request.write_motion_dir.empty()) {
+    HM_RETURN_IF_ERROR(WriteRuns(runs, request.write_motion_dir, held.id));
   }
   return out;
 }
 
 }  // namespace
 
-namespace {
-
-// The tunable synthesis fields by name.
-std::vector<std::pair<std::string, std::function<void(synthesis::SynthesisParams&, double)>>>
-ParamSetters() {
-  using P = synthesis::SynthesisParams;
-  return {
-      {"match.phrases", [](P& p, double v) { p.match.phrases = static_cast<int>(v); }},
-      {"match.candidates", [](P& p, double v) { p.match.candidates = static_cast<int>(v); }},
-      {"match.f0_level_weight", [](P& p, double v) { p.match.f0_level_weight = v; }},
-      {"match.c", [](P& p, double v) { p.match.c = v; }},
-      {"path.alpha", [](P& p, double v) { p.path.alpha = v; }},
-      {"path.beta", [](P& p, double v) { p.path.beta = v; }},
-      {"path.tail_weight", [](P& p, double v) { p.path.tail_weight = v; }},
-      {"path.position_weight", [](P& p, double v) { p.path.position_weight = v; }},
-      {"path.position_scale_rad", [](P& p, double v) { p.path.position_scale_rad = v; }},
-      {"path.velocity_weight", [](P& p, double v) { p.path.velocity_weight = v; }},
-      {"path.velocity_scale_rad_s", [](P& p, double v) { p.path.velocity_scale_rad_s = v; }},
-      {"path.consecutive_bonus", [](P& p, double v) { p.path.consecutive_bonus = v; }},
-      {"path.repeat_penalty", [](P& p, double v) { p.path.repeat_penalty = v; }},
-      {"path.repeat_window_s", [](P& p, double v) { p.path.repeat_window_s = v; }},
-      {"path.repeat_passes", [](P& p, double v) { p.path.repeat_passes = static_cast<int>(v); }},
-      {"path.variation", [](P& p, double v) { p.path.variation = v; }},
-      {"join.drift_time_s", [](P& p, double v) { p.join.drift_time_s = v; }},
-      {"join.lead_in_s", [](P& p, double v) { p.join.lead_in_s = v; }},
-      {"join.lead_out_s", [](P& p, double v) { p.join.lead_out_s = v; }},
-      {"join.seam_smooth_s", [](P& p, double v) { p.join.seam_smooth_s = v; }},
-      {"join.idle_sigma_s", [](P& p, double v) { p.join.idle_sigma_s = v; }},
-      {"join.idle_amplitude", [](P& p, double v) { p.join.idle_amplitude = v; }},
-      {"join.idle_blend_s", [](P& p, double v) { p.join.idle_blend_s = v; }},
-      {"join.idle_piece_s", [](P& p, double v) { p.join.idle_piece_s = v; }},
-      {"output.intensity", [](P& p, double v) { p.output.intensity = v; }},
-  };
-}
-
-}  // namespace
-
-std::vector<std::string> SynthesisParamNames() {
-  std::vector<std::string> names;
-  for (const auto& [name, setter] : ParamSetters()) names.push_back(name);
-  return names;
-}
+std::vector<std::string> SynthesisParamNames() { return synthesis::TunableSynthesisParamNames(); }
 
 Status SetSynthesisParam(synthesis::SynthesisParams* params, std::string_view assignment) {
   const size_t eq = assignment.find('=');
@@ -552,14 +552,9 @@ Status SetSynthesisParam(synthesis::SynthesisParams* params, std::string_view as
     return MakeError(ErrorCode::kInvalidArgument, "--synthesis-param", name,
                      "the value is not a number");
   }
-  for (const auto& [field, setter] : ParamSetters()) {
-    if (field == name) {
-      setter(*params, *value);
-      return params->Validate();
-    }
-  }
-  return MakeError(ErrorCode::kInvalidArgument, "--synthesis-param", name,
-                   "unknown synthesis parameter");
+  Status set = synthesis::SetSynthesisParam(*params, name, *value);
+  if (!set) return set.error().InFile("--synthesis-param");
+  return Status::Ok();
 }
 
 const std::vector<std::string>& SystemNames() {

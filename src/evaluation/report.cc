@@ -10,7 +10,7 @@
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 #include "headmotion/evaluation/evaluate.h"
-#include "headmotion/prosody/plot.h"
+#include "render/plot_kit.h"
 
 namespace headmotion::evaluation {
 namespace {
@@ -71,7 +71,7 @@ std::string Slug(const std::string& id) {
 // The systems drawn in the figures, with their colours.
 struct Drawn {
   size_t system;
-  prosody::PlotColor color;
+  render::PlotColor color;
 };
 const std::vector<Drawn>& DrawnSystems() {
   static const std::vector<Drawn> drawn = {{0, {0.0, 0.0, 0.0}},
@@ -82,7 +82,7 @@ const std::vector<Drawn>& DrawnSystems() {
   return drawn;
 }
 
-void Polyline(cairo_t* cr, const prosody::PlotArea& area, const std::vector<double>& x,
+void Polyline(cairo_t* cr, const render::PlotArea& area, const std::vector<double>& x,
               const std::vector<double>& y, const std::vector<uint8_t>* valid) {
   bool pen = false;
   for (size_t i = 0; i < x.size(); ++i) {
@@ -103,17 +103,17 @@ void Polyline(cairo_t* cr, const prosody::PlotArea& area, const std::vector<doub
 
 void Legend(cairo_t* cr, double right, double y) {
   for (auto it = DrawnSystems().rbegin(); it != DrawnSystems().rend(); ++it) {
-    prosody::DrawLegendItem(cr, &right, y, SystemNames()[it->system], it->color,
-                            prosody::LegendSwatch::kLine);
+    render::DrawLegendItem(cr, &right, y, SystemNames()[it->system], it->color,
+                            render::LegendSwatch::kLine);
   }
 }
 
 const char* const kAxes[3] = {"yaw", "pitch", "roll"};
 
-Result<std::string> AngleFigure(const TakeEvaluation& take, prosody::ImageFormat format) {
+Result<std::string> AngleFigure(const TakeEvaluation& take, render::ImageFormat format) {
   const int width = std::clamp(static_cast<int>(take.duration_s * 40.0) + 160, 900, 3200);
   const int height = 3 * 240 + 80;
-  return prosody::RenderFigure(format, width, height, [&](cairo_t* cr) {
+  return render::RenderFigure(format, width, height, [&](cairo_t* cr) {
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_paint(cr);
     for (int axis = 0; axis < 3; ++axis) {
@@ -123,9 +123,9 @@ Result<std::string> AngleFigure(const TakeEvaluation& take, prosody::ImageFormat
           if (c.valid[i] != 0) limit = std::max(limit, std::abs(c.ypr[i](axis)) * kDeg);
         }
       }
-      prosody::PlotArea area{80.0, 50.0 + axis * 240.0, width - 110.0, 170.0,
+      render::PlotArea area{80.0, 50.0 + axis * 240.0, width - 110.0, 170.0,
                              0.0,  take.duration_s,     -limit,        limit};
-      prosody::DrawPlotAxes(cr, area, axis == 0 ? take.take_id + ": head angles" : "",
+      render::DrawPlotAxes(cr, area, axis == 0 ? take.take_id + ": head angles" : "",
                             std::string(kAxes[axis]) + " (deg)", axis == 2);
       for (const Drawn& d : DrawnSystems()) {
         const AngleSeries& c = take.curves[d.system];
@@ -144,11 +144,11 @@ Result<std::string> AngleFigure(const TakeEvaluation& take, prosody::ImageFormat
 }
 
 // Histogram densities of angular velocity per axis (shared bins per axis).
-Result<std::string> KinematicsFigure(const TakeEvaluation& take, prosody::ImageFormat format) {
+Result<std::string> KinematicsFigure(const TakeEvaluation& take, render::ImageFormat format) {
   const int width = 1400;
   const int height = 440;
   const int bins = 41;
-  return prosody::RenderFigure(format, width, height, [&](cairo_t* cr) {
+  return render::RenderFigure(format, width, height, [&](cairo_t* cr) {
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_paint(cr);
     const double panel = (width - 120.0) / 3.0;
@@ -176,11 +176,11 @@ Result<std::string> KinematicsFigure(const TakeEvaluation& take, prosody::ImageF
         for (double v : h) top = std::max(top, v);
         density.push_back(std::move(h));
       }
-      prosody::PlotArea area{
+      render::PlotArea area{
           70.0 + axis * (panel + 20.0), 70.0, panel - 40.0, 300.0, -limit, limit, 0.0, top * 1.05};
-      prosody::DrawPlotAxes(cr, area, std::string(kAxes[axis]) + " angular velocity",
+      render::DrawPlotAxes(cr, area, std::string(kAxes[axis]) + " angular velocity",
                             "density (s/deg)", false);
-      prosody::DrawPlotText(cr, area.x + area.width / 2, area.y + area.height + 36.0, "deg/s", 0.5,
+      render::DrawPlotText(cr, area.x + area.width / 2, area.y + area.height + 36.0, "deg/s", 0.5,
                             12.0);
       for (size_t j = 0; j < DrawnSystems().size(); ++j) {
         const Drawn& d = DrawnSystems()[j];
@@ -341,11 +341,11 @@ Status WriteReport(const EvalReport& report, const std::string& dir) {
   const std::filesystem::path base(dir);
   HM_RETURN_IF_ERROR(WriteFileAtomic((base / "report.json").string(), ReportToJson(report)));
   for (const TakeEvaluation& t : report.takes) {
-    Result<std::string> angles = AngleFigure(t, prosody::ImageFormat::kPng);
+    Result<std::string> angles = AngleFigure(t, render::ImageFormat::kPng);
     if (!angles) return angles.error();
     HM_RETURN_IF_ERROR(
         WriteFileAtomic((base / ("angles_" + Slug(t.take_id) + ".png")).string(), *angles, true));
-    Result<std::string> kin = KinematicsFigure(t, prosody::ImageFormat::kPng);
+    Result<std::string> kin = KinematicsFigure(t, render::ImageFormat::kPng);
     if (!kin) return kin.error();
     HM_RETURN_IF_ERROR(
         WriteFileAtomic((base / ("kinematics_" + Slug(t.take_id) + ".png")).string(), *kin, true));

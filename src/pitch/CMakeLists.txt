@@ -1,4 +1,4 @@
 headmotion_module(NAME pitch
-  SOURCES tracker.cc autocorrelation.cc path_finder.cc pitch_io.cc
+  SOURCES params.cc tracker.cc autocorrelation.cc path_finder.cc pitch_io.cc
   PUBLIC_DEPS headmotion::audio
   PRIVATE_DEPS PkgConfig::KISSFFT nlohmann_json::nlohmann_json)

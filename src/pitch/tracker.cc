@@ -297,29 +297,8 @@ int64_t WindowStart(double t, double fs, int half) {
 }  // namespace
 
 Status PitchParams::Validate(double sample_rate) const {
+  HM_RETURN_IF_ERROR(Validate());
   auto finite_positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (!finite_positive(time_step_s) || time_step_s > 1.0) {
-    return ParamError("time step must lie in (0, 1] s");
-  }
-  if (!finite_positive(floor_hz)) return ParamError("pitch floor must be positive");
-  if (!finite_positive(ceiling_hz) || ceiling_hz <= floor_hz) {
-    return ParamError("pitch ceiling must be above the floor");
-  }
-  if (max_candidates < 2 || max_candidates > 100) {
-    return ParamError("the number of candidates must lie in [2, 100]");
-  }
-  for (double v : {silence_threshold, voicing_threshold}) {
-    if (!(v >= 0.0 && v <= 1.0)) return ParamError("thresholds must lie in [0, 1]");
-  }
-  for (double v : {octave_cost, octave_jump_cost, voiced_unvoiced_cost}) {
-    if (!(v >= 0.0) || !std::isfinite(v)) return ParamError("costs must be >= 0");
-  }
-  if (!(periods_per_window >= 1.0 && periods_per_window <= 20.0)) {
-    return ParamError("periods per window must lie in [1, 20]");
-  }
-  if (interpolation_depth < 1 || interpolation_depth > 1000) {
-    return ParamError("interpolation depth must lie in [1, 1000]");
-  }
   if (!finite_positive(sample_rate)) return ParamError("sample rate must be positive");
   if (ceiling_hz >= 0.5 * sample_rate) {
     return MakeError(ErrorCode::kData,

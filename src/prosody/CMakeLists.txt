@@ -1,4 +1,3 @@
 headmotion_module(NAME prosody
-  SOURCES segmentation.cc features.cc plot.cc
-  PUBLIC_DEPS headmotion::pitch
-  PRIVATE_DEPS PkgConfig::CAIRO)
+  SOURCES segmentation.cc features.cc analysis.cc
+  PUBLIC_DEPS headmotion::pitch)

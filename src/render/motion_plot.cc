@@ -8,12 +8,10 @@
 #include <vector>
 
 #include "headmotion/core/atomic_file.h"
+#include "render/plot_kit.h"
 
 namespace headmotion::render {
 namespace {
-
-using prosody::PlotArea;
-using prosody::PlotColor;
 
 constexpr PlotColor kInk{0.12, 0.12, 0.14};
 constexpr std::array<PlotColor, 3> kSeries = {{{0.10, 0.35, 0.75},    // yaw / x
@@ -123,7 +121,7 @@ void SeriesPanel(cairo_t* cr, const motion::HeadTrack& track, const Series& s, P
                  bool time_label) {
   area.v0 = s.lo;
   area.v1 = s.hi;
-  prosody::DrawPlotAxes(cr, area, title, value_label, time_label);
+  DrawPlotAxes(cr, area, title, value_label, time_label);
   cairo_save(cr);
   cairo_rectangle(cr, area.x, area.y, area.width, area.height);
   cairo_clip(cr);
@@ -163,12 +161,12 @@ void SeriesPanel(cairo_t* cr, const motion::HeadTrack& track, const Series& s, P
   cairo_restore(cr);
   double legend = area.x + area.width;
   if (seg != nullptr) {
-    prosody::DrawLegendItem(cr, &legend, area.y - 8, "segment onset", kOnset,
-                            prosody::LegendSwatch::kDashedLine);
+    DrawLegendItem(cr, &legend, area.y - 8, "segment onset", kOnset,
+                            LegendSwatch::kDashedLine);
   }
   for (int k = 2; k >= 0; --k) {
-    prosody::DrawLegendItem(cr, &legend, area.y - 8, names[k], kSeries[k],
-                            prosody::LegendSwatch::kLine);
+    DrawLegendItem(cr, &legend, area.y - 8, names[k], kSeries[k],
+                            LegendSwatch::kLine);
   }
 }
 
@@ -176,7 +174,7 @@ void SeriesPanel(cairo_t* cr, const motion::HeadTrack& track, const Series& s, P
 
 Result<std::string> RenderMotionFigure(const motion::HeadTrack& track,
                                        const prosody::Segmentation* seg,
-                                       prosody::ImageFormat format,
+                                       ImageFormat format,
                                        const MotionPlotOptions& options) {
   HM_RETURN_IF_ERROR(motion::Validate(track));
   const bool translation = options.show_translation && track.has_translation();
@@ -201,12 +199,12 @@ Result<std::string> RenderMotionFigure(const motion::HeadTrack& track,
     moves = Translation(track);
     Limits(&moves, 2.0);
   }
-  return prosody::RenderFigure(format, width, height, [&](cairo_t* cr) {
+  return RenderFigure(format, width, height, [&](cairo_t* cr) {
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_paint(cr);
     const double ph = (height - top - bottom - gap * (panels - 1)) / panels;
     SetColor(cr, kInk);
-    prosody::DrawPlotText(cr, width / 2.0, 26,
+    DrawPlotText(cr, width / 2.0, 26,
                           options.title.empty() ? std::string("Head motion") : options.title, 0.5,
                           16, true);
     PlotArea area{left, top, width - left - right, ph, t0, t1, 0, 1};
@@ -222,14 +220,14 @@ Result<std::string> RenderMotionFigure(const motion::HeadTrack& track,
     if (seg != nullptr) {
       area.y += ph + gap;
       area.v0 = area.v1 = 0.0;
-      prosody::DrawSegmentedPitchPanel(cr, *seg, area, "Speech pitch and segments", true);
+      DrawSegmentedPitchPanel(cr, *seg, area, "Speech pitch and segments", true);
     }
   });
 }
 
 Status WriteMotionFigure(const motion::HeadTrack& track, const prosody::Segmentation* seg,
                          const std::string& path, const MotionPlotOptions& options) {
-  Result<prosody::ImageFormat> format = prosody::ImageFormatFromPath(path);
+  Result<ImageFormat> format = ImageFormatFromPath(path);
   if (!format) return format.error();
   Result<std::string> bytes = RenderMotionFigure(track, seg, *format, options);
   if (!bytes) return bytes.error();

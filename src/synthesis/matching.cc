@@ -2,19 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+
+#include "headmotion/prosody/analysis.h"
 
 namespace headmotion::synthesis {
 
-Result<InputAnalysis> AnalyzeInputPitch(pitch::PitchTrack track, const database::Database& db) {
-  const database::BuildParams& params = db.build().params;
-  if (std::abs(track.grid.step_s - params.pitch.time_step_s) > 1e-12) {
-    return MakeError(ErrorCode::kInvalidArgument,
-                     "pitch track time step differs from the database's");
-  }
-  Result<prosody::Segmentation> seg = prosody::SegmentPitch(track, params.segmentation);
-  if (!seg) return seg.error();
-  InputAnalysis in{.pitch = std::move(track),
-                   .segmentation = std::move(*seg),
+namespace {
+
+// The matching features of analysed speech, with the database's normaliser and contour length.
+InputAnalysis WithFeatures(prosody::SpeechAnalysis speech, const database::Database& db) {
+  InputAnalysis in{.pitch = std::move(speech.pitch),
+                   .segmentation = std::move(speech.segmentation),
                    .phrase_features = {},
                    .segments = {},
                    .duration_s = 0.0};
@@ -28,10 +27,28 @@ Result<InputAnalysis> AnalyzeInputPitch(pitch::PitchTrack track, const database:
   return in;
 }
 
+}  // namespace
+
+Result<InputAnalysis> AnalyzeInputPitch(pitch::PitchTrack track, const database::Database& db) {
+  Result<prosody::SpeechAnalysis> speech =
+      prosody::AnalyzeSpeechPitch(std::move(track), db.build().params.speech());
+  if (!speech) return speech.error();
+  return WithFeatures(std::move(*speech), db);
+}
+
 Result<InputAnalysis> AnalyzeInput(const audio::Signal& signal, const database::Database& db) {
-  Result<pitch::PitchTrack> track = pitch::TrackPitch(signal, db.build().params.pitch);
-  if (!track) return track.error();
-  return AnalyzeInputPitch(std::move(*track), db);
+  Result<prosody::SpeechAnalysis> speech =
+      prosody::AnalyzeSpeech(signal, db.build().params.speech());
+  if (!speech) return speech.error();
+  return WithFeatures(std::move(*speech), db);
+}
+
+Result<InputAnalysis> AnalyzeInputFile(const std::string& audio_path, const database::Database& db,
+                                       const pitch::FileTrackOptions& options) {
+  Result<prosody::SpeechAnalysis> speech =
+      prosody::AnalyzeSpeechFile(audio_path, db.build().params.speech(), options);
+  if (!speech) return speech.error();
+  return WithFeatures(std::move(*speech), db);
 }
 
 PhraseIndex PhraseIndex::Build(const database::Database& db) {

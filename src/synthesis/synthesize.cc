@@ -12,37 +12,6 @@
 
 namespace headmotion::synthesis {
 
-Status SynthesisParams::Validate() const {
-  auto bad = [](const std::string& what) { return MakeError(ErrorCode::kInvalidArgument, what); };
-  auto finite_nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  if (match.phrases < 0) return bad("stage-1 phrase count must be >= 0");
-  if (match.candidates < 1) return bad("stage-2 candidate count must be >= 1");
-  if (!(match.c >= 0.0 && match.c <= 1.0)) return bad("c must lie in [0, 1]");
-  if (!finite_nonneg(match.f0_level_weight)) return bad("f0 level weight must be finite and >= 0");
-  for (double v :
-       {path.alpha, path.beta, path.tail_weight, path.position_weight, path.velocity_weight,
-        path.consecutive_bonus, path.repeat_penalty, path.repeat_window_s, path.variation}) {
-    if (!finite_nonneg(v)) return bad("path weights must be finite and >= 0");
-  }
-  if (!(path.position_scale_rad > 0.0) || !(path.velocity_scale_rad_s > 0.0) ||
-      !std::isfinite(path.position_scale_rad) || !std::isfinite(path.velocity_scale_rad_s)) {
-    return bad("position and velocity scales must be positive");
-  }
-  if (path.repeat_passes < 0 || path.repeat_passes > 100) return bad("repeat passes in [0, 100]");
-  for (double v : {join.drift_time_s, join.lead_in_s, join.lead_out_s, join.seam_smooth_s,
-                   join.idle_sigma_s, join.idle_amplitude, join.idle_blend_s}) {
-    if (!finite_nonneg(v)) return bad("joining times and amplitudes must be finite and >= 0");
-  }
-  if (!(join.idle_piece_s >= 0.1) || !std::isfinite(join.idle_piece_s)) {
-    return bad("idle piece length must be >= 0.1 s");
-  }
-  if (!(output.fps >= 1.0 && output.fps <= 1000.0)) return bad("fps must lie in [1, 1000]");
-  if (!(output.intensity >= 0.0 && output.intensity <= 10.0)) {
-    return bad("intensity must lie in [0, 10]");
-  }
-  return Status::Ok();
-}
-
 namespace {
 
 // Given once per input, whether it was synthesised whole or in parts.
@@ -79,6 +48,177 @@ uint64_t PartSeed(uint64_t seed, int64_t part) {
   return mix.Next();
 }
 
+// One input phrase's stage-2 candidates and what the path search adds to them.
+struct PhraseLattice {
+  std::vector<std::vector<Candidate>> candidates;  // Per input segment.
+  std::vector<std::vector<SegmentEnds>> ends;      // Of each candidate.
+  std::vector<std::vector<double>> extra;          // Repeat penalties and variant noise.
+  std::vector<double> start_s;                     // Each input segment's start (s).
+};
+
+// The ends of every candidate and each input segment's start time; false when a segment has
+// no candidate (no database segment with motion to match).
+bool PrepareLattice(const database::Database& db, const prosody::Segmentation& seg,
+                    const prosody::Phrase& ph, PhraseLattice& pl) {
+  bool complete = !pl.candidates.empty();
+  for (const auto& c : pl.candidates) complete = complete && !c.empty();
+  if (!complete) return false;
+  const size_t k_count = pl.candidates.size();
+  pl.ends.resize(k_count);
+  for (size_t k = 0; k < k_count; ++k) {
+    for (const Candidate& c : pl.candidates[k]) pl.ends[k].push_back(EndsOf(db, c.segment));
+    pl.start_s.push_back(
+        seg.pitch().time_s(seg.segments()[static_cast<size_t>(ph.first_segment) + k].begin));
+  }
+  return true;
+}
+
+// Node costs beyond S: Gumbel noise for a variant (seed != 0) and the repeat penalty for a
+// recorded segment used within the window before (earlier phrases and parts).
+void AddExtraCosts(const std::unordered_map<int64_t, double>& used, const PathParams& params,
+                   bool variant, SplitMix64& noise, PhraseLattice& pl) {
+  pl.extra.assign(pl.candidates.size(), {});
+  for (size_t k = 0; k < pl.candidates.size(); ++k) {
+    for (size_t i = 0; i < pl.candidates[k].size(); ++i) {
+      double e = variant ? -params.variation * noise.Gumbel() : 0.0;
+      auto it = used.find(pl.ends[k][i].source);
+      if (it != used.end() && pl.start_s[k] - it->second < params.repeat_window_s) {
+        e += params.repeat_penalty;
+      }
+      pl.extra[k].push_back(e);
+    }
+  }
+}
+
+// Each segment's lowest-cost node alone (SearchMode::kGreedy).
+std::vector<int> GreedyPath(const Lattice& lattice) {
+  std::vector<int> path(lattice.node.size(), 0);
+  for (size_t k = 0; k < lattice.node.size(); ++k) {
+    for (size_t i = 1; i < lattice.node[k].size(); ++i) {
+      if (lattice.node[k][i] < lattice.node[k][static_cast<size_t>(path[k])]) {
+        path[k] = static_cast<int>(i);
+      }
+    }
+  }
+  return path;
+}
+
+// Penalises the later use of a recorded segment that `path` takes twice within the window
+// (further apart than neighbours); false when there is none.
+bool PenaliseReuse(const std::vector<int>& path, const PathParams& params, PhraseLattice& pl) {
+  bool changed = false;
+  for (size_t k = 2; k < pl.candidates.size(); ++k) {
+    const SegmentEnds& e = pl.ends[k][static_cast<size_t>(path[k])];
+    for (size_t j = 0; j + 1 < k; ++j) {
+      if (pl.ends[j][static_cast<size_t>(path[j])].source == e.source &&
+          pl.start_s[k] - pl.start_s[j] < params.repeat_window_s) {
+        pl.extra[k][static_cast<size_t>(path[k])] += params.repeat_penalty;
+        changed = true;
+        break;
+      }
+    }
+  }
+  return changed;
+}
+
+// The chosen candidate per input segment: the Viterbi path, searched again while it reuses a
+// recorded segment within the window (at most repeat_passes times); `passes` counts the runs.
+std::vector<int> SearchPath(const database::Database& db, const PathParams& params,
+                            SearchMode search, PhraseLattice& pl, int& passes) {
+  for (int pass = 0;; ++pass) {
+    passes = pass + 1;
+    const Lattice lattice = BuildLattice(db, pl.candidates, params, pl.extra);
+    if (search == SearchMode::kGreedy) return GreedyPath(lattice);
+    std::vector<int> path = Backtrack(RunForward(lattice));
+    if (pass >= params.repeat_passes || !PenaliseReuse(path, params, pl)) return path;
+  }
+}
+
+// The explanation of each chosen segment (appended to `ex`), its placement on the input
+// timeline, and the recorded segments' last use in `used`; returns the path cost.
+double RecordChoices(const database::Database& db, const prosody::Segmentation& seg,
+                     const prosody::Phrase& ph, size_t p, const PhraseLattice& pl,
+                     const std::vector<int>& path, const PathParams& params,
+                     std::unordered_map<int64_t, double>& used, Explanation& ex,
+                     std::vector<Placement>& placements) {
+  const double step = seg.step_s();
+  double cost = 0.0;
+  for (size_t k = 0; k < pl.candidates.size(); ++k) {
+    const auto i = static_cast<size_t>(path[k]);
+    const Candidate& c = pl.candidates[k][i];
+    const int64_t s = ph.first_segment + static_cast<int64_t>(k);
+    const prosody::Segment& in = seg.segments()[static_cast<size_t>(s)];
+    SegmentChoice sc;
+    sc.input_segment = s;
+    sc.input_phrase = static_cast<int64_t>(p);
+    sc.begin_s = seg.pitch().time_s(in.begin);
+    sc.end_s = seg.pitch().time_s(in.end - 1) + step;
+    sc.voiced_s = seg.seconds(in.voiced_length());
+    sc.tail_s = seg.seconds(in.tail_length());
+    sc.chosen = c;
+    sc.candidate_rank = path[k];
+    const database::SegmentRecord rec = db.segment(static_cast<size_t>(c.segment));
+    sc.take = db.take(static_cast<size_t>(rec.take)).id;
+    sc.take_begin_s = db.time_s(static_cast<size_t>(rec.take), rec.begin);
+    sc.take_end_s = db.time_s(static_cast<size_t>(rec.take), rec.end);
+    if (k > 0) {
+      sc.transition = Transition(pl.ends[k - 1][static_cast<size_t>(path[k - 1])], pl.ends[k][i],
+                                 params);
+    }
+    sc.extra_cost = pl.extra[k][i];
+    cost += params.alpha * c.cost + params.beta * sc.transition.total() + sc.extra_cost;
+    sc.path_cost = cost;
+    ex.segments.push_back(sc);
+    placements.push_back(SegmentPlacement(db, c.segment, in.begin, in.end));
+    used[pl.ends[k][i].source] = sc.begin_s;
+  }
+  return cost;
+}
+
+// Lead-in and lead-out: the recorded motion around the phrase's first and last chosen
+// segments, into at most `room_before` and `room_after` frames; their lengths go to `pc`.
+void AddLeads(const database::Database& db, const JoinParams& params, double step,
+              int64_t room_before, int64_t room_after, std::vector<Placement>& placements,
+              PhraseChoice& pc) {
+  const Placement first = placements.front(), last = placements.back();
+  const int64_t lead_in =
+      RecordedRun(db, first.take, first.source_begin, -1,
+                  std::min<int64_t>(room_before, std::llround(params.lead_in_s / step)));
+  const int64_t lead_out =
+      RecordedRun(db, last.take, last.source_end, +1,
+                  std::min<int64_t>(room_after, std::llround(params.lead_out_s / step)));
+  if (lead_in > 0) {
+    placements.insert(placements.begin(), Placement{.begin = first.begin - lead_in,
+                                                    .end = first.begin,
+                                                    .segment = -1,
+                                                    .take = first.take,
+                                                    .source_begin = first.source_begin - lead_in,
+                                                    .source_end = first.source_begin});
+  }
+  if (lead_out > 0) {
+    placements.push_back({.begin = last.end,
+                          .end = last.end + lead_out,
+                          .segment = -1,
+                          .take = last.take,
+                          .source_begin = last.source_end,
+                          .source_end = last.source_end + lead_out});
+  }
+  pc.lead_in_s = static_cast<double>(lead_in) * step;
+  pc.lead_out_s = static_cast<double>(lead_out) * step;
+}
+
+// The part's last frame and its change from the one before, for the next part.
+void PassOn(const MotionCurve& curve, Continuation& carry) {
+  const int64_t frames = curve.size();
+  const auto last = static_cast<size_t>(frames - 1);
+  const size_t before = frames > 1 ? last - 1 : last;
+  carry.phi = curve.phi[last];
+  carry.position = curve.position[last];
+  carry.phi_step = curve.phi[last] - curve.phi[before];
+  carry.position_step = curve.position[last] - curve.position[before];
+  ++carry.part;
+}
+
 // The method on one input: the joined motion on the input's 120 Hz timeline, and `ex` filled
 // with every choice. With `carry`, the motion continues from the previous part's last frame
 // and `carry` is updated for the next part.
@@ -91,11 +231,10 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
   const uint64_t seed =
       carry != nullptr ? PartSeed(params.output.seed, carry->part) : params.output.seed;
   MotionCurve curve = IdleMotion(db, frames, seg.pitch().grid().first_time_s, params.join, seed);
-  if (carry != nullptr && carry->part > 0 && frames > 0) {
-    // Continue from the previous part (cut in a pause): the idle sway too, so that a lead-in
-    // starts from the continued motion.
-    ContinueFrom(*carry, params.join.idle_blend_s / step, curve);
-  }
+  const bool continues = carry != nullptr && carry->part > 0 && frames > 0;
+  // Continue from the previous part (cut in a pause): the idle sway too, so that a lead-in
+  // starts from the continued motion.
+  if (continues) ContinueFrom(*carry, params.join.idle_blend_s / step, curve);
   SplitMix64 noise(seed * 0x2545f4914f6cdd1dULL + 1);
   std::unordered_map<int64_t, double> own_used;
   std::unordered_map<int64_t, double>& used = carry != nullptr ? carry->used : own_used;
@@ -111,104 +250,18 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
     pc.begin_s = seg.pitch().time_s(ph.begin);
     pc.end_s = seg.pitch().time_s(ph.end - 1) + step;
     pc.nearest = NearestPhrases(index, input.phrase_features[p], params.match);
-    const std::vector<std::vector<Candidate>> cands =
-        MatchSegments(db, input, p, pc.nearest, params);
-    bool complete = !cands.empty();
-    for (const auto& c : cands) complete = complete && !c.empty();
-    if (!complete) {
+    PhraseLattice pl;
+    pl.candidates = MatchSegments(db, input, p, pc.nearest, params);
+    if (!PrepareLattice(db, seg, ph, pl)) {
       ex.warnings.push_back("phrase at " + FormatDouble(pc.begin_s, 4) +
                             " s: no database segment with motion to match; idle motion there");
       ex.phrases.push_back(std::move(pc));
       continue;
     }
-    const size_t k_count = cands.size();
-    std::vector<SegmentEnds> chosen_ends;
-    std::vector<std::vector<SegmentEnds>> ends(k_count);
-    for (size_t k = 0; k < k_count; ++k) {
-      for (const Candidate& c : cands[k]) ends[k].push_back(EndsOf(db, c.segment));
-    }
-    auto time_of = [&](size_t k) {
-      return seg.pitch().time_s(seg.segments()[static_cast<size_t>(ph.first_segment) + k].begin);
-    };
-    std::vector<std::vector<double>> extra(k_count);
-    for (size_t k = 0; k < k_count; ++k) {
-      for (size_t i = 0; i < cands[k].size(); ++i) {
-        double e = seed != 0 ? -params.path.variation * noise.Gumbel() : 0.0;
-        auto it = used.find(ends[k][i].source);
-        if (it != used.end() && time_of(k) - it->second < params.path.repeat_window_s) {
-          e += params.path.repeat_penalty;
-        }
-        extra[k].push_back(e);
-      }
-    }
-    std::vector<int> path;
-    ForwardPass forward;
-    for (int pass = 0;; ++pass) {
-      pc.search_passes = pass + 1;
-      const Lattice lattice = BuildLattice(db, cands, params.path, extra);
-      if (options.search == SearchMode::kGreedy) {
-        path.assign(k_count, 0);
-        for (size_t k = 0; k < k_count; ++k) {
-          for (size_t i = 1; i < lattice.node[k].size(); ++i) {
-            if (lattice.node[k][i] < lattice.node[k][static_cast<size_t>(path[k])]) {
-              path[k] = static_cast<int>(i);
-            }
-          }
-        }
-        break;
-      }
-      forward = RunForward(lattice);
-      path = Backtrack(forward);
-      if (pass >= params.path.repeat_passes) break;
-      // Reuse of a recorded segment further back than the previous one, within the window:
-      // penalise the later use and search again.
-      bool changed = false;
-      for (size_t k = 2; k < k_count; ++k) {
-        const SegmentEnds& e = ends[k][static_cast<size_t>(path[k])];
-        for (size_t j = 0; j + 1 < k; ++j) {
-          if (ends[j][static_cast<size_t>(path[j])].source == e.source &&
-              time_of(k) - time_of(j) < params.path.repeat_window_s) {
-            extra[k][static_cast<size_t>(path[k])] += params.path.repeat_penalty;
-            changed = true;
-            break;
-          }
-        }
-      }
-      if (!changed) break;
-    }
+    AddExtraCosts(used, params.path, seed != 0, noise, pl);
+    const std::vector<int> path = SearchPath(db, params.path, options.search, pl, pc.search_passes);
     std::vector<Placement> placements;
-    double cost = 0.0;
-    for (size_t k = 0; k < k_count; ++k) {
-      const auto i = static_cast<size_t>(path[k]);
-      const Candidate& c = cands[k][i];
-      const int64_t s = ph.first_segment + static_cast<int64_t>(k);
-      const prosody::Segment& in = seg.segments()[static_cast<size_t>(s)];
-      SegmentChoice sc;
-      sc.input_segment = s;
-      sc.input_phrase = static_cast<int64_t>(p);
-      sc.begin_s = seg.pitch().time_s(in.begin);
-      sc.end_s = seg.pitch().time_s(in.end - 1) + step;
-      sc.voiced_s = seg.seconds(in.voiced_length());
-      sc.tail_s = seg.seconds(in.tail_length());
-      sc.chosen = c;
-      sc.candidate_rank = path[k];
-      const database::SegmentRecord rec = db.segment(static_cast<size_t>(c.segment));
-      sc.take = db.take(static_cast<size_t>(rec.take)).id;
-      sc.take_begin_s = db.time_s(static_cast<size_t>(rec.take), rec.begin);
-      sc.take_end_s = db.time_s(static_cast<size_t>(rec.take), rec.end);
-      if (k > 0) {
-        sc.transition =
-            Transition(ends[k - 1][static_cast<size_t>(path[k - 1])], ends[k][i], params.path);
-      }
-      sc.extra_cost = extra[k][i];
-      cost += params.path.alpha * c.cost + params.path.beta * sc.transition.total() + sc.extra_cost;
-      sc.path_cost = cost;
-      ex.segments.push_back(sc);
-      placements.push_back(SegmentPlacement(db, c.segment, in.begin, in.end));
-      used[ends[k][i].source] = sc.begin_s;
-    }
-    pc.path_cost = cost;
-    ex.phrases.push_back(std::move(pc));
+    pc.path_cost = RecordChoices(db, seg, ph, p, pl, path, params.path, used, ex, placements);
     const int64_t fade_limit = p + 1 < phrases.size() ? phrases[p + 1].begin : frames;
     // Lead-in and lead-out: each takes at most half of a pause between phrases, all of the
     // silence before the first phrase or after the last (of a part cut from a longer
@@ -220,47 +273,14 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
     const int64_t room_after = p + 1 < phrases.size()
                                    ? (fade_limit - ph.end) / 2
                                    : (part_after ? (frames - ph.end) / 2 : frames - ph.end);
-    const Placement first = placements.front(), last = placements.back();
-    const int64_t lead_in =
-        RecordedRun(db, first.take, first.source_begin, -1,
-                    std::min<int64_t>(room_before, std::llround(params.join.lead_in_s / step)));
-    const int64_t lead_out =
-        RecordedRun(db, last.take, last.source_end, +1,
-                    std::min<int64_t>(room_after, std::llround(params.join.lead_out_s / step)));
-    if (lead_in > 0) {
-      placements.insert(placements.begin(), Placement{.begin = first.begin - lead_in,
-                                                      .end = first.begin,
-                                                      .segment = -1,
-                                                      .take = first.take,
-                                                      .source_begin = first.source_begin - lead_in,
-                                                      .source_end = first.source_begin});
-    }
-    if (lead_out > 0) {
-      placements.push_back({.begin = last.end,
-                            .end = last.end + lead_out,
-                            .segment = -1,
-                            .take = last.take,
-                            .source_begin = last.source_end,
-                            .source_end = last.source_end + lead_out});
-    }
-    ex.phrases.back().lead_in_s = static_cast<double>(lead_in) * step;
-    ex.phrases.back().lead_out_s = static_cast<double>(lead_out) * step;
+    AddLeads(db, params.join, step, room_before, room_after, placements, pc);
+    ex.phrases.push_back(std::move(pc));
     PlacePhrase(db, placements, params.join, fade_limit, curve, &seams);
   }
   SmoothSeams(seams, params.join, curve);
-  if (carry != nullptr && carry->part > 0 && frames > 0) {
-    // Whatever the part begins with, it starts one frame on from where the previous ended.
-    ContinueFrom(*carry, params.join.idle_blend_s / step, curve);
-  }
-  if (carry != nullptr && frames > 0) {
-    const auto last = static_cast<size_t>(frames - 1);
-    const size_t before = frames > 1 ? last - 1 : last;
-    carry->phi = curve.phi[last];
-    carry->position = curve.position[last];
-    carry->phi_step = curve.phi[last] - curve.phi[before];
-    carry->position_step = curve.position[last] - curve.position[before];
-    ++carry->part;
-  }
+  // Whatever the part begins with, it starts one frame on from where the previous ended.
+  if (continues) ContinueFrom(*carry, params.join.idle_blend_s / step, curve);
+  if (carry != nullptr && frames > 0) PassOn(curve, *carry);
   return curve;
 }
 
@@ -294,20 +314,6 @@ Result<SynthesisResult> SynthesizeSignal(const audio::Signal& signal, const data
   if (!input) return input.error().InFile(signal.source.path);
   input->duration_s = signal.duration_s();
   return Synthesize(*input, db, params, options);
-}
-
-Result<SynthesisResult> SynthesizeFile(const std::string& audio_path, const database::Database& db,
-                                       const SynthesisParams& params,
-                                       const SynthesisOptions& options) {
-  HM_RETURN_IF_ERROR(params.Validate());
-  // Tracked from a stream, so that hours of audio need memory for their pitch frames only.
-  Result<pitch::PitchTrack> track = pitch::TrackPitchFile(audio_path, db.build().params.pitch);
-  if (!track) return track.error().InFile(audio_path);
-  Result<InputAnalysis> input = AnalyzeInputPitch(std::move(*track), db);
-  if (!input) return input.error().InFile(audio_path);
-  Result<SynthesisResult> r = Synthesize(*input, db, params, options);
-  if (!r) return r.error().InFile(audio_path);
-  return r;
 }
 
 namespace {
@@ -348,7 +354,7 @@ Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
                      "parts must be >= 1 s long, searched within less than half a part");
   }
   const pitch::PitchParams& pitch_params = db.build().params.pitch;
-  Result<pitch::PitchFileStream> stream = pitch::PitchFileStream::Open(audio_path, pitch_params);
+  Result<pitch::PitchFileStream> stream = pitch::PitchFileStream::Open(audio_path, pitch_params, options.file);
   if (!stream) return stream.error().InFile(audio_path);
   const pitch::FrameGrid& grid = stream->grid();
   const double step = grid.step_s;
@@ -430,42 +436,11 @@ Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
 
 std::string ExplanationToJson(const Explanation& ex) {
   using nlohmann::json;
-  const SynthesisParams& p = ex.params;
-  json params = {
-      {"match",
-       {{"phrases", p.match.phrases},
-        {"candidates", p.match.candidates},
-        {"c", p.match.c},
-        {"f0_level_weight", p.match.f0_level_weight}}},
-      {"path",
-       {{"alpha", p.path.alpha},
-        {"beta", p.path.beta},
-        {"tail_weight", p.path.tail_weight},
-        {"position_weight", p.path.position_weight},
-        {"position_scale_rad", p.path.position_scale_rad},
-        {"velocity_weight", p.path.velocity_weight},
-        {"velocity_scale_rad_s", p.path.velocity_scale_rad_s},
-        {"consecutive_bonus", p.path.consecutive_bonus},
-        {"repeat_penalty", p.path.repeat_penalty},
-        {"repeat_window_s", p.path.repeat_window_s},
-        {"repeat_passes", p.path.repeat_passes},
-        {"variation", p.path.variation}}},
-      {"join",
-       {{"drift_time_s", p.join.drift_time_s},
-        {"lead_in_s", p.join.lead_in_s},
-        {"lead_out_s", p.join.lead_out_s},
-        {"seam_smooth_s", p.join.seam_smooth_s},
-        {"idle_sigma_s", p.join.idle_sigma_s},
-        {"idle_amplitude", p.join.idle_amplitude},
-        {"idle_blend_s", p.join.idle_blend_s},
-        {"idle_piece_s", p.join.idle_piece_s}}},
-      {"output",
-       {{"fps", p.output.fps},
-        {"intensity", p.output.intensity},
-        {"still", p.output.still},
-        {"translation", p.output.translation},
-        {"seed", p.output.seed}}},
-  };
+  json params = json::object();
+  VisitSynthesisParams(ex.params, [&](const ParamInfo& info, const auto& value) {
+    const size_t dot = info.name.find('.');
+    params[std::string(info.name.substr(0, dot))][std::string(info.name.substr(dot + 1))] = value;
+  });
   json phrases = json::array();
   for (const PhraseChoice& pc : ex.phrases) {
     json nearest = json::array();

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 
 #include "database/sections.h"
 #include "headmotion/core/atomic_file.h"
@@ -321,6 +322,49 @@ TEST(Database, StructuralDefectsAreReportedWithTheirLocation) {
     EXPECT_NE(r.error().ToString().find(c.expected), std::string::npos)
         << c.section << ": " << r.error().ToString();
     EXPECT_NE(r.error().ToString().find("test.hmdb"), std::string::npos);
+  }
+}
+
+TEST(Database, EveryStoredBuildParameterIsRangeCheckedOnLoad) {
+  const Database db = SyntheticDatabase(false);
+  struct Case {
+    std::vector<std::string> field;  // Path in the build section's JSON.
+    nlohmann::json value;            // Well-formed, with a valid checksum, but out of range.
+  };
+  const std::vector<Case> cases = {
+      {{"pitch", "interpolation_depth"}, 0},
+      {{"pitch", "time_step_s"}, 2.0},
+      {{"pitch", "floor_hz"}, -75.0},
+      {{"pitch", "ceiling_hz"}, 50.0},
+      {{"pitch", "max_candidates"}, 1},
+      {{"pitch", "voicing_threshold"}, 1.5},
+      {{"pitch", "octave_jump_cost"}, -0.1},
+      {{"pitch", "periods_per_window"}, 0.5},
+      {{"segmentation", "min_range_frames"}, 0},
+      {{"segmentation", "max_tail_s"}, 0.1},
+      {{"segmentation", "range_median_octaves"}, 0.0},
+      {{"segmentation", "outlier_window_s"}, 5.0},
+      {{"velocity_frames"}, 0},
+      {{"max_motion_gap_s"}, -1.0},
+  };
+  for (const Case& c : cases) {
+    std::string name = "build";
+    for (const std::string& part : c.field) name += "." + part;
+    auto edit = [&](std::string& text) {
+      nlohmann::json doc = nlohmann::json::parse(text);
+      nlohmann::json* at = &doc;
+      for (const std::string& part : c.field) {
+        ASSERT_TRUE(at->contains(part)) << name;
+        at = &(*at)[part];
+      }
+      *at = c.value;
+      text = doc.dump(2);
+    };
+    Result<Database> r = Load(Rewrite(db, kBuildSection, edit));
+    ASSERT_FALSE(r.ok()) << name;
+    EXPECT_EQ(r.error().code, ErrorCode::kCorrupt) << name;
+    EXPECT_EQ(r.error().file, "test.hmdb") << name;
+    EXPECT_EQ(r.error().location, name) << r.error().ToString();
   }
 }
 

@@ -40,15 +40,15 @@ TEST(MotionPlotTest, PngOfTheRequestedOrDefaultSize) {
   MotionPlotOptions options;
   options.width_px = 1000;
   options.height_px = 500;
-  auto png = RenderMotionFigure(Swaying(false), nullptr, prosody::ImageFormat::kPng, options);
+  auto png = RenderMotionFigure(Swaying(false), nullptr, ImageFormat::kPng, options);
   ASSERT_TRUE(png.ok()) << png.error().ToString();
   ASSERT_GT(png->size(), 2000u);
   EXPECT_EQ(png->substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
   EXPECT_EQ(BigEndian32(*png, 16), 1000u);
   EXPECT_EQ(BigEndian32(*png, 20), 500u);
   // Default: 900 px wide for 2 s; one panel, then one more for the translation.
-  auto one = RenderMotionFigure(Swaying(false), nullptr, prosody::ImageFormat::kPng, {});
-  auto two = RenderMotionFigure(Swaying(true), nullptr, prosody::ImageFormat::kPng, {});
+  auto one = RenderMotionFigure(Swaying(false), nullptr, ImageFormat::kPng, {});
+  auto two = RenderMotionFigure(Swaying(true), nullptr, ImageFormat::kPng, {});
   ASSERT_TRUE(one.ok() && two.ok());
   EXPECT_EQ(BigEndian32(*one, 16), 900u);
   EXPECT_EQ(BigEndian32(*one, 20), 58u + 58u + 260u);
@@ -56,7 +56,7 @@ TEST(MotionPlotTest, PngOfTheRequestedOrDefaultSize) {
 }
 
 TEST(MotionPlotTest, SvgHasTheThreeCurvesAndThePitchPanel) {
-  auto svg = RenderMotionFigure(Swaying(false), nullptr, prosody::ImageFormat::kSvg, {});
+  auto svg = RenderMotionFigure(Swaying(false), nullptr, ImageFormat::kSvg, {});
   ASSERT_TRUE(svg.ok());
   EXPECT_EQ(svg->rfind("<?xml", 0), 0u);
   EXPECT_NE(svg->find("width=\"900pt\""), std::string::npos);
@@ -77,7 +77,7 @@ TEST(MotionPlotTest, SvgHasTheThreeCurvesAndThePitchPanel) {
   auto segments = prosody::SegmentPitch(*pitch, {});
   ASSERT_TRUE(segments.ok());
   ASSERT_GE(segments->segments().size(), 2u);
-  auto with_pitch = RenderMotionFigure(Swaying(false), &*segments, prosody::ImageFormat::kSvg, {});
+  auto with_pitch = RenderMotionFigure(Swaying(false), &*segments, ImageFormat::kSvg, {});
   ASSERT_TRUE(with_pitch.ok());
   EXPECT_GT(with_pitch->size(), svg->size());
   EXPECT_NE(with_pitch->find("height=\"" + std::to_string(58 + 58 + 78 + 2 * 260) + "pt\""),
@@ -88,10 +88,10 @@ TEST(MotionPlotTest, SvgHasTheThreeCurvesAndThePitchPanel) {
 TEST(MotionPlotTest, Errors) {
   motion::HeadTrack bad = Swaying(false);
   bad.fps = 0;
-  EXPECT_FALSE(RenderMotionFigure(bad, nullptr, prosody::ImageFormat::kPng, {}).ok());
+  EXPECT_FALSE(RenderMotionFigure(bad, nullptr, ImageFormat::kPng, {}).ok());
   MotionPlotOptions tiny;
   tiny.width_px = 100;
-  EXPECT_FALSE(RenderMotionFigure(Swaying(false), nullptr, prosody::ImageFormat::kPng, tiny).ok());
+  EXPECT_FALSE(RenderMotionFigure(Swaying(false), nullptr, ImageFormat::kPng, tiny).ok());
   auto dir = testing::TempDir();
   EXPECT_FALSE(WriteMotionFigure(Swaying(false), nullptr, (dir / "a.pdf").string(), {}).ok());
   EXPECT_FALSE(

@@ -35,6 +35,7 @@
 #include "headmotion/archive/archive.h"
 #include "headmotion/core/result.h"
 #include "headmotion/pitch/tracker.h"
+#include "headmotion/prosody/analysis.h"
 #include "headmotion/prosody/features.h"
 #include "headmotion/prosody/segmentation.h"
 
@@ -66,6 +67,8 @@ struct BuildParams {
   // (a one-sided difference: the joined motion uses only the segment's own frames).
   int velocity_frames = 4;
 
+  // How speech is analysed for this database: its takes when built, new speech when matched.
+  prosody::SpeechParams speech() const { return {pitch, segmentation}; }
   Status Validate() const;
 };
 
@@ -198,7 +201,15 @@ class Database {
 
  private:
   explicit Database(archive::Archive archive) : archive_(std::move(archive)) {}
+  // Validates the archive and keeps views into it, in the steps below, in order.
+  struct Sections;
   Status Load();
+  Status ReadSections(Sections& sections) const;  // Every section, typed.
+  Status LoadBuild(const Sections& sections);      // Build parameters and normaliser.
+  Status LoadTakes(const Sections& sections);      // The takes and the array lengths.
+  Status CheckTakeFrames(const Sections& sections);
+  Status CheckPhrases() const;
+  Status CheckSegments() const;
   size_t frame_index(size_t take, int64_t frame) const {
     return static_cast<size_t>(takes_[take].frame_begin + frame);
   }

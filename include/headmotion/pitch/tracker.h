@@ -56,7 +56,10 @@ struct PitchParams {
   // Praat's single pass.
   bool speaker_range = true;
 
-  // Checks ranges and that the ceiling lies below the Nyquist frequency of `sample_rate`.
+  // Checks every field's range; the error names the field. A database stores these and is
+  // checked with it on load.
+  Status Validate() const;
+  // The same, and that the ceiling lies below the Nyquist frequency of `sample_rate`.
   Status Validate(double sample_rate) const;
   double window_s() const { return periods_per_window / floor_hz; }
 };

@@ -7,20 +7,19 @@
 //     prosody's Figure 2), so that head motion can be read against segment onsets.
 // Gaps in the track break the curves.
 //
-//   auto signal = audio::DecodeMono("take.wav");
-//   auto pitch = pitch::TrackPitch(*signal, {});
-//   auto segments = prosody::SegmentPitch(*pitch, {});
+//   auto speech = prosody::AnalyzeSpeechFile("take.wav", db.build().params.speech());
 //   render::MotionPlotOptions options;
 //   options.title = "take.bvh";
-//   Status s = render::WriteMotionFigure(track, &*segments, "motion.png", options);
+//   Status s = render::WriteMotionFigure(track, &speech->segmentation, "motion.png",
+//                                        options);
 #pragma once
 
 #include <string>
 
 #include "headmotion/core/result.h"
 #include "headmotion/motion/head_track.h"
-#include "headmotion/prosody/plot.h"
 #include "headmotion/prosody/segmentation.h"
+#include "headmotion/render/figure.h"
 
 namespace headmotion::render {
 
@@ -36,7 +35,7 @@ struct MotionPlotOptions {
 // not Validate or the size is out of range (200 - 20000 px).
 Result<std::string> RenderMotionFigure(const motion::HeadTrack& track,
                                        const prosody::Segmentation* segmentation,
-                                       prosody::ImageFormat format,
+                                       ImageFormat format,
                                        const MotionPlotOptions& options);
 
 // The figure in the format of `path`'s extension (.png or .svg), written atomically.

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "headmotion/audio/decode.h"
@@ -35,9 +36,14 @@ struct InputAnalysis {
   double duration_s = 0.0;                               // Of the audio.
 };
 
+// Speech analysed by prosody::AnalyzeSpeech* with the database's pitch and segmentation
+// parameters (BuildParams::speech), then its matching features.
 // Fails when the signal is shorter than one pitch window or does not suit the database's
 // pitch parameters (e.g. a sample rate whose Nyquist frequency lies below the ceiling).
 Result<InputAnalysis> AnalyzeInput(const audio::Signal& signal, const database::Database& db);
+// The same from a file of any length (pitch tracked from a stream); errors name the file.
+Result<InputAnalysis> AnalyzeInputFile(const std::string& audio_path, const database::Database& db,
+                                       const pitch::FileTrackOptions& options = {});
 // The same from a pitch track made with the database's pitch parameters.
 Result<InputAnalysis> AnalyzeInputPitch(pitch::PitchTrack track, const database::Database& db);
 

@@ -1,8 +1,20 @@
 // headmotion synthesis parameters: every weight and size of matching, path search and
 // joining, in one documented struct (section 3.2 of Chuang & Bregler; docs/synthesis.md).
+// The defaults are the member initialisers; VisitSynthesisParams lists every field once with
+// its name, unit and valid range, for Validate, the explanation file and setting by name.
+//
+//   SynthesisParams params;
+//   HM_RETURN_IF_ERROR(SetSynthesisParam(params, "path.repeat_penalty", 2.0));
+//   VisitSynthesisParams(params, [](const ParamInfo& info, const auto& value) {
+//     Print(info.name, value, info.unit);
+//   });
 #pragma once
 
 #include <cstdint>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "headmotion/core/result.h"
 
@@ -97,7 +109,72 @@ struct SynthesisParams {
   JoinParams join;
   OutputParams output;
 
+  // Every field within its ParamInfo range; the error names the field.
   Status Validate() const;
 };
+
+// What VisitSynthesisParams tells about a field.
+struct ParamInfo {
+  static constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+  std::string_view name;  // "group.field", e.g. "match.phrases".
+  std::string_view unit;  // "s", "rad", "rad/s", "Hz"; empty for counts, weights and flags.
+  double min = 0.0;       // Valid range; a real value must also be finite.
+  double max = kUnbounded;
+  bool above_min = false;  // min itself is excluded (a scale > 0).
+  // Set by name (SetSynthesisParam, `eval --synthesis-param`); the rest of the output
+  // group is chosen per run (rate, seed, still head, translation).
+  bool tunable = true;
+};
+
+// Calls visit(info, field) for every field of `params` (const or not), in declaration order;
+// `field` is an int, double, bool or uint64_t reference.
+template <typename Params, typename Visit>
+void VisitSynthesisParams(Params& params, Visit&& visit) {
+  constexpr double kInf = ParamInfo::kUnbounded;
+  auto& m = params.match;
+  visit(ParamInfo{.name = "match.phrases", .max = kInf}, m.phrases);
+  visit(ParamInfo{.name = "match.f0_level_weight"}, m.f0_level_weight);
+  visit(ParamInfo{.name = "match.candidates", .min = 1}, m.candidates);
+  visit(ParamInfo{.name = "match.c", .max = 1}, m.c);
+  auto& p = params.path;
+  visit(ParamInfo{.name = "path.alpha"}, p.alpha);
+  visit(ParamInfo{.name = "path.beta"}, p.beta);
+  visit(ParamInfo{.name = "path.tail_weight"}, p.tail_weight);
+  visit(ParamInfo{.name = "path.position_weight"}, p.position_weight);
+  visit(ParamInfo{.name = "path.position_scale_rad", .unit = "rad", .above_min = true},
+        p.position_scale_rad);
+  visit(ParamInfo{.name = "path.velocity_weight"}, p.velocity_weight);
+  visit(ParamInfo{.name = "path.velocity_scale_rad_s", .unit = "rad/s", .above_min = true},
+        p.velocity_scale_rad_s);
+  visit(ParamInfo{.name = "path.consecutive_bonus"}, p.consecutive_bonus);
+  visit(ParamInfo{.name = "path.repeat_penalty"}, p.repeat_penalty);
+  visit(ParamInfo{.name = "path.repeat_window_s", .unit = "s"}, p.repeat_window_s);
+  visit(ParamInfo{.name = "path.repeat_passes", .max = 100}, p.repeat_passes);
+  visit(ParamInfo{.name = "path.variation"}, p.variation);
+  auto& j = params.join;
+  visit(ParamInfo{.name = "join.drift_time_s", .unit = "s"}, j.drift_time_s);
+  visit(ParamInfo{.name = "join.seam_smooth_s", .unit = "s"}, j.seam_smooth_s);
+  visit(ParamInfo{.name = "join.lead_in_s", .unit = "s"}, j.lead_in_s);
+  visit(ParamInfo{.name = "join.lead_out_s", .unit = "s"}, j.lead_out_s);
+  visit(ParamInfo{.name = "join.idle_sigma_s", .unit = "s"}, j.idle_sigma_s);
+  visit(ParamInfo{.name = "join.idle_amplitude"}, j.idle_amplitude);
+  visit(ParamInfo{.name = "join.idle_blend_s", .unit = "s"}, j.idle_blend_s);
+  visit(ParamInfo{.name = "join.idle_piece_s", .unit = "s", .min = 0.1}, j.idle_piece_s);
+  auto& o = params.output;
+  visit(ParamInfo{.name = "output.fps", .unit = "Hz", .min = 1, .max = 1000, .tunable = false},
+        o.fps);
+  visit(ParamInfo{.name = "output.intensity", .max = 10}, o.intensity);
+  visit(ParamInfo{.name = "output.still", .max = 1, .tunable = false}, o.still);
+  visit(ParamInfo{.name = "output.translation", .max = 1, .tunable = false}, o.translation);
+  visit(ParamInfo{.name = "output.seed", .tunable = false}, o.seed);
+}
+
+// The names of the tunable fields, in VisitSynthesisParams order.
+std::vector<std::string> TunableSynthesisParamNames();
+
+// Sets the tunable field `name` to `value` and validates the result: fails, naming the field,
+// on an unknown or untunable name, a fractional value for a count, or a value out of range
+// (then `params` is left as it was).
+Status SetSynthesisParam(SynthesisParams& params, std::string_view name, double value);
 
 }  // namespace headmotion::synthesis

@@ -8,19 +8,24 @@
 //      segments laid on it (PlacePhrase), seams smoothed; then the output rate, intensity,
 //      still head and translation options (ToOutput).
 // The result carries the motion and an Explanation of every choice and cost term.
+// Recordings longer than the pitch tracker reads whole (pitch::FileTrackOptions::
+// whole_below_s, 600 s) are synthesised in parts cut in pauses (SynthesizeFileInParts);
+// SynthesizeToFile writes them as they come, so that hours of audio take the memory of minutes.
 //
 //   Result<database::Database> db = database::Database::Open(path);
 //   SynthesisParams params;                 // defaults: docs/synthesis.md
 //   params.output.fps = 30;
-//   Result<SynthesisResult> r = SynthesizeFile("speech.wav", *db, params);
-//   WriteHeadTrack(r->motion, "speech.bvh", {});   // motion/export.h
+//   Result<Explanation> ex = SynthesizeToFile("speech.wav", *db, params, "speech.bvh");
+//   // or in memory: Result<SynthesisResult> r = SynthesizeFile("speech.wav", *db, params);
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "headmotion/audio/decode.h"
+#include "headmotion/pitch/tracker.h"
 #include "headmotion/database/database.h"
+#include "headmotion/motion/export.h"
 #include "headmotion/motion/head_track.h"
 #include "headmotion/synthesis/matching.h"
 #include "headmotion/synthesis/params.h"
@@ -81,36 +86,6 @@ enum class SearchMode {
   kGreedy,   // Each segment's best candidate alone (no transition costs).
 };
 
-struct SynthesisOptions {
-  SearchMode search = SearchMode::kViterbi;
-  // Stage 1's index of the database, when the caller keeps one for many inputs; built per
-  // call otherwise. Must come from the same database.
-  const PhraseIndex* index = nullptr;
-};
-
-// Fails on invalid parameters; an input without voiced speech gives idle motion of the right
-// length with a warning in the explanation.
-Result<SynthesisResult> Synthesize(const InputAnalysis& input, const database::Database& db,
-                                   const SynthesisParams& params,
-                                   const SynthesisOptions& options = {});
-Result<SynthesisResult> SynthesizeSignal(const audio::Signal& signal, const database::Database& db,
-                                         const SynthesisParams& params,
-                                         const SynthesisOptions& options = {});
-// Decodes `audio_path` first; errors name the file.
-Result<SynthesisResult> SynthesizeFile(const std::string& audio_path, const database::Database& db,
-                                       const SynthesisParams& params,
-                                       const SynthesisOptions& options = {});
-
-// Receives a head track in consecutive parts, in order (SynthesizeFileInParts).
-class TrackSink {
- public:
-  virtual ~TrackSink() = default;
-  // Once, before any part: the whole track's frame count and rate.
-  virtual Status Begin(int64_t frames, double fps) = 0;
-  // The next frames; part.start_time_s is the time of its first frame.
-  virtual Status Append(const motion::HeadTrack& part) = 0;
-};
-
 // How SynthesizeFileInParts cuts a recording.
 struct PartParams {
   // Nominal length of a part (s). Each part is segmented, matched and joined on its own; its
@@ -122,10 +97,64 @@ struct PartParams {
   bool keep_explanation = true;  // False: the explanation holds warnings only.
 };
 
-// Synthesises a recording of any length part by part into `sink`: pitch is tracked as a
-// stream (pitch::PitchFileStream), so that memory holds one part's samples, frames and
-// motion, independent of the duration. A recording no longer than one part gives the same
-// motion as SynthesizeFile. Returns the explanation of every part, segment and phrase
+struct SynthesisOptions {
+  SearchMode search = SearchMode::kViterbi;
+  // Stage 1's index of the database, when the caller keeps one for many inputs; built per
+  // call otherwise. Must come from the same database.
+  const PhraseIndex* index = nullptr;
+  // How SynthesizeFile and SynthesizeToFile read a file (Synthesize and SynthesizeSignal do
+  // not use them). file.whole_below_s is the one threshold of both how pitch is tracked and
+  // how the file is synthesised: a file up to that long whole, a longer one in `parts`.
+  pitch::FileTrackOptions file;
+  PartParams parts;
+};
+
+// Fails on invalid parameters; an input without voiced speech gives idle motion of the right
+// length with a warning in the explanation.
+Result<SynthesisResult> Synthesize(const InputAnalysis& input, const database::Database& db,
+                                   const SynthesisParams& params,
+                                   const SynthesisOptions& options = {});
+Result<SynthesisResult> SynthesizeSignal(const audio::Signal& signal, const database::Database& db,
+                                         const SynthesisParams& params,
+                                         const SynthesisOptions& options = {});
+// A file of any length, in memory: whole, or in parts (SynthesizeFileInParts, the parts
+// joined) when longer than options.file.whole_below_s. The translation is the offset from
+// the neutral position, as from Synthesize (AddNeckOffset places it on the neck). Errors
+// name the file.
+Result<SynthesisResult> SynthesizeFile(const std::string& audio_path, const database::Database& db,
+                                       const SynthesisParams& params,
+                                       const SynthesisOptions& options = {});
+
+// What `headmotion synth` writes: the motion of SynthesizeFile, with the neck offset added
+// (AddNeckOffset), in the format of `output_path`'s extension (motion/export.h), written
+// atomically. A file longer than options.file.whole_below_s is synthesised and written part
+// by part (memory independent of its length); then the explanation holds warnings only unless
+// options.parts.keep_explanation. Fails before any analysis on an output path without a
+// supported extension or invalid export options. Errors name the file.
+Result<Explanation> SynthesizeToFile(const std::string& audio_path, const database::Database& db,
+                                     const SynthesisParams& params, const std::string& output_path,
+                                     const motion::ExportOptions& export_options = {},
+                                     const SynthesisOptions& options = {});
+
+// Synthesised translation is an offset from the neutral head position; a written file holds
+// the head's position relative to its parent joint, as a captured take's does, so the neck's
+// rest offset (options.neck_offset_m, along +Y) is added to every frame's translation.
+void AddNeckOffset(motion::HeadTrack& track, const motion::ExportOptions& options);
+
+// Receives a head track in consecutive parts, in order (SynthesizeFileInParts).
+class TrackSink {
+ public:
+  virtual ~TrackSink() = default;
+  // Once, before any part: the whole track's frame count and rate.
+  virtual Status Begin(int64_t frames, double fps) = 0;
+  // The next frames; part.start_time_s is the time of its first frame.
+  virtual Status Append(const motion::HeadTrack& part) = 0;
+};
+
+// Synthesises a recording of any length part by part (cut by `parts`; options.parts is not
+// used) into `sink`: pitch is tracked as a stream (pitch::PitchFileStream, read with
+// options.file), so that memory holds one part's samples, frames and motion, independent of
+// the duration. A recording no longer than one part gives the motion of a whole synthesis. Returns the explanation of every part, segment and phrase
 // numbers counted over the whole recording. Errors name the file.
 Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
                                           const database::Database& db,

@@ -1,49 +1,21 @@
-// headmotion prosody plot: the paper's Figure 2 for any recording, drawn with cairo.
-// Top panel: the tracker's raw F0 (frames the cleaning removed as out of range or octave
-// errors marked apart, the plausible range dashed). Bottom panel: the cleaned contour
-// (interpolated stretches marked), each segment's pitch part and voiceless tail shaded,
-// segment onsets as thin lines and phrase boundaries as thick ones. Time in seconds, F0 in Hz.
-//
-//   auto seg = prosody::SegmentPitch(track, {});
-//   prosody::PitchPlotOptions options;
-//   options.title = "take.wav";
-//   Status s = prosody::WritePitchFigure(track, *seg, "figure.png", options);  // or .svg
+// headmotion render, internal: the figure kit behind every figure of the library (the pitch
+// figure, the motion figure, the evaluation report's figures): axes with ticks and labels,
+// text, legend entries, the segmented pitch panel, and a cairo surface rendered to PNG or SVG
+// bytes. Used only inside src/ (render and evaluation), so that no public header exposes
+// cairo.
 #pragma once
 
 #include <functional>
 #include <string>
 
 #include "headmotion/core/result.h"
-#include "headmotion/pitch/tracker.h"
 #include "headmotion/prosody/segmentation.h"
+#include "headmotion/render/figure.h"
 
 // cairo's drawing context, declared as cairo.h does (the blocks below draw with it).
 typedef struct _cairo cairo_t;
 
-namespace headmotion::prosody {
-
-enum class ImageFormat { kPng, kSvg };
-
-// From the file extension (.png or .svg, any case); kInvalidArgument otherwise.
-Result<ImageFormat> ImageFormatFromPath(const std::string& path);
-
-struct PitchPlotOptions {
-  std::string title;     // Shown above the panels (e.g. the recording's file name).
-  int width_px = 0;      // 0 = by duration: 40 px per second plus margins, 900 - 3200 px.
-  int height_px = 720;   // Whole figure (px; SVG points).
-  double f0_min_hz = 0;  // F0 axis limits; 0 = from the data (rounded outward).
-  double f0_max_hz = 0;
-};
-
-// The figure's bytes (PNG or SVG). Fails when `segmentation` does not belong to `track`
-// (frame counts differ) or the options are out of range (width/height 0 or 200 - 20000 px).
-Result<std::string> RenderPitchFigure(const pitch::PitchTrack& track,
-                                      const Segmentation& segmentation, ImageFormat format,
-                                      const PitchPlotOptions& options);
-
-// Renders in the format of `path`'s extension and writes the file atomically.
-Status WritePitchFigure(const pitch::PitchTrack& track, const Segmentation& segmentation,
-                        const std::string& path, const PitchPlotOptions& options);
+namespace headmotion::render {
 
 // Building blocks of the figure, for figures of other stages drawn in the same style.
 struct PlotColor {
@@ -77,7 +49,7 @@ void DrawLegendItem(cairo_t* cr, double* right, double y, const std::string& tex
 // The figure's lower panel: the cleaned contour with its segments shaded, onsets and phrase
 // boundaries, axes, title and legend, in `area` (its t0_s, t1_s are used; v0 = v1 = 0 puts the
 // plausible range, rounded outward, on the F0 axis).
-void DrawSegmentedPitchPanel(cairo_t* cr, const Segmentation& segmentation, PlotArea area,
+void DrawSegmentedPitchPanel(cairo_t* cr, const prosody::Segmentation& segmentation, PlotArea area,
                              const std::string& title, bool time_label);
 
 // A figure's bytes: `draw` paints a width x height surface (PNG or SVG). Fails when width or
@@ -85,4 +57,4 @@ void DrawSegmentedPitchPanel(cairo_t* cr, const Segmentation& segmentation, Plot
 Result<std::string> RenderFigure(ImageFormat format, int width, int height,
                                  const std::function<void(cairo_t*)>& draw);
 
-}  // namespace headmotion::prosody
+}  // namespace headmotion::render

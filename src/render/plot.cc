@@ -1,4 +1,5 @@
-#include "headmotion/prosody/plot.h"
+#include "render/plot_kit.h"
+#include "headmotion/render/pitch_plot.h"
 
 #include <cairo-svg.h>
 #include <cairo.h>
@@ -15,8 +16,13 @@
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 
-namespace headmotion::prosody {
+namespace headmotion::render {
 namespace {
+
+using prosody::CleanPitch;
+using prosody::Phrase;
+using prosody::Segment;
+using prosody::Segmentation;
 
 using Rgb = PlotColor;
 constexpr Rgb kInk{0.12, 0.12, 0.14};
@@ -121,8 +127,8 @@ void Draw(cairo_t* cr, const pitch::PitchTrack& track, const Segmentation& seg, 
   for (int64_t i = 0; i < n; ++i) {
     double f = track.frames[static_cast<size_t>(i)].f0_hz;
     if (!(f > 0.0)) continue;
-    bool removed = (clean.flags(i) & (kOutOfRange | kOctaveOutlier)) != 0;
-    bool dropped = (clean.flags(i) & kDropped) != 0;
+    bool removed = (clean.flags(i) & (prosody::kOutOfRange | prosody::kOctaveOutlier)) != 0;
+    bool dropped = (clean.flags(i) & prosody::kDropped) != 0;
     SetColor(cr, removed ? kRemoved : dropped ? kDroppedInk : kRaw);
     cairo_arc(cr, raw.X(clean.time_s(i)), raw.Y(f), removed ? 2.4 : 1.8, 0, 2 * M_PI);
     cairo_fill(cr);
@@ -282,7 +288,7 @@ void DrawSegmentedPitchPanel(cairo_t* cr, const Segmentation& seg, PlotArea low,
     // two measured neighbours so that it visibly bridges the gap.
     for (int64_t i = 0; i + 1 < n; ++i) {
       if (!clean.voiced(i) || !clean.voiced(i + 1)) continue;
-      bool is_filled = ((clean.flags(i) | clean.flags(i + 1)) & kInterpolated) != 0;
+      bool is_filled = ((clean.flags(i) | clean.flags(i + 1)) & prosody::kInterpolated) != 0;
       if (is_filled != filled) continue;
       cairo_move_to(cr, low.X(clean.time_s(i)), low.Y(clean.f0_hz(i)));
       cairo_line_to(cr, low.X(clean.time_s(i + 1)), low.Y(clean.f0_hz(i + 1)));
@@ -376,4 +382,4 @@ Status WritePitchFigure(const pitch::PitchTrack& track, const Segmentation& segm
   return WriteFileAtomic(path, *bytes, /*binary=*/true);
 }
 
-}  // namespace headmotion::prosody
+}  // namespace headmotion::render
