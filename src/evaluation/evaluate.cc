@@ -346,10 +346,10 @@ struct TakeContext {
   const EvalParams* params = nullptr;
   const database::Database* db = nullptr;
   const synthesis::InputAnalysis* input = nullptr;
-  std::vector<const AngleSeries*> train_angles;
-  NoiseModel noise;
-  AngleSeries real;
-  Speech speech;
+  std::vector<const AngleSeries*> train_angles = {};
+  NoiseModel noise = {};
+  AngleSeries real = {};
+  Speech speech = {};
   int64_t frames = 0;
   double t0 = 0.0;  // The timeline's start on the take's audio (s).
 };

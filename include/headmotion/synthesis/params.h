@@ -116,8 +116,8 @@ struct SynthesisParams {
 // What VisitSynthesisParams tells about a field.
 struct ParamInfo {
   static constexpr double kUnbounded = std::numeric_limits<double>::infinity();
-  std::string_view name;  // "group.field", e.g. "match.phrases".
-  std::string_view unit;  // "s", "rad", "rad/s", "Hz"; empty for counts, weights and flags.
+  std::string_view name = {};  // "group.field", e.g. "match.phrases".
+  std::string_view unit = {};  // "s", "rad", "rad/s", "Hz"; empty for counts, weights, flags.
   double min = 0.0;       // Valid range; a real value must also be finite.
   double max = kUnbounded;
   bool above_min = false;  // min itself is excluded (a scale > 0).
