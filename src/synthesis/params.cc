@@ -10,13 +10,13 @@ namespace headmotion::synthesis {
 
 namespace {
 
-// The range of `info` in words: "[1, 1000]", "> 0", ">= 0.1".
+// The range of `info` in words: "lie in [1, 1000]", "be > 0", "be >= 0.1".
 std::string RangeText(const ParamInfo& info) {
   if (info.max == ParamInfo::kUnbounded) {
-    return (info.above_min ? "> " : ">= ") + FormatDouble(info.min);
+    return (info.above_min ? "be > " : "be >= ") + FormatDouble(info.min);
   }
-  return (info.above_min ? "(" : "[") + FormatDouble(info.min) + ", " + FormatDouble(info.max) +
-         "]";
+  return (info.above_min ? "lie in (" : "lie in [") + FormatDouble(info.min) + ", " +
+         FormatDouble(info.max) + "]";
 }
 
 // Fails, naming the field, when `value` lies outside the field's range or is not finite.
@@ -24,7 +24,7 @@ Status CheckRange(const ParamInfo& info, double value) {
   const bool above = info.above_min ? value > info.min : value >= info.min;
   if (std::isfinite(value) && above && value <= info.max) return Status::Ok();
   return MakeError(ErrorCode::kInvalidArgument, "", std::string(info.name),
-                   "must be finite and " + RangeText(info));
+                   "must " + RangeText(info));
 }
 
 }  // namespace
