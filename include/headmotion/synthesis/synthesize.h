@@ -105,8 +105,8 @@ struct SynthesisOptions {
   // How SynthesizeFile and SynthesizeToFile read a file (Synthesize and SynthesizeSignal do
   // not use them). file.whole_below_s is the one threshold of both how pitch is tracked and
   // how the file is synthesised: a file up to that long whole, a longer one in `parts`.
-  pitch::FileTrackOptions file;
-  PartParams parts;
+  pitch::FileTrackOptions file = {};
+  PartParams parts = {};
 };
 
 // Fails on invalid parameters; an input without voiced speech gives idle motion of the right
