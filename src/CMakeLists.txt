@@ -1,7 +1,9 @@
 # One static library per pipeline stage; each depends only on the stages above it:
 #   core -> audio -> pitch -> prosody -> motion -> corpus -> database -> synthesis
-# render (the ball head, videos through ffmpeg, motion figures) depends on motion and prosody.
-# evaluation (held-out takes, baselines, metrics, reports) depends on synthesis and prosody.
+# render (the ball head, videos through ffmpeg, the pitch and motion figures and the cairo
+# figure kit they share) depends on motion and prosody.
+# evaluation (held-out takes, baselines, metrics, reports) depends on synthesis and prosody,
+# and on render for the report's figures.
 # archive (the binary container the database is stored in) depends only on core.
 add_subdirectory(core)
 add_subdirectory(archive)
