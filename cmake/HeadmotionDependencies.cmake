@@ -13,8 +13,8 @@ pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-png cairo-svg)
 # tinygltf (libtinygltf-dev): only its header is used; the motion module compiles the
-# implementation itself (src/motion/gltf_internal.h says why), so the Debian shared library
-# and its image dependencies are not linked.
+# implementation itself (src/motion/formats/gltf/tinygltf.h says why), so the Debian shared
+# library and its image dependencies are not linked.
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 if(HEADMOTION_TESTS)
   find_package(GTest REQUIRED)

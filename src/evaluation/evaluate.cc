@@ -13,7 +13,7 @@
 #include "headmotion/core/text.h"
 #include "headmotion/corpus/manifest.h"
 #include "headmotion/database/build.h"
-#include "headmotion/motion/head_track_csv.h"
+#include "headmotion/motion/formats/head_track_csv/head_track_csv.h"
 #include "headmotion/synthesis/matching.h"
 #include "headmotion/synthesis/synthesize.h"
 

@@ -4,7 +4,7 @@
 
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/motion/export.h"
-#include "headmotion/motion/head_track_csv.h"
+#include "headmotion/motion/formats/head_track_csv/head_track_csv.h"
 
 namespace headmotion::motion {
 

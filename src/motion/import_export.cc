@@ -8,10 +8,10 @@
 #include "core/json_text.h"
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
-#include "headmotion/motion/gltf.h"
-#include "headmotion/motion/head_track_csv.h"
+#include "headmotion/motion/formats/gltf/gltf.h"
+#include "headmotion/motion/formats/head_track_csv/head_track_csv.h"
+#include "headmotion/motion/formats/motion_json/motion_json.h"
 #include "headmotion/motion/import.h"
-#include "headmotion/motion/motion_json.h"
 
 namespace headmotion::motion {
 namespace {

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "headmotion/motion/head_track_csv.h"
+#include "headmotion/motion/formats/head_track_csv/head_track_csv.h"
 #include "support/test_support.h"
 
 namespace headmotion {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "headmotion/motion/npy.h"
+#include "headmotion/motion/formats/npz/npy.h"
 #include "support/test_support.h"
 
 namespace headmotion::corpus {

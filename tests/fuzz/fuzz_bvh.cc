@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "headmotion/motion/bvh.h"
+#include "headmotion/motion/formats/bvh/bvh.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace headmotion::motion;

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-#include "headmotion/motion/c3d.h"
+#include "headmotion/motion/formats/c3d/c3d.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace headmotion::motion;

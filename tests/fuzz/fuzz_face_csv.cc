@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <string_view>
 
-#include "headmotion/motion/csv_table.h"
-#include "headmotion/motion/face_csv.h"
+#include "headmotion/motion/formats/face_csv/csv_table.h"
+#include "headmotion/motion/formats/face_csv/face_csv.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace headmotion::motion;

@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "headmotion/motion/gltf.h"
+#include "headmotion/motion/formats/gltf/gltf.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace headmotion::motion;

@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "headmotion/motion/motion_json.h"
+#include "headmotion/motion/formats/motion_json/motion_json.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace headmotion::motion;

@@ -5,8 +5,8 @@
 #include <string>
 #include <string_view>
 
-#include "headmotion/motion/npy.h"
-#include "headmotion/motion/smplx.h"
+#include "headmotion/motion/formats/npz/npy.h"
+#include "headmotion/motion/formats/npz/smplx.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace headmotion::motion;

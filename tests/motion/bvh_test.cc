@@ -1,4 +1,4 @@
-#include "headmotion/motion/bvh.h"
+#include "headmotion/motion/formats/bvh/bvh.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "headmotion/motion/c3d.h"
+#include "headmotion/motion/formats/c3d/c3d.h"
 
 #include <gtest/gtest.h>
 

@@ -11,9 +11,9 @@
 #include <numbers>
 
 #include "headmotion/motion/export.h"
-#include "headmotion/motion/gltf.h"
+#include "headmotion/motion/formats/gltf/gltf.h"
+#include "headmotion/motion/formats/motion_json/motion_json.h"
 #include "headmotion/motion/import.h"
-#include "headmotion/motion/motion_json.h"
 #include "support/test_support.h"
 
 namespace headmotion::motion {

@@ -10,11 +10,11 @@
 #include <random>
 
 #include "headmotion/core/text.h"
-#include "headmotion/motion/bvh.h"
-#include "headmotion/motion/gltf.h"
-#include "headmotion/motion/head_track_csv.h"
+#include "headmotion/motion/formats/bvh/bvh.h"
+#include "headmotion/motion/formats/gltf/gltf.h"
+#include "headmotion/motion/formats/head_track_csv/head_track_csv.h"
+#include "headmotion/motion/formats/motion_json/motion_json.h"
 #include "headmotion/motion/import.h"
-#include "headmotion/motion/motion_json.h"
 #include "support/test_support.h"
 
 namespace headmotion::motion {

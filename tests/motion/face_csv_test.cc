@@ -1,4 +1,4 @@
-#include "headmotion/motion/face_csv.h"
+#include "headmotion/motion/formats/face_csv/face_csv.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "headmotion/core/text.h"
-#include "headmotion/motion/csv_table.h"
+#include "headmotion/motion/formats/face_csv/csv_table.h"
 #include "headmotion/motion/import.h"
 #include "support/test_support.h"
 

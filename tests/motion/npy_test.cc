@@ -1,4 +1,4 @@
-#include "headmotion/motion/npy.h"
+#include "headmotion/motion/formats/npz/npy.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "headmotion/motion/smplx.h"
+#include "headmotion/motion/formats/npz/smplx.h"
 
 #include <gtest/gtest.h>
 

@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "headmotion/core/result.h"
-#include "headmotion/motion/bvh.h"
+#include "headmotion/motion/formats/bvh/bvh.h"
 #include "headmotion/motion/head_track.h"
 
 namespace headmotion::motion {

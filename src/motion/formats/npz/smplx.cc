@@ -4,13 +4,14 @@
 // and every joint's rest frame is aligned with it. That is the canonical head frame, so the
 // chained rotations are used as they are (no axis change).
 
+#include "headmotion/motion/formats/npz/smplx.h"
+
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "headmotion/core/text.h"
 #include "headmotion/motion/import.h"
-#include "headmotion/motion/smplx.h"
 
 namespace headmotion::motion {
 namespace {

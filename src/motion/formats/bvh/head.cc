@@ -6,8 +6,8 @@
 #include <map>
 
 #include "headmotion/core/text.h"
-#include "headmotion/motion/bvh.h"
-#include "motion/bvh_internal.h"
+#include "headmotion/motion/formats/bvh/bvh.h"
+#include "motion/formats/bvh/internal.h"
 
 namespace headmotion::motion {
 namespace {

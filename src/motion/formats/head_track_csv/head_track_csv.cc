@@ -1,4 +1,4 @@
-#include "headmotion/motion/head_track_csv.h"
+#include "headmotion/motion/formats/head_track_csv/head_track_csv.h"
 
 #include <charconv>
 #include <cmath>

@@ -1,10 +1,11 @@
 // ImportBvh / InspectBvh: the BVH entries of the importer table in import.h.
+#include "headmotion/motion/import.h"
+
 #include <cmath>
 
 #include "headmotion/core/text.h"
-#include "headmotion/motion/bvh.h"
-#include "headmotion/motion/import.h"
-#include "motion/bvh_internal.h"
+#include "headmotion/motion/formats/bvh/bvh.h"
+#include "motion/formats/bvh/internal.h"
 
 namespace headmotion::motion {
 namespace {

@@ -1,5 +1,5 @@
 // The motion JSON writer (hand-formatted: one frame per line) and its reader (nlohmann-json).
-#include "headmotion/motion/motion_json.h"
+#include "headmotion/motion/formats/motion_json/motion_json.h"
 
 #include <charconv>
 #include <cmath>

@@ -15,6 +15,8 @@
 // matio trusts the sizes written in the file, so the whole MAT v5 structure is checked here
 // first (MatScanner); matio only ever reads files whose element sizes are consistent.
 
+#include "headmotion/motion/import.h"
+
 #include <matio.h>
 #include <zlib.h>
 
@@ -27,7 +29,6 @@
 
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
-#include "headmotion/motion/import.h"
 
 namespace headmotion::motion {
 namespace {

@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "headmotion/motion/c3d.h"
+#include "headmotion/motion/formats/c3d/c3d.h"
 
 namespace headmotion::motion::c3d_codec {
 

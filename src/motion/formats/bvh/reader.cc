@@ -12,7 +12,7 @@
 
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
-#include "headmotion/motion/bvh.h"
+#include "headmotion/motion/formats/bvh/bvh.h"
 
 namespace headmotion::motion {
 namespace {

@@ -1,4 +1,4 @@
-#include "headmotion/motion/csv_table.h"
+#include "headmotion/motion/formats/face_csv/csv_table.h"
 
 #include <cmath>
 

@@ -6,9 +6,9 @@
 #include <sstream>
 
 #include "headmotion/core/text.h"
-#include "headmotion/motion/gltf.h"
+#include "headmotion/motion/formats/gltf/gltf.h"
 #include "motion/export_internal.h"
-#include "motion/gltf_internal.h"
+#include "motion/formats/gltf/tinygltf.h"
 
 namespace headmotion::motion {
 namespace {

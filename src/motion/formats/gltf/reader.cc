@@ -14,8 +14,8 @@
 #include "core/json_text.h"
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
-#include "headmotion/motion/gltf.h"
-#include "motion/gltf_internal.h"
+#include "headmotion/motion/formats/gltf/gltf.h"
+#include "motion/formats/gltf/tinygltf.h"
 
 namespace headmotion::motion {
 namespace {

@@ -1,7 +1,7 @@
 // BVH forward kinematics: Euler channels in file order, degrees.
 #include <cmath>
 
-#include "headmotion/motion/bvh.h"
+#include "headmotion/motion/formats/bvh/bvh.h"
 
 namespace headmotion::motion {
 

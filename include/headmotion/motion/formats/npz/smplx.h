@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "headmotion/core/result.h"
+#include "headmotion/motion/formats/npz/npy.h"
 #include "headmotion/motion/head_track.h"
 #include "headmotion/motion/import.h"
-#include "headmotion/motion/npy.h"
 
 namespace headmotion::motion {
 

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "headmotion/motion/bvh.h"
+#include "headmotion/motion/formats/bvh/bvh.h"
 
 namespace headmotion::motion::internal {
 

@@ -1,5 +1,7 @@
 // C3D -> HeadTrack: rigid head pose from head-band markers (Arun 1987), in the canonical head
 // frame of head_track.h. See docs/formats/c3d.md for the conventions.
+#include "headmotion/motion/import.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,8 +12,7 @@
 #include <vector>
 
 #include "headmotion/core/text.h"
-#include "headmotion/motion/c3d.h"
-#include "headmotion/motion/import.h"
+#include "headmotion/motion/formats/c3d/c3d.h"
 #include "headmotion/motion/rigid_fit.h"
 
 namespace headmotion::motion {

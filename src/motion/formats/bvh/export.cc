@@ -1,9 +1,10 @@
 // A head track as a two-joint BVH skeleton (parent -> head), the form BVH tools import.
+#include "headmotion/motion/export.h"
+
 #include <cmath>
 #include <numbers>
 
 #include "headmotion/core/text.h"
-#include "headmotion/motion/export.h"
 #include "motion/export_internal.h"
 
 namespace headmotion::motion {

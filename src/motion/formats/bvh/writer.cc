@@ -4,7 +4,7 @@
 #include <string>
 
 #include "headmotion/core/atomic_file.h"
-#include "headmotion/motion/bvh.h"
+#include "headmotion/motion/formats/bvh/bvh.h"
 
 namespace headmotion::motion {
 namespace {

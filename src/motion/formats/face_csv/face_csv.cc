@@ -16,7 +16,7 @@
 // and the translation (mm, camera frame) becomes metres in the same turned frame:
 //   t = (Tx, -Ty, -Tz) / 1000.
 
-#include "headmotion/motion/face_csv.h"
+#include "headmotion/motion/formats/face_csv/face_csv.h"
 
 #include <algorithm>
 #include <cmath>
@@ -24,7 +24,7 @@
 
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
-#include "headmotion/motion/csv_table.h"
+#include "headmotion/motion/formats/face_csv/csv_table.h"
 
 namespace headmotion::motion {
 namespace {

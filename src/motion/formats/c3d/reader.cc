@@ -7,8 +7,8 @@
 
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
-#include "headmotion/motion/c3d.h"
-#include "motion/c3d_codec.h"
+#include "headmotion/motion/formats/c3d/c3d.h"
+#include "motion/formats/c3d/codec.h"
 
 namespace headmotion::motion {
 namespace {
