@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "headmotion/core/result.h"
+#include "headmotion/motion/export_options.h"
 #include "headmotion/motion/formats/bvh/bvh.h"
 #include "headmotion/motion/head_track.h"
 
@@ -37,51 +38,6 @@ const char* OutputFormatName(OutputFormat format);
 Result<OutputFormat> OutputFormatFromPath(const std::string& path);
 // True for the formats that can go to standard output (all but .glb).
 bool IsTextFormat(OutputFormat format);
-
-// Order of the three elementary rotations of Euler angles, as BVH lists its channels: kZXY
-// means R = Rz(a) * Rx(b) * Ry(c), each later rotation about an axis already rotated. The
-// canonical yaw/pitch/roll of head_track.h is kYXZ.
-enum class RotationOrder { kXYZ, kXZY, kYXZ, kYZX, kZXY, kZYX };
-
-// "XYZ" ... "ZYX".
-const char* RotationOrderName(RotationOrder order);
-// Case-insensitive "XYZ" ... "ZYX"; fails naming the six orders.
-Result<RotationOrder> ParseRotationOrder(const std::string& name);
-// Angles in radians (a, b, c) about the order's three axes with R = R1(a) R2(b) R3(c). The
-// middle angle lies in [-pi/2, pi/2]; at the singularity (|b| = pi/2) c is set to 0.
-Eigen::Vector3d ToEulerAngles(const Eigen::Quaterniond& rotation, RotationOrder order);
-Eigen::Quaterniond FromEulerAngles(const Eigen::Vector3d& angles, RotationOrder order);
-
-struct ExportOptions {
-  // Write the head translation when the track has one. False writes rotation only (e.g. for
-  // --no-translation); a track without translation is always written rotation only.
-  bool translation = true;
-  // The head joint (BVH JOINT, glTF node, JSON "joint") carrying the motion.
-  std::string joint_name = "head";
-  // Its parent (BVH ROOT, glTF parent node): the frame the head orientation is relative to.
-  std::string parent_name = "neck";
-  // glTF scene and animation name; JSON "name".
-  std::string animation_name = "head_motion";
-  // Euler order of the BVH rotation channels and of the JSON "euler_deg" angles.
-  // kYXZ writes the canonical yaw, pitch, roll; kZXY is the order most BVH tools write.
-  RotationOrder rotation_order = RotationOrder::kYXZ;
-  // Rest offset of the head joint above its parent (metres, along +Y): the neck length.
-  // BVH OFFSET of the head joint; glTF rest translation of the head node.
-  double neck_offset_m = 0.10;
-  // Length of the head bone (metres, along +Y): the BVH End Site, the size of the glTF mesh.
-  double head_length_m = 0.25;
-  // Size of one BVH unit in metres: 0.01 writes centimetres (the usual BVH unit), 1 metres.
-  double bvh_metres_per_unit = 0.01;
-  // Digits after the decimal point of BVH values (degrees and units): 6 keeps rotations
-  // within ~1e-8 rad of the track.
-  int bvh_decimals = 6;
-  // Give the glTF head node a small mesh (a head-sized box with a nose on +Z) so that viewers
-  // show the motion; false writes nodes only.
-  bool gltf_mesh = true;
-};
-
-// Checks the options (non-empty, distinct, single-line UTF-8 names; positive sizes).
-Status ValidateExportOptions(const ExportOptions& options);
 
 // The file contents for `format` (binary bytes for kGlb). Fails on a track that does not
 // Validate, and for BVH and glTF on a track with invalid frames (they cannot mark gaps:

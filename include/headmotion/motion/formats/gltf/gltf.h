@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "headmotion/core/result.h"
-#include "headmotion/motion/export.h"
+#include "headmotion/motion/export_options.h"
 #include "headmotion/motion/head_track.h"
 
 namespace headmotion::motion {

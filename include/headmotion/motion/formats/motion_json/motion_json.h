@@ -15,7 +15,7 @@
 #include <string_view>
 
 #include "headmotion/core/result.h"
-#include "headmotion/motion/export.h"
+#include "headmotion/motion/export_options.h"
 #include "headmotion/motion/head_track.h"
 
 namespace headmotion::motion {
