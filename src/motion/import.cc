@@ -73,7 +73,53 @@ bool NamesMotionJsonFormat(std::string_view text) {
   return false;
 }
 
+Error OptionError(const std::string& path, const char* option, const std::string& message) {
+  return MakeError(ErrorCode::kInvalidArgument, path, std::string("option ") + option, message);
+}
+
 }  // namespace
+
+Status ValidateImportOptions(const ImportOptions& options, const std::string& path) {
+  if (options.fps) {
+    HM_RETURN_IF_ERROR(
+        CheckFrameRate(*options.fps, ErrorCode::kInvalidArgument, path, "option fps"));
+  }
+  if (options.frame_time_s) {
+    if (std::string why = FrameTimeProblem(*options.frame_time_s); !why.empty()) {
+      return OptionError(path, "frame_time", why);
+    }
+  }
+  if (options.fps && options.frame_time_s) {
+    const double from_time = 1.0 / *options.frame_time_s;
+    if (std::abs(*options.fps - from_time) > 1e-6 * from_time) {
+      return OptionError(path, "fps",
+                         "frame time " + FormatDouble(*options.frame_time_s) +
+                             " s and frame rate " + FormatDouble(*options.fps) +
+                             " fps disagree: give one of them");
+    }
+  }
+  if (!(options.min_confidence >= 0.0 && options.min_confidence <= 1.0)) {
+    return OptionError(path, "min_confidence",
+                       "must lie within [0, 1], found " + FormatDouble(options.min_confidence));
+  }
+  if (options.angle_columns_begin < 0) {
+    return OptionError(
+        path, "angle_columns",
+        "must start at column 0 or later, found " + std::to_string(options.angle_columns_begin));
+  }
+  if (options.translation_columns_begin < 0) {
+    return OptionError(path, "translation_columns",
+                       "must start at column 0 or later, found " +
+                           std::to_string(options.translation_columns_begin));
+  }
+  return Status::Ok();
+}
+
+std::optional<double> RequestedFrameRate(const ImportOptions& options) {
+  if (options.fps) return options.fps;
+  if (options.frame_time_s) return 1.0 / *options.frame_time_s;
+  return std::nullopt;
+}
 
 const char* MotionFormatName(MotionFormat format) {
   switch (format) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "headmotion/motion/formats/head_track_csv/head_track_csv.h"
 #include "support/test_support.h"
@@ -179,6 +180,50 @@ TEST(ImportCliTest, FailedImportLeavesAnExistingOutputUntouched) {
     ++entries;
   }
   EXPECT_EQ(entries, 2u);  // cut.bvh and out.csv: no temporary left behind.
+}
+
+// Hostile files: each fails in one line that names the true reason, or (line endings of
+// other platforms) imports.
+TEST(ImportCliTest, LineEndingsRatesAndNodeCyclesOfHostileFiles) {
+  const auto dir = TempDir();
+  std::string cr = kTinyBvh;
+  std::replace(cr.begin(), cr.end(), '\n', '\r');
+  WriteFile(dir / "cr.bvh", cr);
+  CommandResult ok = RunCli({"import", (dir / "cr.bvh").string(), "-o", (dir / "cr.csv").string()});
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("imported 3 frames (25 fps"), std::string::npos) << ok.out;
+
+  std::string huge = kTinyBvh;
+  huge.replace(huge.find("0.04"), 4, "1e300");
+  WriteFile(dir / "huge.bvh", huge);
+  CommandResult r = RunCli({"import", (dir / "huge.bvh").string(), "-o", (dir / "h.csv").string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("line 18"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("plausible frame times 0.0001 to 10 s"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "h.csv"));
+
+  r = RunCli(
+      {"import", (dir / "cr.bvh").string(), "--fps", "1e-300", "-o", (dir / "f.csv").string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("option fps"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("1e-300 fps is outside the plausible frame rates 0.1 to 10000 fps"),
+            std::string::npos)
+      << r.err;
+
+  // A glTF whose head node lists its parent as a child.
+  r = RunCli({"import", (dir / "cr.bvh").string(), "-o", (dir / "t.gltf").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  nlohmann::json gltf = nlohmann::json::parse(ReadFile(dir / "t.gltf"));
+  for (auto& node : gltf["nodes"]) {
+    if (node.value("name", "") == "head") node["children"] = {0};
+  }
+  WriteFile(dir / "cycle.gltf", gltf.dump());
+  r = RunCli({"inspect", (dir / "cycle.gltf").string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("is its own ancestor"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -319,7 +319,7 @@ TEST(GltfInvalidTest, EveryDefectFailsWithALocatedError) {
        },
        "keyframes"},
       {"extras fps", [](Json& d) { d["animations"][0]["extras"]["headmotion"]["fps"] = -3; },
-       "frame rate must be positive"},
+       "needs a positive, finite frame rate"},
       {"extras fps text", [](Json& d) { d["animations"][0]["extras"]["headmotion"]["fps"] = "25"; },
        "finite number"},
       {"extras start",

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "headmotion/core/result.h"
+#include "headmotion/motion/frame_rate.h"
 #include "headmotion/motion/head_track.h"
 
 namespace headmotion::motion {
@@ -58,6 +59,16 @@ struct ImportOptions {
   // OpenFace CSV: frames with confidence below this (or success == 0) become gaps.
   double min_confidence = 0.8;
 };
+
+// Checks the options without reading any file: fps and frame_time_s plausible rates
+// (frame_rate.h) that agree when both are given, min_confidence within [0, 1], column starts >= 0.
+// Every importer and inspector below calls it once before it reads; errors name the option
+// ("option fps") and `path`, the file about to be read.
+Status ValidateImportOptions(const ImportOptions& options, const std::string& path = "");
+
+// The frame rate the options impose: fps, or 1 / frame_time_s; empty when neither is given.
+// Meaningful for options that passed ValidateImportOptions.
+std::optional<double> RequestedFrameRate(const ImportOptions& options);
 
 Result<HeadTrack> ImportHeadTrack(const std::string& path, const ImportOptions& options);
 

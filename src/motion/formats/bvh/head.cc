@@ -7,7 +7,9 @@
 
 #include "headmotion/core/text.h"
 #include "headmotion/motion/formats/bvh/bvh.h"
+#include "headmotion/motion/frame_rate.h"
 #include "motion/formats/bvh/internal.h"
+#include "motion/quote.h"
 
 namespace headmotion::motion {
 namespace {
@@ -18,7 +20,7 @@ std::string JointList(const BvhFile& file) {
   for (const BvhJoint& j : file.joints) {
     if (j.end_site) continue;
     if (listed == 24) return out + ", ...";
-    out += (listed++ ? ", " : "") + j.name;
+    out += (listed++ ? ", " : "") + internal::PrintableToken(j.name);
   }
   return out;
 }
@@ -307,8 +309,8 @@ Result<HeadTrack> BvhToHeadTrack(const BvhFile& file, const BvhHeadOptions& opti
   double frame_time = file.frame_time_s;
   HeadTrack track;
   if (options.frame_time_s) {
-    if (!(*options.frame_time_s > 0.0) || !std::isfinite(*options.frame_time_s)) {
-      return MakeError(ErrorCode::kInvalidArgument, "frame time override must be positive");
+    if (std::string why = FrameTimeProblem(*options.frame_time_s); !why.empty()) {
+      return MakeError(ErrorCode::kInvalidArgument, "frame time override " + why);
     }
     frame_time = *options.frame_time_s;
     if (file.frame_count_mismatch()) {
@@ -326,6 +328,8 @@ Result<HeadTrack> BvhToHeadTrack(const BvhFile& file, const BvhHeadOptions& opti
   } else if (!(frame_time > 0.0)) {
     return MakeError(ErrorCode::kData, file.file_name, frames_at,
                      "Frame Time is 0 in the header: give the frame time with --frame-time S");
+  } else if (std::string why = FrameTimeProblem(frame_time); !why.empty()) {
+    return MakeError(ErrorCode::kData, file.file_name, frames_at, "Frame Time " + why);
   }
   if (file.frames() == 0) {
     return MakeError(ErrorCode::kData, file.file_name, frames_at, "the file holds no frames");

@@ -1,8 +1,6 @@
 // ImportBvh / InspectBvh: the BVH entries of the importer table in import.h.
 #include "headmotion/motion/import.h"
 
-#include <cmath>
-
 #include "headmotion/core/text.h"
 #include "headmotion/motion/formats/bvh/bvh.h"
 #include "motion/formats/bvh/internal.h"
@@ -18,17 +16,6 @@ Result<BvhHeadOptions> HeadOptionsFrom(const ImportOptions& options) {
     return MakeError(ErrorCode::kInvalidArgument,
                      "head markers apply to C3D captures; a BVH file takes a head joint");
   }
-  if (options.frame_time_s && options.fps) {
-    double from_fps = 1.0 / *options.fps;
-    if (std::abs(from_fps - *options.frame_time_s) > 1e-6 * from_fps) {
-      return MakeError(ErrorCode::kInvalidArgument,
-                       "frame time " + FormatDouble(*options.frame_time_s) + " s and frame rate " +
-                           FormatDouble(*options.fps) + " fps disagree: give one of them");
-    }
-  }
-  if (options.fps && !(*options.fps > 0.0 && std::isfinite(*options.fps))) {
-    return MakeError(ErrorCode::kInvalidArgument, "frame rate must be positive");
-  }
   if (options.frame_time_s) {
     head.frame_time_s = options.frame_time_s;
   } else if (options.fps) {
@@ -40,6 +27,7 @@ Result<BvhHeadOptions> HeadOptionsFrom(const ImportOptions& options) {
 }  // namespace
 
 Result<HeadTrack> ImportBvh(const std::string& path, const ImportOptions& options) {
+  HM_RETURN_IF_ERROR(ValidateImportOptions(options, path));
   Result<BvhHeadOptions> head = HeadOptionsFrom(options);
   if (!head) return head.error();
   Result<BvhFile> bvh = ReadBvh(path);
@@ -50,6 +38,7 @@ Result<HeadTrack> ImportBvh(const std::string& path, const ImportOptions& option
 }
 
 Result<InspectReport> InspectBvh(const std::string& path, const ImportOptions& options) {
+  HM_RETURN_IF_ERROR(ValidateImportOptions(options, path));
   Result<BvhHeadOptions> head = HeadOptionsFrom(options);
   if (!head) return head.error();
   Result<BvhFile> bvh = ReadBvh(path);

@@ -13,6 +13,8 @@
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 #include "headmotion/motion/formats/bvh/bvh.h"
+#include "headmotion/motion/frame_rate.h"
+#include "motion/quote.h"
 
 namespace headmotion::motion {
 namespace {
@@ -29,23 +31,7 @@ struct Token {
   bool end() const { return text.empty(); }
 };
 
-std::string Quote(std::string_view text) {
-  constexpr size_t kMax = 40;
-  std::string out = "'";
-  for (char c : text.substr(0, kMax)) {
-    auto u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u >= 0x7f) {
-      static const char* kHex = "0123456789abcdef";
-      out += "\\x";
-      out += kHex[u >> 4];
-      out += kHex[u & 15];
-    } else {
-      out += c;
-    }
-  }
-  if (text.size() > kMax) out += "...";
-  return out + "'";
-}
+std::string Quote(std::string_view text) { return internal::QuoteToken(text); }
 
 std::string At(int line, int column) {
   return "line " + std::to_string(line) + ", column " + std::to_string(column);
@@ -92,23 +78,22 @@ class Lexer {
     return t;
   }
 
-  // Moves to the start of the next line (after the current line's newline).
+  // Moves to the start of the next line (after the current line's line break).
   void SkipLine() {
-    while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
-    if (pos_ < text_.size()) Advance();
+    while (pos_ < text_.size() && text_[pos_] != '\n' && text_[pos_] != '\r') ++pos_;
+    SkipLineBreak();
   }
 
-  // Returns the next line's content without its newline (and without a trailing CR); false
-  // at end of input.
+  // Returns the next line's content without its line break; false at end of input.
   bool NextLine(std::string_view* line_text, int* line_number, size_t* line_offset) {
     if (pos_ >= text_.size()) return false;
     *line_number = line_;
     *line_offset = pos_;
-    size_t end = text_.find('\n', pos_);
+    size_t end = text_.find_first_of("\r\n", pos_);
     if (end == std::string_view::npos) end = text_.size();
     *line_text = text_.substr(pos_, end - pos_);
     pos_ = end;
-    if (pos_ < text_.size()) Advance();
+    SkipLineBreak();
     return true;
   }
 
@@ -125,12 +110,20 @@ class Lexer {
     t.offset = pos_;
     return t;
   }
+  // A line ends at "\n", at "\r\n" (Windows) or at a lone "\r" (classic Mac OS): files
+  // from all three are met in the wild.
   void Advance() {
-    if (text_[pos_] == '\n') {
+    const char c = text_[pos_++];
+    if (c == '\n' || (c == '\r' && (pos_ >= text_.size() || text_[pos_] != '\n'))) {
       ++line_;
-      line_start_ = pos_ + 1;
+      line_start_ = pos_;
     }
-    ++pos_;
+  }
+  // Steps over one line break ("\n", "\r\n" or "\r") if the position is at one.
+  void SkipLineBreak() {
+    if (pos_ >= text_.size()) return;
+    if (text_[pos_] == '\r' && pos_ + 1 < text_.size() && text_[pos_ + 1] == '\n') Advance();
+    if (text_[pos_] == '\n' || text_[pos_] == '\r') Advance();
   }
   void SkipSpace() {
     while (pos_ < text_.size() && IsSpace(text_[pos_])) Advance();
@@ -375,6 +368,8 @@ class Parser {
     bvh_.frame_time_s = *frame_time;
     if (*frame_time == 0.0) {
       bvh_.notes.push_back("Frame Time is 0 in the header: the frame rate is unknown");
+    } else if (std::string why = FrameTimeProblem(*frame_time); !why.empty()) {
+      return Fail(time, "Frame Time: " + why);
     }
     lex_.SkipLine();
     return ParseRows();

@@ -290,34 +290,24 @@ std::string Describe(const C3dFile& f) {
          ", units " + f.point_units;
 }
 
-}  // namespace
-
-Result<HeadTrack> ImportC3d(const std::string& path, const ImportOptions& options) {
-  Result<C3dFile> file = ReadC3d(path);
-  if (!file) return file.error();
-  return HeadTrackFromC3d(*file, path, options);
-}
-
-Result<HeadTrack> HeadTrackFromC3d(const C3dFile& f, const std::string& path,
-                                   const ImportOptions& options) {
-  std::vector<std::string> notes;
-  notes.push_back(Describe(f));
-  for (const std::string& n : f.notes) notes.push_back(n);
-  Result<std::vector<HeadMarker>> selected = SelectMarkers(f, path, options, notes);
-  if (!selected) return selected.error();
-  const std::vector<HeadMarker>& markers = *selected;
-
-  double fps = f.point_rate;
+// The track's frame rate: the option, else POINT:RATE, which must be a plausible rate.
+Result<double> ChooseRate(const C3dFile& f, const std::string& path, const ImportOptions& options,
+                          std::vector<std::string>& notes) {
   if (options.fps) {
-    if (!(*options.fps > 0.0) || !std::isfinite(*options.fps)) {
-      return MakeError(ErrorCode::kInvalidArgument, path, "fps", "must be positive");
-    }
     notes.push_back("frame rate " + FormatDouble(*options.fps) + " Hz given; the file states " +
                     FormatDouble(f.point_rate) + " Hz");
-    fps = *options.fps;
+    return *options.fps;
   }
-  if (f.frame_count == 0) return MakeError(ErrorCode::kData, path, "", "the file has no frames");
+  if (std::string why = FrameRateProblem(f.point_rate); !why.empty()) {
+    return MakeError(ErrorCode::kData, path, "POINT:RATE", why + "; give the rate with --fps");
+  }
+  return f.point_rate;
+}
 
+// The selected markers' positions (millimetres) and presence per frame, and the frames where
+// every one of them is present. Notes the markers that are missing in some frames.
+MarkerFrames GatherMarkers(const C3dFile& f, const std::vector<HeadMarker>& markers,
+                           std::vector<int64_t>* complete, std::vector<std::string>& notes) {
   MarkerFrames data;
   data.frames = f.frame_count;
   data.markers = markers.size();
@@ -325,7 +315,6 @@ Result<HeadTrack> HeadTrackFromC3d(const C3dFile& f, const std::string& path,
   data.positions.assign(samples, Vector3d::Zero());
   data.present.assign(samples, 0.0);
   double mm = MillimetresPerUnit(f.point_units, notes);
-  std::vector<int64_t> complete;
   for (int64_t k = 0; k < f.frame_count; ++k) {
     for (size_t i = 0; i < markers.size(); ++i) {
       const C3dPoint& p = f.point(k, markers[i].index);
@@ -333,46 +322,27 @@ Result<HeadTrack> HeadTrackFromC3d(const C3dFile& f, const std::string& path,
       data.positions[at] = Vector3d(p.x, p.y, p.z) * mm;
       data.present[at] = p.valid() ? 1.0 : 0.0;
     }
-    if (data.count(k) == static_cast<int>(markers.size())) complete.push_back(k);
+    if (data.count(k) == static_cast<int>(markers.size())) complete->push_back(k);
   }
-  std::vector<std::string> labels;
   for (const HeadMarker& m : markers) {
-    labels.push_back(m.label);
     int64_t missing = MissingCount(f, m.index);
     if (missing > 0) {
       notes.push_back("marker " + m.label + " is missing in " + std::to_string(missing) + " of " +
                       std::to_string(f.frame_count) + " frames");
     }
   }
-  if (complete.empty()) {
-    return MakeError(ErrorCode::kData, path, "markers",
-                     "no frame has all " + std::to_string(markers.size()) +
-                         " head markers, so the head shape cannot be measured");
-  }
-  Result<ReferenceShape> shape = BuildReferenceShape(data, complete);
-  if (!shape) return MakeError(shape.error().code, path, "markers", shape.error().message);
-  notes.push_back("reference shape: mean of " + std::to_string(shape->frames_used) + " of " +
-                  std::to_string(complete.size()) + " complete frames" +
-                  (shape->frames_rejected > 0
-                       ? " (" + std::to_string(shape->frames_rejected) + " outliers left out)"
-                       : ""));
+  return data;
+}
 
-  HeadTrack track;
-  track.fps = fps;
-  track.info.source_file = path;
-  track.info.format = "c3d";
-  track.info.reference = "world";
-  track.info.head = Join(labels, " ");
-  size_t n = static_cast<size_t>(f.frame_count);
-  track.rotations.assign(n, Eigen::Quaterniond::Identity());
-  track.translations_m.assign(n, Vector3d::Zero());
-  track.valid.assign(n, 0);
-  track.residual_mm.assign(n, 0.0f);
-  std::vector<RigidTransform> fits(n);
+// The rigid fit of the reference shape to every frame with at least three markers; frames
+// without a fit stay invalid in `track` (valid and residual_mm are filled here).
+std::vector<RigidTransform> FitFrames(const MarkerFrames& data, const ReferenceShape& shape,
+                                      HeadTrack& track, std::vector<std::string>& notes) {
+  std::vector<RigidTransform> fits(static_cast<size_t>(data.frames));
   int64_t failed = 0;
-  for (int64_t k = 0; k < f.frame_count; ++k) {
+  for (int64_t k = 0; k < data.frames; ++k) {
     if (data.count(k) < 3) continue;
-    Result<RigidFit> fit = FitRigid(shape->points, data.at(k), data.weights(k));
+    Result<RigidFit> fit = FitRigid(shape.points, data.at(k), data.weights(k));
     if (!fit) {
       ++failed;
       continue;
@@ -385,16 +355,30 @@ Result<HeadTrack> HeadTrackFromC3d(const C3dFile& f, const std::string& path,
     notes.push_back(std::to_string(failed) +
                     " frames whose present markers are collinear are gaps");
   }
+  return fits;
+}
 
-  // Head frame in shape coordinates, and the lab's up axis.
-  std::optional<Matrix3d> anatomical = AnatomicalFrame(markers, shape->points);
+// How a fitted marker pose becomes a canonical head pose: head orientation = world * fit *
+// head_in_shape.
+struct HeadAxes {
+  Matrix3d world;          // Lab coordinates -> canonical (+Y up).
+  Matrix3d head_in_shape;  // Canonical head axes in reference-shape coordinates.
+};
+
+// The lab's up axis (the head markers' mean vertical when clear, else POINT:Y_SCREEN, else
+// +Z) and the head's axes: from the Plug-in Gait marker roles, else the first fitted frame.
+HeadAxes FindHeadAxes(const C3dFile& f, const std::vector<HeadMarker>& markers,
+                      const ReferenceShape& shape, const std::vector<RigidTransform>& fits,
+                      const std::vector<uint8_t>& valid, std::vector<std::string>& notes) {
+  const size_t n = fits.size();
+  std::optional<Matrix3d> anatomical = AnatomicalFrame(markers, shape.points);
   std::optional<Vector3d> screen_up = ScreenUp(f);
   Vector3d up = screen_up.value_or(Vector3d::UnitZ());
   std::string up_source = screen_up ? "POINT:Y_SCREEN" : "the C3D default (no POINT:Y_SCREEN)";
   if (anatomical) {
     Vector3d mean_up = Vector3d::Zero();
     for (size_t k = 0; k < n; ++k) {
-      if (track.valid[k]) mean_up += fits[k].rotation * anatomical->col(1);
+      if (valid[k]) mean_up += fits[k].rotation * anatomical->col(1);
     }
     int axis = 0;
     double largest = mean_up.cwiseAbs().maxCoeff(&axis);
@@ -411,31 +395,76 @@ Result<HeadTrack> HeadTrackFromC3d(const C3dFile& f, const std::string& path,
       up_source = "the head markers' mean vertical";
     }
   }
-  Matrix3d world = LabToWorld(up);
-  Matrix3d head_in_shape;
+  HeadAxes axes;
+  axes.world = LabToWorld(up);
   if (anatomical) {
-    head_in_shape = *anatomical;
+    axes.head_in_shape = *anatomical;
     notes.push_back(
         "head frame from the Plug-in Gait markers: face = front minus back markers, "
         "left = left minus right markers");
   } else {
     // Without named roles the head frame is the lab-aligned pose of the first fitted frame.
     size_t first = 0;
-    while (first < n && !track.valid[first]) ++first;
+    while (first < n && !valid[first]) ++first;
     Matrix3d r0 = first < n ? fits[first].rotation : Matrix3d::Identity();
-    head_in_shape = r0.transpose() * world.transpose();
+    axes.head_in_shape = r0.transpose() * axes.world.transpose();
     notes.push_back("markers without Plug-in Gait roles: orientation is relative to frame " +
                     std::to_string(first));
   }
-  Vector3d zero_yaw = world.row(2).transpose();
+  Vector3d zero_yaw = axes.world.row(2).transpose();
   notes.push_back("lab up axis " + AxisName(up) + " (from " + up_source +
                   ") is +Y; yaw 0 faces lab " + AxisName(zero_yaw));
+  return axes;
+}
 
+// HeadTrackFromC3d on options already validated.
+Result<HeadTrack> HeadTrackFromChecked(const C3dFile& f, const std::string& path,
+                                       const ImportOptions& options) {
+  std::vector<std::string> notes;
+  notes.push_back(Describe(f));
+  for (const std::string& n : f.notes) notes.push_back(n);
+  Result<std::vector<HeadMarker>> selected = SelectMarkers(f, path, options, notes);
+  if (!selected) return selected.error();
+  const std::vector<HeadMarker>& markers = *selected;
+  Result<double> fps = ChooseRate(f, path, options, notes);
+  if (!fps) return fps.error();
+  if (f.frame_count == 0) return MakeError(ErrorCode::kData, path, "", "the file has no frames");
+
+  std::vector<int64_t> complete;
+  const MarkerFrames data = GatherMarkers(f, markers, &complete, notes);
+  if (complete.empty()) {
+    return MakeError(ErrorCode::kData, path, "markers",
+                     "no frame has all " + std::to_string(markers.size()) +
+                         " head markers, so the head shape cannot be measured");
+  }
+  Result<ReferenceShape> shape = BuildReferenceShape(data, complete);
+  if (!shape) return MakeError(shape.error().code, path, "markers", shape.error().message);
+  notes.push_back("reference shape: mean of " + std::to_string(shape->frames_used) + " of " +
+                  std::to_string(complete.size()) + " complete frames" +
+                  (shape->frames_rejected > 0
+                       ? " (" + std::to_string(shape->frames_rejected) + " outliers left out)"
+                       : ""));
+
+  HeadTrack track;
+  track.fps = *fps;
+  track.info.source_file = path;
+  track.info.format = "c3d";
+  track.info.reference = "world";
+  std::vector<std::string> labels;
+  for (const HeadMarker& m : markers) labels.push_back(m.label);
+  track.info.head = Join(labels, " ");
+  const size_t n = static_cast<size_t>(f.frame_count);
+  track.rotations.assign(n, Eigen::Quaterniond::Identity());
+  track.translations_m.assign(n, Vector3d::Zero());
+  track.valid.assign(n, 0);
+  track.residual_mm.assign(n, 0.0f);
+  const std::vector<RigidTransform> fits = FitFrames(data, *shape, track, notes);
+  const HeadAxes axes = FindHeadAxes(f, markers, *shape, fits, track.valid, notes);
   for (size_t k = 0; k < n; ++k) {
     if (!track.valid[k]) continue;
-    Matrix3d q = world * fits[k].rotation * head_in_shape;
+    Matrix3d q = axes.world * fits[k].rotation * axes.head_in_shape;
     track.rotations[k] = Eigen::Quaterniond(q).normalized();
-    track.translations_m[k] = world * fits[k].translation * 1e-3;
+    track.translations_m[k] = axes.world * fits[k].translation * 1e-3;
   }
   std::vector<Gap> gaps = track.Gaps();
   if (!gaps.empty()) {
@@ -449,7 +478,23 @@ Result<HeadTrack> HeadTrackFromC3d(const C3dFile& f, const std::string& path,
   return track;
 }
 
+}  // namespace
+
+Result<HeadTrack> ImportC3d(const std::string& path, const ImportOptions& options) {
+  HM_RETURN_IF_ERROR(ValidateImportOptions(options, path));
+  Result<C3dFile> file = ReadC3d(path);
+  if (!file) return file.error();
+  return HeadTrackFromChecked(*file, path, options);
+}
+
+Result<HeadTrack> HeadTrackFromC3d(const C3dFile& f, const std::string& path,
+                                   const ImportOptions& options) {
+  HM_RETURN_IF_ERROR(ValidateImportOptions(options, path));
+  return HeadTrackFromChecked(f, path, options);
+}
+
 Result<InspectReport> InspectC3d(const std::string& path, const ImportOptions& options) {
+  HM_RETURN_IF_ERROR(ValidateImportOptions(options, path));
   Result<C3dFile> file = ReadC3d(path);
   if (!file) return file.error();
   const C3dFile& f = *file;

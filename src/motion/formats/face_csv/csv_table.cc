@@ -4,6 +4,7 @@
 
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
+#include "motion/quote.h"
 
 namespace headmotion::motion {
 
@@ -44,7 +45,7 @@ Result<double> CsvTable::Number(size_t row, size_t column) const {
   std::optional<double> v = ParseDouble(cell);
   if (!v) {
     return MakeError(ErrorCode::kFormat, source, Location(row, column),
-                     "'" + cell.substr(0, 40) + "' is not a finite number");
+                     internal::QuoteToken(cell) + " is not a finite number");
   }
   return *v;
 }
@@ -59,7 +60,7 @@ Result<long long> CsvTable::Integer(size_t row, size_t column) const {
       return static_cast<long long>(*d);
     }
     return MakeError(ErrorCode::kFormat, source, Location(row, column),
-                     "'" + cell.substr(0, 40) + "' is not an integer");
+                     internal::QuoteToken(cell) + " is not an integer");
   }
   return *v;
 }
@@ -115,7 +116,8 @@ Result<CsvTable> ParseCsv(std::string_view text, const std::string& source, size
         ++i;
         continue;
       }
-      if (c == '\n') {
+      // LF, CRLF (above) and a lone CR (classic Mac OS exports) all end a record.
+      if (c == '\n' || c == '\r') {
         ++line;
         ++i;
         record_done = true;

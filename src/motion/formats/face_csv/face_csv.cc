@@ -25,6 +25,7 @@
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 #include "headmotion/motion/formats/face_csv/csv_table.h"
+#include "motion/quote.h"
 
 namespace headmotion::motion {
 namespace {
@@ -48,13 +49,6 @@ std::optional<double> MedianPositive(std::vector<double> values) {
   auto mid = values.begin() + static_cast<std::ptrdiff_t>((values.size() - 1) / 2);
   std::nth_element(values.begin(), mid, values.end());
   return *mid;
-}
-
-Result<double> CheckedFpsOption(const ImportOptions& options, const std::string& source) {
-  if (!(*options.fps > 0.0) || !std::isfinite(*options.fps) || *options.fps > 100000.0) {
-    return MakeError(ErrorCode::kInvalidArgument, source, "option fps", "fps must be positive");
-  }
-  return *options.fps;
 }
 
 // Samples at integer grid positions, turned into a track with gaps where positions are empty.
@@ -201,7 +195,7 @@ Result<ArkitTimes> ReadArkitTimes(const CsvTable& table, size_t column) {
     if (!tc) {
       return MakeError(
           ErrorCode::kFormat, table.source, table.Location(r, column),
-          "'" + table.rows[r][column].substr(0, 40) + "' is not a timecode HH:MM:SS:FF.fff");
+          internal::QuoteToken(table.rows[r][column]) + " is not a timecode HH:MM:SS:FF.fff");
     }
     codes.push_back(*tc);
   }
@@ -236,9 +230,7 @@ Result<HeadTrack> ArkitFromTable(const CsvTable& table, const ImportOptions& opt
   double fps = 0;
   bool fps_from_data = !options.fps;
   if (options.fps) {
-    Result<double> f = CheckedFpsOption(options, source);
-    if (!f) return f.error();
-    fps = *f;
+    fps = *options.fps;
   } else {
     std::vector<double> steps;
     for (size_t r = 1; r < times->seconds.size(); ++r) {
@@ -250,6 +242,11 @@ Result<HeadTrack> ArkitFromTable(const CsvTable& table, const ImportOptions& opt
                        "the timecodes do not advance, so the frame rate is unknown; give fps");
     }
     fps = SnapFps(1.0 / *step);
+    if (std::string why = FrameRateProblem(fps); !why.empty()) {
+      return MakeError(
+          ErrorCode::kData, source, "column Timecode",
+          "the timecodes step by " + FormatDouble(*step, 6) + " s: " + why + "; give fps");
+    }
   }
 
   GridSamples s;
@@ -306,6 +303,7 @@ Result<HeadTrack> ArkitFromTable(const CsvTable& table, const ImportOptions& opt
 
 Result<HeadTrack> ParseArkitCsv(std::string_view text, const std::string& source,
                                 const ImportOptions& options) {
+  HM_RETURN_IF_ERROR(ValidateImportOptions(options, source));
   Result<CsvTable> table = ParseCsv(text, source);
   if (!table) return table.error();
   return ArkitFromTable(*table, options);
@@ -397,9 +395,7 @@ Result<HeadTrack> OpenFaceFromTable(const CsvTable& table, const ImportOptions& 
 
   double fps = 0;
   if (options.fps) {
-    Result<double> f = CheckedFpsOption(options, source);
-    if (!f) return f.error();
-    fps = *f;
+    fps = *options.fps;
   } else {
     std::vector<double> per_frame;
     for (size_t k = 1; k < stamps.size(); ++k) {
@@ -412,6 +408,11 @@ Result<HeadTrack> OpenFaceFromTable(const CsvTable& table, const ImportOptions& 
                        "no advancing timestamps, so the frame rate is unknown; give fps");
     }
     fps = SnapFps(1.0 / *step);
+    if (std::string why = FrameRateProblem(fps); !why.empty()) {
+      return MakeError(ErrorCode::kData, source, "column timestamp",
+                       "the timestamps step by " + FormatDouble(*step, 6) + " s per frame: " + why +
+                           "; give fps");
+    }
   }
 
   GridSamples s;
@@ -473,6 +474,7 @@ Result<HeadTrack> OpenFaceFromTable(const CsvTable& table, const ImportOptions& 
 
 Result<HeadTrack> ParseOpenFaceCsv(std::string_view text, const std::string& source,
                                    const ImportOptions& options) {
+  HM_RETURN_IF_ERROR(ValidateImportOptions(options, source));
   Result<CsvTable> table = ParseCsv(text, source);
   if (!table) return table.error();
   return OpenFaceFromTable(*table, options);
@@ -481,69 +483,71 @@ Result<HeadTrack> ParseOpenFaceCsv(std::string_view text, const std::string& sou
 // ---------------------------------------------------------------------------------------------
 // File entry points (import.h).
 
-Result<HeadTrack> ImportArkitCsv(const std::string& path, const ImportOptions& options) {
-  Result<std::string> text = ReadFileBytes(path);
-  if (!text) return text.error();
-  return ParseArkitCsv(*text, path, options);
-}
-
-Result<HeadTrack> ImportOpenFaceCsv(const std::string& path, const ImportOptions& options) {
-  Result<std::string> text = ReadFileBytes(path);
-  if (!text) return text.error();
-  return ParseOpenFaceCsv(*text, path, options);
-}
-
 namespace {
 
-InspectReport CsvReport(const CsvTable& table, const char* format,
-                        std::initializer_list<const char*> head_columns) {
+using FromTable = Result<HeadTrack> (*)(const CsvTable&, const ImportOptions&);
+
+// The options checked, then the file read as a CSV table.
+Result<CsvTable> ReadTable(const std::string& path, const ImportOptions& options) {
+  HM_RETURN_IF_ERROR(ValidateImportOptions(options, path));
+  Result<std::string> text = ReadFileBytes(path);
+  if (!text) return text.error();
+  return ParseCsv(*text, path);
+}
+
+Result<HeadTrack> ImportFaceCsv(const std::string& path, const ImportOptions& options,
+                                FromTable from_table) {
+  Result<CsvTable> table = ReadTable(path, options);
+  if (!table) return table.error();
+  return from_table(*table, options);
+}
+
+// The table's columns (head candidates among `head_columns`), and the import's frames, rate,
+// notes and gaps, or why it fails.
+Result<InspectReport> InspectFaceCsv(const std::string& path, const ImportOptions& options,
+                                     const char* format,
+                                     std::initializer_list<const char*> head_columns,
+                                     FromTable from_table) {
+  Result<CsvTable> table = ReadTable(path, options);
+  if (!table) return table.error();
   InspectReport report;
   report.format = format;
-  report.items = table.header;
+  report.items = table->header;
   for (const char* name : head_columns) {
-    if (table.Column(name)) report.head_items.emplace_back(name);
+    if (table->Column(name)) report.head_items.emplace_back(name);
   }
-  report.frames = static_cast<int64_t>(table.rows.size());
+  report.frames = static_cast<int64_t>(table->rows.size());
+  Result<HeadTrack> track = from_table(*table, options);
+  if (track) {
+    report.frames = track->size();
+    report.fps = track->fps;
+    report.notes = track->info.notes;
+    for (const Gap& g : track->Gaps()) report.gap_frames += g.frame_count;
+  } else {
+    report.notes.push_back(track.error().ToString());
+  }
   return report;
 }
 
 }  // namespace
 
+Result<HeadTrack> ImportArkitCsv(const std::string& path, const ImportOptions& options) {
+  return ImportFaceCsv(path, options, &ArkitFromTable);
+}
+
+Result<HeadTrack> ImportOpenFaceCsv(const std::string& path, const ImportOptions& options) {
+  return ImportFaceCsv(path, options, &OpenFaceFromTable);
+}
+
 Result<InspectReport> InspectArkitCsv(const std::string& path, const ImportOptions& options) {
-  Result<std::string> text = ReadFileBytes(path);
-  if (!text) return text.error();
-  Result<CsvTable> table = ParseCsv(*text, path);
-  if (!table) return table.error();
-  InspectReport report = CsvReport(*table, "arkit-csv", {"HeadYaw", "HeadPitch", "HeadRoll"});
-  Result<HeadTrack> track = ArkitFromTable(*table, options);
-  if (track) {
-    report.frames = track->size();
-    report.fps = track->fps;
-    report.notes = track->info.notes;
-    for (const Gap& g : track->Gaps()) report.gap_frames += g.frame_count;
-  } else {
-    report.notes.push_back(track.error().ToString());
-  }
-  return report;
+  return InspectFaceCsv(path, options, "arkit-csv", {"HeadYaw", "HeadPitch", "HeadRoll"},
+                        &ArkitFromTable);
 }
 
 Result<InspectReport> InspectOpenFaceCsv(const std::string& path, const ImportOptions& options) {
-  Result<std::string> text = ReadFileBytes(path);
-  if (!text) return text.error();
-  Result<CsvTable> table = ParseCsv(*text, path);
-  if (!table) return table.error();
-  InspectReport report = CsvReport(
-      *table, "openface-csv", {"pose_Rx", "pose_Ry", "pose_Rz", "pose_Tx", "pose_Ty", "pose_Tz"});
-  Result<HeadTrack> track = OpenFaceFromTable(*table, options);
-  if (track) {
-    report.frames = track->size();
-    report.fps = track->fps;
-    report.notes = track->info.notes;
-    for (const Gap& g : track->Gaps()) report.gap_frames += g.frame_count;
-  } else {
-    report.notes.push_back(track.error().ToString());
-  }
-  return report;
+  return InspectFaceCsv(path, options, "openface-csv",
+                        {"pose_Rx", "pose_Ry", "pose_Rz", "pose_Tx", "pose_Ty", "pose_Tz"},
+                        &OpenFaceFromTable);
 }
 
 }  // namespace headmotion::motion

@@ -5,17 +5,21 @@
 // tinygltf's recursive value parser with unbounded nesting. Everything read from the model
 // afterwards (indices, accessor ranges, strides) is checked against the buffers' real sizes.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "core/json_text.h"
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 #include "headmotion/motion/formats/gltf/gltf.h"
+#include "headmotion/motion/frame_rate.h"
 #include "motion/formats/gltf/tinygltf.h"
+#include "motion/quote.h"
 
 namespace headmotion::motion {
 namespace {
@@ -89,8 +93,109 @@ Result<Container> SplitContainer(std::string_view bytes, const std::string& file
   return c;
 }
 
-// Checks JSON syntax and nesting depth; errors carry the line and column (text) or the byte
-// offset (GLB).
+// The index and size fields headmotion reads, by array: each must be an integer >= 0 where
+// present. tinygltf silently keeps its default for a negative or fractional value, which
+// would surface much later as a misleading symptom (garbage rotations, a failed decode).
+struct FieldList {
+  const char* array;
+  std::initializer_list<const char*> fields;
+};
+constexpr FieldList kIndexFields[] = {
+    {"accessors", {"bufferView", "byteOffset", "count", "componentType"}},
+    {"bufferViews", {"buffer", "byteOffset", "byteLength", "byteStride"}},
+    {"buffers", {"byteLength"}},
+    {"nodes", {"mesh", "skin", "camera"}},
+};
+
+bool IsIndex(const nlohmann::json& v) {
+  return v.is_number_unsigned() || (v.is_number_integer() && v.get<int64_t>() >= 0);
+}
+
+std::string ShortValue(const nlohmann::json& v) {
+  return internal::PrintableToken(v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+}
+
+// Bytes a base64 payload decodes to (padding excluded); nullopt if it is not base64.
+std::optional<size_t> Base64Length(std::string_view text) {
+  size_t symbols = 0, padding = 0;
+  for (char c : text) {
+    if (c == '=') {
+      ++padding;
+    } else if (padding == 0 &&
+               (std::isalnum(static_cast<unsigned char>(c)) || c == '+' || c == '/')) {
+      ++symbols;
+    } else {
+      return std::nullopt;
+    }
+  }
+  if (padding > 2 || (symbols + padding) % 4 == 1) return std::nullopt;
+  return symbols * 6 / 8;
+}
+
+// The fields tinygltf would misread, and buffers whose byteLength disagrees with their data
+// URI, as errors naming the object, the field and its value.
+Status CheckFields(const nlohmann::json& root, const std::string& file) {
+  if (!root.is_object()) return {};
+  auto fail = [&](const std::string& where, const std::string& message) {
+    return MakeError(ErrorCode::kFormat, file, where, message);
+  };
+  for (const FieldList& list : kIndexFields) {
+    auto array = root.find(list.array);
+    if (array == root.end() || !array->is_array()) continue;
+    for (size_t i = 0; i < array->size(); ++i) {
+      const nlohmann::json& object = (*array)[i];
+      if (!object.is_object()) continue;
+      const std::string at = std::string(list.array) + "[" + std::to_string(i) + "]";
+      for (const char* field : list.fields) {
+        auto v = object.find(field);
+        if (v != object.end() && !IsIndex(*v)) {
+          return fail(at + "." + field, "is " + ShortValue(*v) + ": must be an integer >= 0");
+        }
+      }
+    }
+  }
+  if (auto nodes = root.find("nodes"); nodes != root.end() && nodes->is_array()) {
+    for (size_t i = 0; i < nodes->size(); ++i) {
+      const nlohmann::json& node = (*nodes)[i];
+      if (!node.is_object() || !node.contains("children") || !node["children"].is_array()) continue;
+      const nlohmann::json& children = node["children"];
+      for (size_t k = 0; k < children.size(); ++k) {
+        if (!IsIndex(children[k])) {
+          return fail("nodes[" + std::to_string(i) + "].children[" + std::to_string(k) + "]",
+                      "is " + ShortValue(children[k]) + ": must be a node index >= 0");
+        }
+      }
+    }
+  }
+  if (auto buffers = root.find("buffers"); buffers != root.end() && buffers->is_array()) {
+    for (size_t i = 0; i < buffers->size(); ++i) {
+      const nlohmann::json& buffer = (*buffers)[i];
+      if (!buffer.is_object() || !buffer.contains("uri") || !buffer["uri"].is_string() ||
+          !buffer.contains("byteLength") || !IsIndex(buffer["byteLength"])) {
+        continue;
+      }
+      const std::string& uri = buffer["uri"].get_ref<const std::string&>();
+      const size_t comma = uri.find(',');
+      if (uri.rfind("data:", 0) != 0 || comma == std::string::npos ||
+          uri.substr(0, comma).find(";base64") == std::string::npos) {
+        continue;
+      }
+      std::optional<size_t> bytes = Base64Length(std::string_view(uri).substr(comma + 1));
+      const std::string at = "buffers[" + std::to_string(i) + "]";
+      if (!bytes) return fail(at + ".uri", "the data URI's payload is not base64");
+      const auto stated = buffer["byteLength"].get<uint64_t>();
+      if (stated != *bytes) {
+        return fail(at + ".byteLength", "is " + std::to_string(stated) +
+                                            " but the data URI holds " + std::to_string(*bytes) +
+                                            " bytes");
+      }
+    }
+  }
+  return {};
+}
+
+// Checks JSON syntax, nesting depth and the fields of CheckFields; syntax errors carry the
+// line and column (text) or the byte offset (GLB).
 Status CheckJson(const Container& c, const std::string& file) {
   headmotion::internal::JsonParseOptions options;
   options.label = "glTF JSON";
@@ -99,7 +204,7 @@ Status CheckJson(const Container& c, const std::string& file) {
   // Parsed here for the located error; tinygltf parses again for its model.
   Result<nlohmann::json> parsed = headmotion::internal::ParseJson(c.json, file, options);
   if (!parsed) return parsed.error();
-  return {};
+  return CheckFields(*parsed, file);
 }
 
 // External files for a .gltf: plain names in its own folder only.
@@ -178,6 +283,53 @@ std::string FirstLine(std::string text) {
   return std::string(Trim(text));
 }
 
+// glTF nodes form strict trees (glTF 2.0, 3.5.3): every child index names a node, no node
+// has two parents, and no node is its own ancestor. A cycle would send any walk up or down
+// the hierarchy round for ever.
+Status CheckNodeTree(const gltf::Model& m, const std::string& file) {
+  const size_t n = m.nodes.size();
+  std::vector<int> parent(n, -1);
+  for (size_t p = 0; p < n; ++p) {
+    for (int child : m.nodes[p].children) {
+      const std::string at = "nodes[" + std::to_string(p) + "].children";
+      if (child < 0 || static_cast<size_t>(child) >= n) {
+        return MakeError(ErrorCode::kFormat, file, at,
+                         "node " + std::to_string(child) + " does not exist (the file has " +
+                             std::to_string(n) + ")");
+      }
+      int& slot = parent[static_cast<size_t>(child)];
+      if (slot >= 0) {
+        return MakeError(ErrorCode::kFormat, file, at,
+                         "node " + std::to_string(child) + " is already a child of node " +
+                             std::to_string(slot) + ": a node has at most one parent");
+      }
+      slot = static_cast<int>(p);
+    }
+  }
+  // With one parent each, a cycle is a chain of parents that comes back to where it started.
+  // 0: not yet seen, 1: on the chain being walked, 2: known to reach a root.
+  std::vector<uint8_t> state(n, 0);
+  std::vector<size_t> chain;
+  for (size_t start = 0; start < n; ++start) {
+    chain.clear();
+    size_t at = start;
+    while (state[at] == 0) {
+      state[at] = 1;
+      chain.push_back(at);
+      if (parent[at] < 0) break;
+      at = static_cast<size_t>(parent[at]);
+    }
+    // Stopped at a node of this walk that has a parent: the walk went round.
+    if (state[at] == 1 && parent[at] >= 0) {
+      return MakeError(
+          ErrorCode::kFormat, file, "nodes[" + std::to_string(at) + "]",
+          "node " + std::to_string(at) + " is its own ancestor: the children lists form a cycle");
+    }
+    for (size_t k : chain) state[k] = 2;
+  }
+  return {};
+}
+
 struct Loaded {
   gltf::Model model;
   bool binary = false;
@@ -214,12 +366,13 @@ Result<Loaded> Load(std::string_view bytes, const std::string& file, const std::
   if (!ok) {
     std::string message = "glTF: " + FirstLine(err.empty() ? "the loader failed" : err);
     if (!access.refused.empty()) {
-      message += " (external file '" + access.refused +
-                 "' not read: only plain file names next to a .gltf are)";
+      message += " (external file " + internal::QuoteToken(access.refused) +
+                 " not read: only plain file names next to a .gltf are)";
     }
     return MakeError(ErrorCode::kFormat, file,
                      container->binary ? "GLB JSON chunk" : "JSON content", message);
   }
+  HM_RETURN_IF_ERROR(CheckNodeTree(loaded.model, file));
   return loaded;
 }
 
@@ -237,7 +390,7 @@ std::string List(const std::vector<std::string>& names) {
   std::string out;
   for (size_t i = 0; i < names.size(); ++i) {
     if (i == 24) return out + ", ...";
-    out += (i ? ", " : "") + names[i];
+    out += (i ? ", " : "") + internal::PrintableToken(names[i]);
   }
   return out.empty() ? "none" : out;
 }
@@ -427,7 +580,7 @@ class Extractor {
       }
       s.values = std::move(*values);
     } else {
-      return Fail(s.where, "unknown interpolation '" + sampler.interpolation.substr(0, 40) + "'");
+      return Fail(s.where, "unknown interpolation " + internal::QuoteToken(sampler.interpolation));
     }
     return s;
   }
@@ -457,8 +610,8 @@ Result<Timeline> ReadTimeline(const gltf::Model& m, size_t a, const std::string&
     }
     (std::string(key) == "fps" ? t.fps : t.start_time_s) = v.GetNumberAsDouble();
   }
-  if (t.fps && !(*t.fps > 0.0 && *t.fps < 1e6)) {
-    return MakeError(ErrorCode::kFormat, file, where + ".fps", "frame rate must be positive");
+  if (t.fps) {
+    HM_RETURN_IF_ERROR(CheckFrameRate(*t.fps, ErrorCode::kFormat, file, where + ".fps"));
   }
   return t;
 }
@@ -580,6 +733,9 @@ Result<HeadTrack> Extract(const gltf::Model& m, const std::string& file,
                   "a single keyframe does not give the frame rate; state it (--fps)",
                   ErrorCode::kData);
   }
+  if (std::string why = FrameRateProblem(fps); !stated->fps && !why.empty()) {
+    return x.Fail(rotation->where, "the keyframe spacing gives " + why, ErrorCode::kData);
+  }
   double start = times.front();
   const double frame = 1.0 / fps;
   auto tolerance = [&](double t) { return 0.01 * frame + 4.0 * std::abs(t) * 0x1p-24; };
@@ -605,9 +761,7 @@ Result<HeadTrack> Extract(const gltf::Model& m, const std::string& file,
   }
   track.fps = fps;
   if (options.fps) {
-    if (!(*options.fps > 0.0) || !std::isfinite(*options.fps)) {
-      return MakeError(ErrorCode::kInvalidArgument, "frame rate must be positive");
-    }
+    HM_RETURN_IF_ERROR(CheckFrameRate(*options.fps, ErrorCode::kInvalidArgument, "", "option fps"));
     track.fps = *options.fps;
   }
   track.start_time_s = start;

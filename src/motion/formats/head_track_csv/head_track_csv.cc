@@ -9,6 +9,8 @@
 
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
+#include "headmotion/motion/frame_rate.h"
+#include "motion/quote.h"
 
 namespace headmotion::motion {
 namespace {
@@ -156,7 +158,7 @@ Result<HeadTrack> ParseHeadTrackCsv(std::string_view text, const std::string& fi
       std::optional<double> v = ParseDouble(field);
       if (!v) {
         return fail(LineAt(line_number, names[c]),
-                    "'" + std::string(field.substr(0, 40)) + "' is not a number");
+                    internal::QuoteToken(field) + " is not a number");
       }
       row[c] = *v;
     }
@@ -211,9 +213,7 @@ Result<HeadTrack> ParseHeadTrackCsv(std::string_view text, const std::string& fi
   if (times.empty()) return fail("line 2", "no frame rows after the header");
 
   if (options.fps) {
-    if (!(*options.fps > 0.0) || !std::isfinite(*options.fps)) {
-      return MakeError(ErrorCode::kInvalidArgument, "frame rate must be positive");
-    }
+    HM_RETURN_IF_ERROR(CheckFrameRate(*options.fps, ErrorCode::kInvalidArgument, "", "option fps"));
     track.fps = *options.fps;
   } else {
     if (times.size() < 2) {
@@ -224,6 +224,9 @@ Result<HeadTrack> ParseHeadTrackCsv(std::string_view text, const std::string& fi
       return fail(LineAt(line_numbers.back(), "time_s"), "times do not increase");
     }
     track.fps = static_cast<double>(times.size() - 1) / span;
+    if (std::string why = FrameRateProblem(track.fps); !why.empty()) {
+      return fail(LineAt(line_numbers.back(), "time_s"), "the times give " + why);
+    }
   }
   track.start_time_s = times.front();
   const double tolerance = 0.01 / track.fps + 1e-9;

@@ -29,6 +29,7 @@
 
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
+#include "motion/quote.h"
 
 namespace headmotion::motion {
 namespace {
@@ -284,8 +285,8 @@ class MatScanner {
         break;
       }
       default:
-        return Fail(
-            at, "variable '" + info.name + "' has the unsupported " + ClassName(info.class_type));
+        return Fail(at, "variable " + internal::QuoteToken(info.name) + " has the unsupported " +
+                            ClassName(info.class_type));
     }
     return info;
   }
@@ -522,9 +523,6 @@ Result<double> ChooseFps(const ImportOptions& options, const std::string& path) 
     return MakeError(ErrorCode::kInvalidArgument, path, "option fps",
                      "3DMM .mat files state no frame rate; give fps (StyleTalk clips: 30)");
   }
-  if (!(*options.fps > 0.0) || !std::isfinite(*options.fps)) {
-    return MakeError(ErrorCode::kInvalidArgument, path, "option fps", "fps must be positive");
-  }
   return *options.fps;
 }
 
@@ -557,6 +555,7 @@ std::string TranslationNote(const CoeffMatrix& m, int begin) {
 }  // namespace
 
 Result<HeadTrack> Import3dmmMat(const std::string& path, const ImportOptions& options) {
+  HM_RETURN_IF_ERROR(ValidateImportOptions(options, path));
   Result<double> fps = ChooseFps(options, path);
   if (!fps) return fps.error();
   Result<OpenedMat> mat = OpenMat(path);
@@ -598,6 +597,7 @@ Result<HeadTrack> Import3dmmMat(const std::string& path, const ImportOptions& op
 }
 
 Result<InspectReport> Inspect3dmmMat(const std::string& path, const ImportOptions& options) {
+  HM_RETURN_IF_ERROR(ValidateImportOptions(options, path));
   Result<OpenedMat> mat = OpenMat(path);
   if (!mat) return mat.error();
   InspectReport report;

@@ -9,7 +9,9 @@
 #include "core/json_text.h"
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
+#include "headmotion/motion/frame_rate.h"
 #include "motion/export_internal.h"
+#include "motion/quote.h"
 
 namespace headmotion::motion {
 namespace {
@@ -181,7 +183,8 @@ Result<HeadTrack> ParseDocument(const Json& root, const Reader& r,
   }
   const std::string format = root["format"].get<std::string>();
   if (format != kMotionJsonFormat) {
-    return r.Fail("format", "is '" + format.substr(0, 60) + "', not '" + kMotionJsonFormat + "'");
+    return r.Fail("format",
+                  "is " + internal::QuoteToken(format) + ", not '" + kMotionJsonFormat + "'");
   }
   if (!has("version") || !root["version"].is_number_integer()) {
     return r.Fail("version", "missing or not an integer");
@@ -200,7 +203,7 @@ Result<HeadTrack> ParseDocument(const Json& root, const Reader& r,
   Result<std::optional<double>> fps = r.Number(root["fps"], "fps", false);
   if (!fps) return fps.error();
   track.fps = **fps;
-  if (!(track.fps > 0.0) || track.fps > 1e6) return r.Fail("fps", "must be positive");
+  if (std::string why = FrameRateProblem(track.fps); !why.empty()) return r.Fail("fps", why);
   if (has("start_time_s")) {
     Result<std::optional<double>> start = r.Number(root["start_time_s"], "start_time_s", false);
     if (!start) return start.error();
@@ -221,9 +224,7 @@ Result<HeadTrack> ParseDocument(const Json& root, const Reader& r,
     }
   }
   if (options.fps) {
-    if (!(*options.fps > 0.0) || !std::isfinite(*options.fps)) {
-      return MakeError(ErrorCode::kInvalidArgument, "frame rate must be positive");
-    }
+    HM_RETURN_IF_ERROR(CheckFrameRate(*options.fps, ErrorCode::kInvalidArgument, "", "option fps"));
     track.fps = *options.fps;
   }
 
@@ -331,8 +332,16 @@ Result<HeadTrack> ParseDocument(const Json& root, const Reader& r,
 Result<HeadTrack> ParseMotionJson(std::string_view text, const std::string& file_name,
                                   const MotionJsonReadOptions& options) {
   Reader reader(file_name);
-  Result<Json> parsed = headmotion::internal::ParseJson(text, file_name);
-  if (!parsed) return parsed.error();
+  // A hand-edited file with a key twice is ambiguous: nlohmann alone would keep the last.
+  headmotion::internal::JsonParseOptions json_options;
+  json_options.refuse_duplicate_keys = true;
+  Result<Json> parsed = headmotion::internal::ParseJson(text, file_name, json_options);
+  if (!parsed) {
+    // A repeated key is reported without a place; every motion JSON error names one.
+    Error error = parsed.error();
+    if (error.location.empty()) error.location = "JSON text";
+    return error;
+  }
   const Json& root = *parsed;
   try {
     Result<HeadTrack> track = ParseDocument(root, reader, options);

@@ -10,6 +10,7 @@
 
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
+#include "motion/quote.h"
 
 namespace headmotion::motion {
 namespace {
@@ -206,7 +207,7 @@ std::string NpyDtype::Descr() const {
 
 Result<NpyDtype> ParseNpyDtype(std::string_view descr) {
   auto fail = [&](const std::string& why) {
-    return MakeError(ErrorCode::kUnsupported, "dtype '" + std::string(descr) + "': " + why);
+    return MakeError(ErrorCode::kUnsupported, "dtype " + internal::QuoteToken(descr) + ": " + why);
   };
   if (descr.size() < 2) return fail("too short");
   if (descr.size() > 16) return fail("too long");
@@ -300,7 +301,7 @@ Result<NpyArray> ParseNpy(std::string_view bytes, const NpySource& source) {
     size_t key_pos = p.Here();
     Result<std::string> key = p.String();
     if (!key) return key.error();
-    if (!p.Consume(':')) return p.Fail("expected ':' after '" + *key + "'");
+    if (!p.Consume(':')) return p.Fail("expected ':' after " + internal::QuoteToken(*key));
     if (*key == "descr") {
       if (p.Peek('[')) return p.Fail("structured dtypes are not supported");
       size_t value_pos = p.Here();
@@ -324,7 +325,7 @@ Result<NpyArray> ParseNpy(std::string_view bytes, const NpySource& source) {
       array.shape = std::move(*shape);
       have_shape = true;
     } else {
-      return p.FailAt(key_pos, "unexpected key '" + *key + "'");
+      return p.FailAt(key_pos, "unexpected key " + internal::QuoteToken(*key));
     }
     if (p.Consume(',')) continue;
     if (p.Consume('}')) break;

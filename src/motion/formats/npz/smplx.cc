@@ -12,6 +12,7 @@
 
 #include "headmotion/core/text.h"
 #include "headmotion/motion/import.h"
+#include "motion/quote.h"
 
 namespace headmotion::motion {
 namespace {
@@ -96,12 +97,13 @@ Result<double> ArchiveFps(const NpzArchive& archive) {
     NpySource src{archive.source_name(), std::string(key) + ".npy"};
     Result<std::vector<double>> values = NpyToDoubles(*array, src);
     if (!values) return values.error();
-    if (values->size() != 1 || !(values->front() > 0.0) || !std::isfinite(values->front()) ||
-        values->front() > 100000.0) {
+    if (values->size() != 1) {
       return MakeError(
           ErrorCode::kData, src.file, "entry " + src.entry,
           "frame rate must be one positive number, found shape " + array->ShapeString());
     }
+    HM_RETURN_IF_ERROR(
+        CheckFrameRate(values->front(), ErrorCode::kData, src.file, "entry " + src.entry));
     return values->front();
   }
   return MakeError(ErrorCode::kNotFound, archive.source_name(), "entry mocap_frame_rate.npy",
@@ -143,7 +145,10 @@ const std::vector<int>& SmplxHeadChain() {
   return chain;
 }
 
-Result<HeadTrack> ImportSmplxNpz(const NpzArchive& archive, const ImportOptions& options) {
+namespace {
+
+// ImportSmplxNpz on options already validated.
+Result<HeadTrack> ImportChecked(const NpzArchive& archive, const ImportOptions& options) {
   const std::string& file = archive.source_name();
   Result<ChainChoice> chain = ChooseChain(options, file);
   if (!chain) return chain.error();
@@ -163,9 +168,6 @@ Result<HeadTrack> ImportSmplxNpz(const NpzArchive& archive, const ImportOptions&
   track.info.reference = chain->reference;
   track.info.head = chain->head;
   if (options.fps) {
-    if (!(*options.fps > 0.0) || !std::isfinite(*options.fps)) {
-      return MakeError(ErrorCode::kInvalidArgument, file, "option fps", "fps must be positive");
-    }
     track.fps = *options.fps;
   } else {
     Result<double> fps = ArchiveFps(archive);
@@ -238,7 +240,8 @@ Result<HeadTrack> ImportSmplxNpz(const NpzArchive& archive, const ImportOptions&
   return track;
 }
 
-Result<InspectReport> InspectSmplxNpz(const NpzArchive& archive, const ImportOptions& options) {
+// InspectSmplxNpz on options already validated.
+Result<InspectReport> InspectChecked(const NpzArchive& archive, const ImportOptions& options) {
   const std::string& file = archive.source_name();
   InspectReport report;
   report.format = "smplx-npz";
@@ -276,7 +279,7 @@ Result<InspectReport> InspectSmplxNpz(const NpzArchive& archive, const ImportOpt
       entries += " " + a->dtype.Descr() + a->ShapeString();
       if ((a->dtype.kind == 'U' || a->dtype.kind == 'S') && a->element_count() == 1) {
         Result<std::string> text = NpyToString(*a, NpySource{file, entry});
-        if (text) entries += "='" + *text + "'";
+        if (text) entries += "=" + internal::QuoteToken(*text);
       }
     } else {
       entries += " (unreadable: " + a.error().message + ")";
@@ -289,16 +292,30 @@ Result<InspectReport> InspectSmplxNpz(const NpzArchive& archive, const ImportOpt
   return report;
 }
 
+}  // namespace
+
+Result<HeadTrack> ImportSmplxNpz(const NpzArchive& archive, const ImportOptions& options) {
+  HM_RETURN_IF_ERROR(ValidateImportOptions(options, archive.source_name()));
+  return ImportChecked(archive, options);
+}
+
+Result<InspectReport> InspectSmplxNpz(const NpzArchive& archive, const ImportOptions& options) {
+  HM_RETURN_IF_ERROR(ValidateImportOptions(options, archive.source_name()));
+  return InspectChecked(archive, options);
+}
+
 Result<HeadTrack> ImportSmplxNpz(const std::string& path, const ImportOptions& options) {
+  HM_RETURN_IF_ERROR(ValidateImportOptions(options, path));
   Result<NpzArchive> archive = NpzArchive::Open(path);
   if (!archive) return archive.error();
-  return ImportSmplxNpz(*archive, options);
+  return ImportChecked(*archive, options);
 }
 
 Result<InspectReport> InspectSmplxNpz(const std::string& path, const ImportOptions& options) {
+  HM_RETURN_IF_ERROR(ValidateImportOptions(options, path));
   Result<NpzArchive> archive = NpzArchive::Open(path);
   if (!archive) return archive.error();
-  return InspectSmplxNpz(*archive, options);
+  return InspectChecked(*archive, options);
 }
 
 }  // namespace headmotion::motion
