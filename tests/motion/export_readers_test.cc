@@ -329,10 +329,11 @@ TEST(GltfInvalidTest, EveryDefectFailsWithALocatedError) {
        [](Json& d) { d["animations"][0]["extras"]["headmotion"]["fps"] = 50; }, "even spacing"},
       {"extras not object", [](Json& d) { d["animations"][0]["extras"]["headmotion"] = 1; },
        "not an object"},
-      {"buffer byteLength", [](Json& d) { d["buffers"][0]["byteLength"] = 3; }, "glTF: "},
+      {"buffer byteLength", [](Json& d) { d["buffers"][0]["byteLength"] = 3; },
+       "is 3 but the data URI holds"},
       {"bad data uri",
        [](Json& d) { d["buffers"][0]["uri"] = "data:application/octet-stream;base64,@@@"; },
-       "glTF: "},
+       "payload is not base64"},
       {"deep extras",
        [](Json& d) {
          Json deep = Json::array();

@@ -322,8 +322,11 @@ TEST(HostileGltfTest, FieldDefectsNameTheFieldAndValue) {
        "nodes[" + std::to_string(valid["nodes"].size()) + "].children", "at most one parent"},
       {"cycle of two", [head, neck](Json& d) { d["nodes"][head]["children"] = {neck}; },
        "nodes[" + std::to_string(std::min(head, neck)) + "]", "cycle"},
-      {"own child", [head](Json& d) { d["nodes"][head]["children"] = {head}; },
-       "nodes[" + std::to_string(head) + "]", "own ancestor"},
+      {"own child",
+       [head, neck](Json& d) {
+         d["nodes"][neck]["children"] = {head, neck};
+       },
+       "nodes[" + std::to_string(neck) + "]", "own ancestor"},
   };
   for (const Case& c : cases) {
     Json doc = valid;

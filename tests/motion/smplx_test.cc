@@ -221,7 +221,7 @@ TEST(SmplxTest, InvalidInputsFailWithLocatedMessages) {
                {"mocap_frame_rate.npy", EncodeNpyFloat64({}, {-30})}}),
        {},
        "entry mocap_frame_rate.npy",
-       "one positive number"},
+       "needs a positive, finite frame rate"},
       {"trans shape",
        npz_of({{"poses.npy", EncodeNpyFloat32({2, 165}, std::vector<float>(330))},
                {"trans.npy", EncodeNpyFloat64({3, 3}, std::vector<double>(9))},
