@@ -11,9 +11,9 @@
 #include <numbers>
 
 #include "headmotion/motion/export.h"
-#include "headmotion/motion/gltf.h"
+#include "headmotion/motion/formats/gltf/gltf.h"
+#include "headmotion/motion/formats/motion_json/motion_json.h"
 #include "headmotion/motion/import.h"
-#include "headmotion/motion/motion_json.h"
 #include "support/test_support.h"
 
 namespace headmotion::motion {
@@ -319,7 +319,7 @@ TEST(GltfInvalidTest, EveryDefectFailsWithALocatedError) {
        },
        "keyframes"},
       {"extras fps", [](Json& d) { d["animations"][0]["extras"]["headmotion"]["fps"] = -3; },
-       "frame rate must be positive"},
+       "needs a positive, finite frame rate"},
       {"extras fps text", [](Json& d) { d["animations"][0]["extras"]["headmotion"]["fps"] = "25"; },
        "finite number"},
       {"extras start",
@@ -329,10 +329,11 @@ TEST(GltfInvalidTest, EveryDefectFailsWithALocatedError) {
        [](Json& d) { d["animations"][0]["extras"]["headmotion"]["fps"] = 50; }, "even spacing"},
       {"extras not object", [](Json& d) { d["animations"][0]["extras"]["headmotion"] = 1; },
        "not an object"},
-      {"buffer byteLength", [](Json& d) { d["buffers"][0]["byteLength"] = 3; }, "glTF: "},
+      {"buffer byteLength", [](Json& d) { d["buffers"][0]["byteLength"] = 3; },
+       "is 3 but the data URI holds"},
       {"bad data uri",
        [](Json& d) { d["buffers"][0]["uri"] = "data:application/octet-stream;base64,@@@"; },
-       "glTF: "},
+       "payload is not base64"},
       {"deep extras",
        [](Json& d) {
          Json deep = Json::array();
