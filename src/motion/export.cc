@@ -10,6 +10,7 @@
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 #include "headmotion/motion/formats/gltf/gltf.h"
+#include "headmotion/motion/frame_rate.h"
 #include "headmotion/motion/formats/head_track_csv/head_track_csv.h"
 #include "headmotion/motion/formats/motion_json/motion_json.h"
 
@@ -142,6 +143,8 @@ Status ValidateExportOptions(const ExportOptions& options) {
 Result<std::string> FormatHeadTrack(const HeadTrack& track, OutputFormat format,
                                     const ExportOptions& options) {
   HM_RETURN_IF_ERROR(ValidateExportOptions(options));
+  // What is written must read back: the readers refuse implausible rates (frame_rate.h).
+  HM_RETURN_IF_ERROR(CheckFrameRate(track.fps, ErrorCode::kInvalidArgument, "", "fps"));
   switch (format) {
     case OutputFormat::kCsv: {
       if (options.translation || !track.has_translation()) return FormatHeadTrackCsv(track);

@@ -4,6 +4,7 @@
 
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/motion/export.h"
+#include "headmotion/motion/frame_rate.h"
 #include "headmotion/motion/formats/head_track_csv/head_track_csv.h"
 
 namespace headmotion::motion {
@@ -30,10 +31,10 @@ Result<std::unique_ptr<HeadTrackWriter>> HeadTrackWriter::Open(const std::string
                                                                int64_t frames, double fps,
                                                                bool translation) {
   HM_RETURN_IF_ERROR(ValidateExportOptions(options));
-  if (frames < 1 || !(fps > 0.0) || !std::isfinite(fps)) {
-    return MakeError(ErrorCode::kInvalidArgument, path, "",
-                     "a track needs at least one frame and a positive rate");
+  if (frames < 1) {
+    return MakeError(ErrorCode::kInvalidArgument, path, "", "a track needs at least one frame");
   }
+  HM_RETURN_IF_ERROR(CheckFrameRate(fps, ErrorCode::kInvalidArgument, path, "fps"));
   if (path == "-" && format != OutputFormat::kCsv) {
     return MakeError(ErrorCode::kInvalidArgument, path, "",
                      std::string("only CSV is written to standard output in parts, not .") +

@@ -114,6 +114,28 @@ TEST_F(FileSafetyCliTest, DbBuildAndImportRefuseToOverwriteTheirInputs) {
                      "is a corpus manifest: name the take to import with --take ID (takes: t)");
 }
 
+TEST_F(FileSafetyCliTest, AManifestPathOutsideItsFolderIsFollowedButItsFileNeverQuoted) {
+  // docs/formats/manifest.md: paths are followed as written; a file of the wrong format is
+  // named with the format expected, its content never shown.
+  const std::string manifest = (dir_ / "manifest.json").string();
+  std::string up;
+  for (const char* c = dir_.c_str(); *c; ++c) up += *c == '/' ? "../" : "";
+  WriteFile(manifest, R"({"format": "headmotion-corpus", "version": 1, "takes": [
+    {"id": "t", "speaker": "s", "audio": "in.wav", "motion": ")" + up + R"(etc/passwd",
+     "motion_format": "bvh", "capture": "optical"}]})");
+  CommandResult r = RunCli({"import", manifest, "--take", "t", "-o", (dir_ / "x.csv").string()});
+  ExpectOneErrorLine(r, "etc/passwd: line 1, column 1: not a BVH file");
+  EXPECT_EQ(r.err.find("root:"), std::string::npos) << r.err;
+  // A take whose motion is a device without end is refused, not read until memory runs out.
+  WriteFile(manifest, R"({"format": "headmotion-corpus", "version": 1, "takes": [
+    {"id": "t", "speaker": "s", "audio": "in.wav", "motion": "/dev/zero",
+     "motion_format": "bvh", "capture": "optical"}]})");
+  ExpectOneErrorLine(RunCli({"db", "build", manifest, "-o", (dir_ / "z.hmdb").string()}),
+                     "/dev/zero");
+  ExpectOneErrorLine(RunCli({"import", manifest, "--take", "t", "-o", (dir_ / "z.csv").string()}),
+                     "/dev/zero");
+}
+
 TEST_F(FileSafetyCliTest, AReadOnlyTargetIsNeverReplaced) {
   const std::string ro = (dir_ / "r.csv").string();
   WriteFile(ro, "keep");

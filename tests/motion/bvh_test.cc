@@ -607,7 +607,8 @@ const std::string kGoodRoot = "OFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrot
 TEST(BvhParseTest, EveryInvalidInputGivesALocatedError) {
   const std::vector<BadCase> cases = {
       {"empty", "", "line 1, column 1", "file is empty"},
-      {"not bvh", "ROOT Hips\n", "line 1, column 1", "expected HIERARCHY"},
+      {"not bvh", "ROOT Hips\n", "line 1, column 1",
+       "not a BVH file (it does not start with HIERARCHY)"},
       {"missing channels", Header("OFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation\n}\n") + kTail,
        "line 6, column 1", "lists only 2 channel(s)"},
       {"channel count", Header("OFFSET 0 0 0\nCHANNELS 7 Xrotation\n}\n") + kTail,

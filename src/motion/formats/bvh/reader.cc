@@ -156,7 +156,8 @@ class Parser {
     if (t.text != "HIERARCHY") {
       return t.end()
                  ? Fail(t, "file is empty: a BVH file starts with HIERARCHY")
-                 : Fail(t, "expected HIERARCHY at the start of a BVH file, found " + Quote(t.text));
+                 // Not BVH at all: said without quoting the file, which may be anything.
+                 : Fail(t, "not a BVH file (it does not start with HIERARCHY)");
     }
     HM_RETURN_IF_ERROR(ParseHierarchy());
     HM_RETURN_IF_ERROR(ParseMotion());
