@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates docs/EVALUATION.md: leave-one-out over the shared corpus with the built binary
+# Regenerates docs/evaluation-results.md: leave-one-out over the shared corpus with the built binary
 # (docs/evaluation.md defines the systems and metrics), once with the current synthesis
 # defaults and once with the defaults they replaced (stage 1 and joining as first written,
 # after the paper), so that the effect of the tuning stays visible and reproducible. Ten seeds
@@ -56,5 +56,5 @@ tables() { sed -n '/^## Speech-motion coupling/,/^## Reading/p' "$1" | sed '$d' 
   echo "idle sway alone in pauses). The changes and their reasons: evaluation.md, \"Tuning\"."
   echo
   tables "$work/before/report.md"
-} > "$root/docs/EVALUATION.md"
-echo "wrote $root/docs/EVALUATION.md"
+} > "$root/docs/evaluation-results.md"
+echo "wrote $root/docs/evaluation-results.md"
