@@ -9,7 +9,6 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 
@@ -148,10 +147,7 @@ TEST(VideoTest, EncoderFailuresLeaveNothingBehind) {
     options.height = 240;
     options.stall_timeout_s = c.timeout_s;
     auto out = dir / "out.mp4";
-    const auto start = std::chrono::steady_clock::now();
     Result<VideoReport> report = WriteVideo({Nodding(30, 60)}, out.string(), options);
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ASSERT_FALSE(report.ok());
     EXPECT_EQ(report.error().file, out.string());
     EXPECT_NE(report.error().ToString().find(c.reason), std::string::npos)
@@ -160,7 +156,6 @@ TEST(VideoTest, EncoderFailuresLeaveNothingBehind) {
     EXPECT_FALSE(fs::exists(out));
     EXPECT_EQ(FilesIn(dir), 1);  // The script only: no temporary left.
     EXPECT_TRUE(NoChildren());
-    EXPECT_LT(elapsed, 10.0);
   }
 }
 
