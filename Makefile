@@ -1,7 +1,9 @@
 # The two set-up commands of the README:
-#   make demo   install Debian packages, build (release), run the main job
+#   make demo   install Debian packages, build the CLI and the default database (release, no
+#               tests or benchmarks), run the main job
 #   make test   install Debian packages, build and run the whole test suite
-#               (release build, then AddressSanitizer + UBSan build, then fuzz smoke runs)
+#               (release build, then AddressSanitizer + UBSan build, then fuzz smoke runs;
+#               docs/testing.md)
 # Both are idempotent. Set CI=true to turn warnings into errors.
 
 JOBS      ?= $(shell nproc)
@@ -9,7 +11,7 @@ WERROR    := $(if $(filter true 1 yes,$(CI)),ON,OFF)
 DEMO_WAV  ?= /usr/share/pocketsphinx/test/data/librivox/sense_and_sensibility_01_austen_64kb-0870.wav
 DEMO_OUT  := build/demo
 
-.PHONY: all deps viewer-deps build demo test test-release test-asan test-fuzz bench clean
+.PHONY: all deps viewer-deps configure build demo test test-release test-asan test-fuzz bench clean
 
 all: build
 
@@ -20,11 +22,15 @@ deps:
 viewer-deps:
 	@scripts/viewer-deps.sh
 
-build: deps
+configure: deps
 	cmake --preset release -DHEADMOTION_WERROR=$(WERROR)
+
+build: configure
 	cmake --build --preset release -j $(JOBS)
 
-demo: build
+# Only what the main job runs: the CLI and the default database (apps/headmotion/CMakeLists.txt).
+demo: configure
+	cmake --build --preset release -j $(JOBS) --target headmotion_demo
 	@mkdir -p $(DEMO_OUT)
 	build/release/apps/headmotion/headmotion synth $(DEMO_WAV) -o $(DEMO_OUT)/librivox.bvh \
 	  --explain $(DEMO_OUT)/librivox.explain.json
@@ -40,15 +46,15 @@ demo: build
 test-release: build viewer-deps
 	ctest --preset release -j $(JOBS)
 
-test-asan: deps viewer-deps
+test-asan: deps
 	cmake --preset asan -DHEADMOTION_WERROR=$(WERROR)
 	cmake --build --preset asan -j $(JOBS)
 	ctest --preset asan -j $(JOBS)
 
 test-fuzz: deps
 	cmake --preset fuzz -DHEADMOTION_WERROR=$(WERROR)
-	cmake --build --preset fuzz -j $(JOBS)
-	scripts/run-fuzzers.sh build/fuzz/tests/fuzz $(or $(FUZZ_SECONDS),15)
+	cmake --build --preset fuzz -j $(JOBS) --target headmotion_fuzzers
+	scripts/run-fuzzers.sh build/fuzz/tests/fuzz $(or $(FUZZ_SECONDS),15) $(JOBS)
 
 test: test-release test-asan test-fuzz
 

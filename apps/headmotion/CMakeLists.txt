@@ -35,3 +35,11 @@ elseif(HEADMOTION_DEFAULT_DB)
   include(GNUInstallDirs)
   install(FILES "${HEADMOTION_DEFAULT_DB_FILE}" DESTINATION "${CMAKE_INSTALL_DATADIR}/headmotion")
 endif()
+
+# What `make demo` needs and nothing more: the CLI and the default database it synthesises
+# with (no tests, no benchmarks). `cmake --build --preset release --target headmotion_demo`.
+add_custom_target(headmotion_demo)
+add_dependencies(headmotion_demo headmotion_cli)
+if(TARGET headmotion_default_db)
+  add_dependencies(headmotion_demo headmotion_default_db)
+endif()
