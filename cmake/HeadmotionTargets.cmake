@@ -2,7 +2,7 @@
 #   headmotion_module(NAME <stage> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
 #     -> static library headmotion_<stage>, alias headmotion::<stage>
 #   headmotion_test(NAME <name> SOURCES ... [DEPS ...] [LABELS ...])
-#     -> GoogleTest executable registered with CTest
+#     -> GoogleTest executable registered with CTest as one test (docs/testing.md)
 
 set(HEADMOTION_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
     -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference)
@@ -57,5 +57,11 @@ function(headmotion_test)
       HEADMOTION_SHARED_DIR="${HEADMOTION_SHARED_DIR}"
       HEADMOTION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       HEADMOTION_DEFAULT_DB_FILE="${HEADMOTION_DEFAULT_DB_FILE}")
-  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  # One CTest test per executable, running all of its cases in one process: a suite fixture
+  # (a corpus evaluated leave-one-out, a database built from real takes) is built once per run,
+  # nothing runs at build time, and a run starts one process per executable instead of one
+  # per case. GoogleTest names every failing case in the output; `ctest -R <executable>` and
+  # the executable's own --gtest_filter select finer.
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME} --gtest_brief=1)
+  set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}")
 endfunction()

@@ -1,5 +1,3 @@
-include(GoogleTest)
-
 # Helpers shared by the tests: paths to ../shared, temporary folders, running the CLI, test
 # audio, probing the videos written.
 add_library(headmotion_test_support STATIC support/test_support.cc support/test_audio.cc
@@ -11,25 +9,38 @@ target_compile_definitions(headmotion_test_support PRIVATE
     HEADMOTION_SHARED_DIR="${HEADMOTION_SHARED_DIR}"
     HEADMOTION_CLI_PATH="$<TARGET_FILE:headmotion_cli>")
 
-# Every <stage>/*_test.cc becomes one test executable linked against that stage.
+# Every <stage>/*_test.cc becomes one test executable linked against that stage alone (and the
+# stages it depends on), so that a test reaching into a later stage fails to link.
 foreach(stage core archive audio pitch prosody motion corpus database synthesis render evaluation)
   file(GLOB stage_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*_test.cc)
   foreach(test_source ${stage_tests})
     get_filename_component(test_name ${test_source} NAME_WE)
     headmotion_test(NAME ${stage}_${test_name} SOURCES ${test_source}
-                    DEPS headmotion::headmotion PkgConfig::SNDFILE LABELS ${stage})
+                    DEPS headmotion::${stage} PkgConfig::SNDFILE LABELS ${stage})
   endforeach()
 endforeach()
 
-# CLI tests run the built binary and check output files and exit codes.
+# The overlay test draws into cairo surfaces itself.
+target_link_libraries(render_overlay_test PRIVATE PkgConfig::CAIRO)
+
+# CLI tests run the built binary and check output files and exit codes: they need the core and
+# the test support, and the stage of the files they read back.
+set(cli_test_deps_export_cli_test headmotion::motion)
+set(cli_test_deps_import_cli_test headmotion::motion)
+set(cli_test_deps_blender_test headmotion::motion)
+set(cli_test_deps_synth_cli_test headmotion::database)
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cc)
 foreach(test_source ${cli_tests})
   get_filename_component(test_name ${test_source} NAME_WE)
   headmotion_test(NAME cli_${test_name} SOURCES ${test_source}
-                  DEPS headmotion::headmotion LABELS cli)
+                  DEPS headmotion::core ${cli_test_deps_${test_name}} PkgConfig::SNDFILE
+                  LABELS cli)
   add_dependencies(cli_${test_name} headmotion_cli)
-  target_link_libraries(cli_${test_name} PRIVATE PkgConfig::SNDFILE)
 endforeach()
+# Blender's own importers read the exported files: label blender too, so that the sanitizer
+# run can leave out this check of file compatibility (the exporters run under the sanitizers in
+# motion_export_test), which spends its minute and a half in Blender, not in headmotion.
+set_tests_properties(cli_blender_test PROPERTIES LABELS "cli;blender")
 
 # The browser viewer's end-to-end test (viewer/test/viewer.test.mjs): headless Chromium driven
 # by playwright-core (npm ci --prefix viewer, `make viewer-deps`). It exits 77, a skip, when the
