@@ -31,6 +31,18 @@ Status StartShell(Subprocess& child, const std::string& script) {
   return child.Start("/bin/sh", {"-c", script});
 }
 
+// Starts `sh -c script` and writes it 8 MiB, more than a child that does not read can take
+// in; the message of the write's error (kIo), empty when the write succeeded.
+std::string FailedWriteMessage(Subprocess& child, const std::string& script, double timeout_s) {
+  EXPECT_TRUE(StartShell(child, script).ok());
+  const std::vector<char> data(8 * 1024 * 1024, 'x');
+  Status written = child.Write(data.data(), data.size(), timeout_s);
+  EXPECT_FALSE(written.ok());
+  if (written.ok()) return "";
+  EXPECT_EQ(written.error().code, ErrorCode::kIo);
+  return written.error().message;
+}
+
 TEST(FindExecutable, SearchesPathForBareNames) {
   Result<std::string> sh = FindExecutable("sh");
   ASSERT_TRUE(sh.ok()) << sh.error().ToString();
@@ -113,13 +125,10 @@ TEST(Subprocess, ExitCodesAndSignalsAreReported) {
 
 TEST(Subprocess, AChildThatExitsEarlyFailsTheWriteWithoutSigpipe) {
   Subprocess child;
-  ASSERT_TRUE(StartShell(child, "echo 'Unknown encoder' >&2; exit 1").ok());
-  const std::vector<char> data(8 * 1024 * 1024, 'x');
-  Status written = child.Write(data.data(), data.size(), 30.0);
-  ASSERT_FALSE(written.ok());  // And this process is still alive: no SIGPIPE.
-  EXPECT_EQ(written.error().code, ErrorCode::kIo);
-  EXPECT_NE(written.error().message.find("stopped reading"), std::string::npos)
-      << written.error().ToString();
+  // And this process is still alive afterwards: no SIGPIPE.
+  const std::string message =
+      FailedWriteMessage(child, "echo 'Unknown encoder' >&2; exit 1", 30.0);
+  EXPECT_NE(message.find("stopped reading"), std::string::npos) << message;
   Result<int> code = child.Finish(30.0);
   ASSERT_TRUE(code.ok());
   EXPECT_EQ(*code, 1);
@@ -129,13 +138,8 @@ TEST(Subprocess, AChildThatExitsEarlyFailsTheWriteWithoutSigpipe) {
 
 TEST(Subprocess, AChildThatStopsReadingIsAStall) {
   Subprocess child;
-  ASSERT_TRUE(StartShell(child, "sleep 30").ok());
-  const std::vector<char> data(8 * 1024 * 1024, 'x');
-  Status written = child.Write(data.data(), data.size(), 0.2);
-  ASSERT_FALSE(written.ok());
-  EXPECT_EQ(written.error().code, ErrorCode::kIo);
-  EXPECT_NE(written.error().message.find("read nothing for 0.2 s (stalled)"), std::string::npos)
-      << written.error().ToString();
+  const std::string message = FailedWriteMessage(child, "sleep 30", 0.2);
+  EXPECT_NE(message.find("read nothing for 0.2 s (stalled)"), std::string::npos) << message;
   child.Kill();
   EXPECT_TRUE(NoChildren());
 }
