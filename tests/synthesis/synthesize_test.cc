@@ -1,180 +1,24 @@
-// Synthesis: lattice search, matching, joining and the whole pipeline, on a synthetic database
-// and on the default database with real recordings.
+// The whole synthesis pipeline (synthesis/synthesize.h) on a synthetic database and on the
+// default database with real recordings.
+#include "headmotion/synthesis/synthesize.h"
+
 #include <gtest/gtest.h>
 #include <sndfile.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 
-#include "headmotion/database/build.h"
 #include "headmotion/synthesis/join.h"
 #include "headmotion/synthesis/path.h"
-#include "headmotion/synthesis/synthesize.h"
-#include "support/synthetic_database.h"
 #include "support/test_audio.h"
 #include "support/test_support.h"
 #include "synthesis/rotation.h"
+#include "synthesis/synthetic_input.h"
 
 namespace headmotion::synthesis {
 namespace {
-
-using testing::SyntheticTake;
-
-const database::Database& SyntheticDb() {
-  static const database::Database* db = [] {
-    static const database::AnalyzedTake a = SyntheticTake("alpha", 20.0, 0);
-    static const database::AnalyzedTake b = SyntheticTake("beta", 16.0, 1);
-    Result<database::Database> r = database::AssembleDatabase({&a, &b}, {}, {"synthetic", ""});
-    HM_ASSERT(r.ok());
-    return new database::Database(std::move(*r));
-  }();
-  return *db;
-}
-
-// Input: the synthetic take "alpha" itself (a speech whose exact match is in the database).
-InputAnalysis SelfInput(double seconds = 20.0, int variant = 0) {
-  database::AnalyzedTake t = SyntheticTake("input", seconds, variant);
-  Result<InputAnalysis> in = AnalyzeInputPitch(std::move(t.pitch), SyntheticDb());
-  HM_ASSERT(in.ok());
-  in->duration_s = seconds;
-  return std::move(*in);
-}
-
-double AngleOf(const Eigen::Quaterniond& q) {
-  return 2.0 * std::acos(std::min(1.0, std::abs(q.normalized().w())));
-}
-
-// --- The lattice search -------------------------------------------------------------------
-
-TEST(Path, ForwardAndBacktrackFindTheCheapestPath) {
-  Lattice l;
-  l.node = {{1.0, 0.0}, {5.0, 0.0, 1.0}, {0.0, 2.0}};
-  // Stage 0 -> 1 (2 x 3) and 1 -> 2 (3 x 2).
-  l.transition = {{0.0, 9.0, 0.0, 9.0, 9.0, 9.0}, {0.0, 0.0, 9.0, 0.0, 0.0, 5.0}};
-  const ForwardPass f = RunForward(l);
-  // Best: 0 -> node 0 (1.0), -> node 2 (1.0 + 0), -> node 0 (0 + 0): total 2.0.
-  EXPECT_DOUBLE_EQ(f.cost[2][0], 2.0);
-  EXPECT_EQ(Backtrack(f), (std::vector<int>{0, 2, 0}));
-  // Brute force agrees.
-  double best = 1e9;
-  for (int a = 0; a < 2; ++a)
-    for (int b = 0; b < 3; ++b)
-      for (int c = 0; c < 2; ++c) {
-        best = std::min(best, l.node[0][a] + l.transition[0][a * 3 + b] + l.node[1][b] +
-                                  l.transition[1][b * 2 + c] + l.node[2][c]);
-      }
-  EXPECT_DOUBLE_EQ(best, 2.0);
-}
-
-TEST(Path, TiesGoToTheLowerIndexAndOneStageWorks) {
-  Lattice l;
-  l.node = {{1.0, 1.0, 1.0}, {2.0, 2.0}};
-  l.transition = {std::vector<double>(6, 0.0)};
-  EXPECT_EQ(Backtrack(RunForward(l)), (std::vector<int>{0, 0}));
-  Lattice one;
-  one.node = {{3.0, 1.0, 1.0}};
-  EXPECT_EQ(Backtrack(RunForward(one)), (std::vector<int>{1}));
-  EXPECT_TRUE(Backtrack(RunForward(Lattice{})).empty());
-}
-
-TEST(Path, TransitionTermsRewardConsecutiveAndPenaliseRepeats) {
-  const database::Database& db = SyntheticDb();
-  PathParams p;
-  const database::TakeInfo& alpha = db.take(0);
-  const int64_t s = alpha.first_segment;
-  const SegmentEnds a = EndsOf(db, s), b = EndsOf(db, s + 1);
-  ASSERT_EQ(a.next, s + 1);
-  const TransitionTerms t = Transition(a, b, p);
-  EXPECT_DOUBLE_EQ(t.consecutive, -p.consecutive_bonus);
-  // Consecutive recorded segments join almost seamlessly.
-  EXPECT_LT(t.position, 0.2);
-  EXPECT_EQ(t.repeat, 0.0);
-  // The mirror image of a segment counts as the same recorded segment.
-  const database::TakeInfo& mirror = db.take(1);
-  ASSERT_TRUE(mirror.mirrored);
-  const SegmentEnds m = EndsOf(db, mirror.first_segment);
-  EXPECT_EQ(m.source, a.source);
-  EXPECT_DOUBLE_EQ(Transition(a, m, p).repeat, p.repeat_penalty);
-  EXPECT_DOUBLE_EQ(Transition(a, a, p).repeat, p.repeat_penalty);
-}
-
-// --- Matching -----------------------------------------------------------------------------
-
-TEST(Matching, StageOneKeepsTheNearestPhrasesInOrder) {
-  const database::Database& db = SyntheticDb();
-  const prosody::PhraseFeatures z = db.normalized_phrase_features(3);
-  MatchParams p;
-  p.phrases = 5;
-  const std::vector<PhraseMatch> near = NearestPhrases(db, z, p);
-  ASSERT_EQ(near.size(), 5u);
-  EXPECT_DOUBLE_EQ(near[0].distance, 0.0);
-  for (size_t i = 1; i < near.size(); ++i) EXPECT_LE(near[i - 1].distance, near[i].distance);
-  p.phrases = 0;
-  EXPECT_EQ(NearestPhrases(db, z, p).size(), db.phrase_count());
-}
-
-TEST(Matching, StageTwoFindsTheRecordedSegmentForItsOwnSpeech) {
-  const database::Database& db = SyntheticDb();
-  const InputAnalysis in = SelfInput();
-  SynthesisParams params;
-  ASSERT_EQ(in.segmentation.segments().size(), static_cast<size_t>(db.take(0).segment_count));
-  for (size_t p = 0; p < in.segmentation.phrases().size(); ++p) {
-    const std::vector<PhraseMatch> near = NearestPhrases(db, in.phrase_features[p], params.match);
-    const auto lists = MatchSegments(db, in, p, near, params);
-    const prosody::Phrase& ph = in.segmentation.phrases()[p];
-    ASSERT_EQ(lists.size(), static_cast<size_t>(ph.segment_count));
-    for (size_t k = 0; k < lists.size(); ++k) {
-      ASSERT_FALSE(lists[k].empty());
-      EXPECT_LE(lists[k].size(), static_cast<size_t>(params.match.candidates));
-      for (size_t i = 1; i < lists[k].size(); ++i)
-        EXPECT_LE(lists[k][i - 1].cost, lists[k][i].cost);
-      // The best is the same recorded segment (or its mirror image): zero cost.
-      EXPECT_NEAR(lists[k][0].cost, 0.0, 1e-5);
-      const database::SegmentRecord rec = db.segment(static_cast<size_t>(lists[k][0].segment));
-      EXPECT_EQ(db.take(static_cast<size_t>(rec.take)).source_id, "alpha");
-      EXPECT_EQ(rec.begin,
-                in.segmentation.segments()[static_cast<size_t>(ph.first_segment) + k].begin);
-    }
-  }
-}
-
-// --- Joining ------------------------------------------------------------------------------
-
-TEST(Join, SegmentMotionKeepsEndsAndResamples) {
-  const database::Database& db = SyntheticDb();
-  const int64_t s = db.take(0).first_segment + 2;
-  const database::SegmentRecord rec = db.segment(static_cast<size_t>(s));
-  const MotionCurve same = SegmentMotion(db, s, rec.length());
-  const MotionCurve longer = SegmentMotion(db, s, rec.length() * 2);
-  const Eigen::Quaterniond n = db.take(0).neutral.rotation.cast<double>();
-  EXPECT_LT(
-      (same.phi.front() - RelativeTo(db.pose(0, rec.begin).rotation.cast<double>(), n)).norm(),
-      1e-6);
-  EXPECT_LT((longer.phi.back() - same.phi.back()).norm(), 1e-9);
-  EXPECT_LT((longer.phi.front() - same.phi.front()).norm(), 1e-9);
-  EXPECT_EQ(longer.size(), rec.length() * 2);
-}
-
-TEST(Join, IdleMotionSwaysGentlyAndIsDeterministic) {
-  const database::Database& db = SyntheticDb();
-  JoinParams p;
-  const MotionCurve a = IdleMotion(db, 2400, 0.0, p, 7);
-  const MotionCurve b = IdleMotion(db, 2400, 0.0, p, 7);
-  const MotionCurve c = IdleMotion(db, 2400, 0.0, p, 8);
-  ASSERT_EQ(a.size(), 2400);
-  double max_angle = 0.0, max_step = 0.0, moved = 0.0;
-  for (int64_t i = 0; i < a.size(); ++i) {
-    EXPECT_EQ(a.phi[i], b.phi[i]);
-    max_angle = std::max(max_angle, a.phi[i].norm());
-    if (i > 0) max_step = std::max(max_step, (a.phi[i] - a.phi[i - 1]).norm());
-    moved = std::max(moved, (a.phi[i] - c.phi[i]).norm());
-  }
-  EXPECT_GT(max_angle, 0.01);       // Not frozen.
-  EXPECT_LT(max_angle, 0.3 * 0.7);  // Below the recorded amplitude (0.3 rad yaw, scaled).
-  EXPECT_LT(max_step, 0.004);       // Slow: < 0.5 rad/s at 120 Hz.
-  EXPECT_GT(moved, 1e-3);           // Another seed, other sway.
-}
 
 // --- The whole pipeline (synthetic database) ---------------------------------------------
 
@@ -287,16 +131,6 @@ TEST(Synthesize, LongSpeechDoesNotDrift) {
   EXPECT_LT(out_max, db_max * 1.15);
   EXPECT_LT(last_minute_max, db_max * 1.15);
   EXPECT_GT(last_minute_max, 0.05);
-}
-
-TEST(Join, RecordedRunStopsAtTheLimitAndTheTakeEnds) {
-  const database::Database& db = SyntheticDb();
-  const int64_t frames = db.take(0).frame_count;
-  EXPECT_EQ(RecordedRun(db, 0, 0, -1, 50), 0);
-  EXPECT_EQ(RecordedRun(db, 0, frames, +1, 50), 0);
-  EXPECT_EQ(RecordedRun(db, 0, frames - 10, +1, 50), 10);
-  EXPECT_EQ(RecordedRun(db, 0, 10, -1, 50), 10);
-  EXPECT_EQ(RecordedRun(db, 0, 100, +1, 7), 7);
 }
 
 TEST(Synthesize, PausesPlayTheRecordedMotionAroundTheChosenSegments) {
