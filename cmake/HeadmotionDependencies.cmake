@@ -16,6 +16,13 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-png cairo-svg)
 # implementation itself (src/motion/gltf_internal.h says why), so the Debian shared library
 # and its image dependencies are not linked.
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
+# Live pose senders (src/live): OSC packets through oscpack (liboscpack-dev, MIT), the WebSocket
+# server through websocketpp (libwebsocketpp-dev, BSD) on standalone asio (libasio-dev, Boost
+# licence); both are header-only except oscpack's small shared library.
+find_path(OSCPACK_INCLUDE_DIR oscpack/osc/OscOutboundPacketStream.h REQUIRED)
+find_library(OSCPACK_LIBRARY oscpack REQUIRED)
+find_package(websocketpp REQUIRED)
+find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)
 if(HEADMOTION_TESTS)
   find_package(GTest REQUIRED)
 endif()

@@ -2,6 +2,8 @@
 #   core -> audio -> pitch -> prosody -> motion -> corpus -> database -> synthesis
 # render (the ball head, videos through ffmpeg, motion figures) depends on motion and prosody.
 # evaluation (held-out takes, baselines, metrics, reports) depends on synthesis and prosody.
+# live (pose senders for avatar apps: VMC, OSC, opentrack, Live Link, WebSocket, JSON lines)
+# depends on motion.
 # archive (the binary container the database is stored in) depends only on core.
 add_subdirectory(core)
 add_subdirectory(archive)
@@ -14,6 +16,7 @@ add_subdirectory(database)
 add_subdirectory(synthesis)
 add_subdirectory(render)
 add_subdirectory(evaluation)
+add_subdirectory(live)
 
 # The umbrella target: link headmotion::headmotion to get every stage.
 add_library(headmotion INTERFACE)

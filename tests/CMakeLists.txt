@@ -12,7 +12,7 @@ target_compile_definitions(headmotion_test_support PRIVATE
     HEADMOTION_CLI_PATH="$<TARGET_FILE:headmotion_cli>")
 
 # Every <stage>/*_test.cc becomes one test executable linked against that stage.
-foreach(stage core archive audio pitch prosody motion corpus database synthesis render evaluation)
+foreach(stage core archive audio pitch prosody motion corpus database synthesis render evaluation live)
   file(GLOB stage_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*_test.cc)
   foreach(test_source ${stage_tests})
     get_filename_component(test_name ${test_source} NAME_WE)
