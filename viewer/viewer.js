@@ -26,6 +26,8 @@ const dom = {
   scrub: document.getElementById('scrub'),
   time: document.getElementById('time'),
   audio: document.getElementById('audio'),
+  liveRow: document.getElementById('live-row'),
+  delay: document.getElementById('delay'),
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -460,7 +462,7 @@ dom.audioFile.addEventListener('change', () => {
 });
 
 function frame() {
-  if (state.ready) applyTime(currentTime());
+  if (state.ready && !live.url) applyTime(currentTime());
   updateControls();
   renderer.render(scene, camera);
   requestAnimationFrame(frame);
@@ -498,7 +500,95 @@ window.headmotionViewer = {
   pause,
 };
 
+// ---------------------------------------------------------------------------------------------
+// Live mode (?live=ws://127.0.0.1:8765): the head follows the poses `headmotion play --send ws://`
+// streams (docs/live.md). The server's hello names its audio, served over HTTP on the same port;
+// it plays at the stream's speed and is pulled back to the pose times when it drifts.
+
+const live = {
+  url: null,
+  connected: false,
+  ended: false,
+  poses: 0,
+  delayMs: null,    // this page's clock minus the server's send time, smoothed
+  time: null,       // media time of the last pose
+  quaternion: null, // [x, y, z, w] of the last pose
+  audioUrl: null,
+};
+const LIVE_RESYNC_S = 0.15;
+
+function applyLivePose(message) {
+  const [w, x, y, z] = message.quaternion_wxyz;
+  restHead.quaternion.set(x, y, z, w);
+  const [tx, ty, tz] = message.translation_m;
+  restHead.position.set(NECK_TOP.x + tx, NECK_TOP.y + ty, NECK_TOP.z + tz);
+  live.quaternion = [x, y, z, w];
+  live.time = message.time_s;
+  live.poses += 1;
+  const delay = Date.now() - message.sent_unix_ms;
+  live.delayMs = live.delayMs === null ? delay : 0.9 * live.delayMs + 0.1 * delay;
+  dom.delay.textContent = `${live.delayMs.toFixed(1)} ms`;
+  dom.yaw.textContent = `${message.yaw_deg.toFixed(2)}°`;
+  dom.pitch.textContent = `${message.pitch_deg.toFixed(2)}°`;
+  dom.roll.textContent = `${message.roll_deg.toFixed(2)}°`;
+  dom.time.textContent = formatTime(message.time_s);
+  if (live.audioUrl && !dom.audio.error) {
+    if (dom.audio.paused) dom.audio.play().catch(() => setStatus('Live: click the page to hear the audio.'));
+    if (Math.abs(dom.audio.currentTime - message.time_s) > LIVE_RESYNC_S) {
+      dom.audio.currentTime = message.time_s;
+    }
+  }
+}
+
+function connectLive(url) {
+  live.url = url;
+  dom.liveRow.hidden = false;
+  if (state.root) state.root.visible = false;
+  setStatus(`Live: connecting to ${url}`);
+  const socket = new WebSocket(url);
+  socket.addEventListener('open', () => {
+    live.connected = true;
+    setStatus(`Live: ${url}`);
+  });
+  socket.addEventListener('message', (event) => {
+    const message = JSON.parse(event.data);
+    if (message.type === 'hello') {
+      if (message.audio) {
+        const http = new URL(url);
+        http.protocol = http.protocol === 'wss:' ? 'https:' : 'http:';
+        live.audioUrl = new URL(message.audio, http).href;
+        dom.audio.playbackRate = message.speed || 1;
+        setAudio(live.audioUrl, live.audioUrl);
+      }
+    } else if (message.type === 'pose') {
+      applyLivePose(message);
+    } else if (message.type === 'end') {
+      live.ended = true;
+      dom.audio.pause();
+      setStatus(`Live: the stream ended after ${live.poses} poses.`);
+    }
+  });
+  socket.addEventListener('close', () => {
+    live.connected = false;
+    if (!live.ended) setStatus(`Live: ${url} closed`, true);
+  });
+  socket.addEventListener('error', () => setStatus(`Live: cannot connect to ${url}`, true));
+  document.addEventListener('click', () => { if (live.audioUrl) dom.audio.play().catch(() => {}); });
+}
+
+window.headmotionViewer.live = {
+  get connected() { return live.connected; },
+  get ended() { return live.ended; },
+  get poses() { return live.poses; },
+  get delayMs() { return live.delayMs; },
+  get time() { return live.time; },
+  get quaternion() { return live.quaternion; },
+  get audioUrl() { return live.audioUrl; },
+  get audioTime() { return dom.audio.currentTime; },
+};
+
 const query = new URLSearchParams(window.location.search);
+if (query.get('live')) connectLive(query.get('live'));
 if (query.get('audio')) setAudio(query.get('audio'), query.get('audio'));
 if (query.get('motion')) {
   const url = query.get('motion');

@@ -68,8 +68,10 @@ int Run(const PlayArgs& args) {
   live::SenderOptions sender_options;
   sender_options.audio_path = args.audio;
   sender_options.speed = args.speed;
-  sender_options.on_listening = [](const std::string& address) {
-    std::cerr << "headmotion: play: listening on " << address << "\n";
+  // Printed once the track is read, so that a failing run prints exactly one line.
+  std::vector<std::string> listening;
+  sender_options.on_listening = [&listening](const std::string& address) {
+    listening.push_back(address);
   };
   Result<live::SenderSet> senders = live::SenderSet::Open(urls, sender_options);
   if (!senders) return ReportError(senders.error());
@@ -79,6 +81,9 @@ int Run(const PlayArgs& args) {
     return ReportError(track.error());
   }
   for (const std::string& note : track->info.notes) ReportWarning(args.motion.input + ": " + note);
+  for (const std::string& address : listening) {
+    std::cerr << "headmotion: play: listening on " << address << "\n";
+  }
 
   InstallStopHandler();
   live::PlayOptions play;

@@ -1,0 +1,180 @@
+// `headmotion play`: a short track through the CLI to loopback receivers, bad URLs and ports,
+// WebSocket clients that stall or disconnect, and SIGINT.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <fcntl.h>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "headmotion/motion/export.h"
+#include "live/receivers.h"
+#include "support/test_support.h"
+
+extern char** environ;
+
+namespace headmotion {
+namespace {
+
+using testing::CommandResult;
+using testing::RunCli;
+using testing::TempDir;
+using testing::UdpReceiver;
+
+// A track turning left at one degree per frame.
+std::string WriteTrack(const std::string& name, int frames, double fps) {
+  motion::HeadTrack track;
+  track.fps = fps;
+  for (int i = 0; i < frames; ++i) {
+    track.rotations.push_back(motion::FromYawPitchRoll({i * 3.14159265358979 / 180.0, 0, 0}));
+  }
+  const std::string path = (TempDir() / name).string();
+  EXPECT_TRUE(motion::WriteHeadTrack(track, path).ok());
+  return path;
+}
+
+int Lines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+TEST(PlayCli, StreamsToUdpAndJsonlFile) {
+  const std::string track = WriteTrack("turn.csv", 30, 60.0);
+  UdpReceiver receiver;
+  const std::string jsonl = (TempDir() / "poses.jsonl").string();
+  const std::string url = "opentrack://127.0.0.1:" + std::to_string(receiver.port());
+  CommandResult r = RunCli({"play", track, "--speed", "4", "--send", url, "--send", "jsonl:" + jsonl});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_NE(r.err.find(url + ": sent 30, dropped 0"), std::string::npos) << r.err;
+  const auto datagrams = receiver.ReceiveAll(1000, 200, 100);
+  ASSERT_EQ(datagrams.size(), 30u);
+  for (size_t i = 0; i < datagrams.size(); ++i) {
+    auto v = testing::ParseOpenTrack(datagrams[i]);
+    ASSERT_TRUE(v);
+    EXPECT_NEAR(v->yaw, -static_cast<double>(i), 1e-6);  // Left turns are negative in opentrack.
+  }
+  const std::string text = testing::ReadFile(jsonl);
+  EXPECT_EQ(Lines(text), 30);
+  EXPECT_NEAR(nlohmann::json::parse(text.substr(0, text.find('\n'))).at("yaw_deg").get<double>(),
+              0.0, 1e-9);
+}
+
+TEST(PlayCli, WithoutSendWritesJsonLinesToStdout) {
+  const std::string track = WriteTrack("short.csv", 5, 100.0);
+  CommandResult r = RunCli({"play", track});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Lines(r.out), 5);
+  const nlohmann::json last = nlohmann::json::parse(r.out.substr(r.out.rfind('{')));
+  EXPECT_NEAR(last.at("yaw_deg").get<double>(), 4.0, 1e-9);
+  EXPECT_NEAR(last.at("time_s").get<double>(), 0.04, 1e-12);
+}
+
+// One bad --send per case: one line on stderr, a non-zero exit, nothing sent or written.
+TEST(PlayCli, RefusesBadUrlsAndPortsBeforeAnyWork) {
+  const std::string track = WriteTrack("bad.csv", 5, 100.0);
+  const int listening = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(bind(listening, reinterpret_cast<sockaddr*>(&a), sizeof(a)), 0);
+  ASSERT_EQ(listen(listening, 1), 0);
+  socklen_t n = sizeof(a);
+  getsockname(listening, reinterpret_cast<sockaddr*>(&a), &n);
+  const std::string busy = "ws://127.0.0.1:" + std::to_string(ntohs(a.sin_port));
+  const std::pair<std::string, std::string> cases[] = {
+      {"vmc:/127.0.0.1", "not a URL"},
+      {"rtp://127.0.0.1:5004", "unknown scheme"},
+      {"opentrack://127.0.0.1:70000", "out of range"},
+      {"vmc://127.0.0.1:0", "out of range"},
+      {"ws://127.0.0.1", "name the port"},
+      {busy, "cannot listen"},
+  };
+  for (const auto& [url, reason] : cases) {
+    CommandResult r = RunCli({"play", track, "--send", "jsonl:-", "--send", url});
+    EXPECT_NE(r.exit_code, 0) << url;
+    EXPECT_EQ(r.out, "") << url;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("headmotion: error: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(reason), std::string::npos) << r.err;
+  }
+  close(listening);
+  CommandResult missing = RunCli({"play", (TempDir() / "none.csv").string(), "--send", busy});
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_EQ(Lines(missing.err), 1) << missing.err;
+}
+
+TEST(PlayCli, StalledAndDisconnectingWebSocketClientsNeverSlowTheStream) {
+  const int frames = 400;
+  const std::string track = WriteTrack("long.csv", frames, 200.0);  // 2 s
+  UdpReceiver receiver;
+  const int port = testing::FreeTcpPort();
+  CommandResult r;
+  std::thread play([&] {
+    r = RunCli({"play", track, "--send", "ws://127.0.0.1:" + std::to_string(port), "--send",
+                "opentrack://127.0.0.1:" + std::to_string(receiver.port())});
+  });
+  // The server comes up within a moment; connect as soon as it does (bounded retries).
+  std::unique_ptr<testing::WebSocketClient> stalled, leaving;
+  for (int i = 0; i < 200 && !(stalled && stalled->upgraded()); ++i) {
+    stalled = std::make_unique<testing::WebSocketClient>(port, 2048);
+    if (!stalled->upgraded()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(stalled && stalled->upgraded());
+  leaving = std::make_unique<testing::WebSocketClient>(port);
+  ASSERT_TRUE(leaving->upgraded());
+  ASSERT_TRUE(leaving->ReadText(2000));  // hello
+  ASSERT_TRUE(leaving->ReadText(2000));  // a pose
+  leaving->Disconnect();
+  const auto datagrams = receiver.ReceiveAll(3000, 1000, 2 * frames);
+  play.join();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(datagrams.size(), static_cast<size_t>(frames));  // Every pose reached UDP.
+  EXPECT_NE(r.err.find("clients 2"), std::string::npos) << r.err;
+  const size_t at = r.err.find("ws://127.0.0.1:" + std::to_string(port) + ": sent ");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  const size_t dropped_at = r.err.find("dropped ", at);
+  ASSERT_NE(dropped_at, std::string::npos);
+  EXPECT_GT(std::stoi(r.err.substr(dropped_at + 8)), 50) << r.err;  // The stalled client's.
+}
+
+TEST(PlayCli, SigintStopsCleanlyWithCounts) {
+  const std::string track = WriteTrack("loop.csv", 50, 100.0);
+  const std::string err_path = (TempDir() / "err.txt").string();
+  UdpReceiver receiver;
+  const std::string url = "vmc://127.0.0.1:" + std::to_string(receiver.port());
+  const std::string cli = testing::CliPath();
+  std::vector<std::string> args = {cli, "play", track, "--loop", "--send", url};
+  std::vector<char*> argv;
+  for (std::string& s : args) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, cli.c_str(), &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  // Wait for the first poses (the command is running its loop), then interrupt.
+  ASSERT_TRUE(receiver.Receive(5000).has_value());
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));  // Past one loop of 0.5 s.
+  kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const std::string err = testing::ReadFile(err_path);
+  EXPECT_NE(err.find("stopped by a signal"), std::string::npos) << err;
+  EXPECT_NE(err.find("loops)"), std::string::npos) << err;
+  EXPECT_NE(err.find(url + ": sent "), std::string::npos) << err;
+  // Every pose is a VMC bundle with the head bone.
+  auto datagram = receiver.Receive(1000);
+  ASSERT_TRUE(datagram);
+  auto packet = testing::ParseOsc(*datagram);
+  ASSERT_TRUE(packet);
+  EXPECT_NE(packet->Find("/VMC/Ext/Bone/Pos"), nullptr);
+}
+
+}  // namespace
+}  // namespace headmotion
