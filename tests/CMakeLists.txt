@@ -42,5 +42,15 @@ if(HEADMOTION_NODE)
 else()
   add_test(NAME viewer_e2e COMMAND sh -c "echo 'SKIP: node not found'; exit 77")
 endif()
+# The viewer's live mode against `headmotion play --send ws://` (viewer/test/live.test.mjs).
+if(HEADMOTION_NODE)
+  add_test(NAME viewer_live_e2e
+           COMMAND ${HEADMOTION_NODE} ${PROJECT_SOURCE_DIR}/viewer/test/live.test.mjs
+                   --cli $<TARGET_FILE:headmotion_cli> --out ${CMAKE_CURRENT_BINARY_DIR}/viewer-live)
+else()
+  add_test(NAME viewer_live_e2e COMMAND sh -c "echo 'SKIP: node not found'; exit 77")
+endif()
+set_tests_properties(viewer_live_e2e PROPERTIES LABELS viewer SKIP_RETURN_CODE 77 TIMEOUT 120
+                     RESOURCE_LOCK viewer_browser)
 set_tests_properties(viewer_e2e PROPERTIES LABELS viewer SKIP_RETURN_CODE 77 TIMEOUT 300
                      RESOURCE_LOCK viewer_browser)

@@ -1,6 +1,7 @@
 // `headmotion play MOTION [--audio AUDIO] [--loop] [--speed X] --send URL...`: streams a head
 // track to live receivers (VMC, OSC, opentrack, Live Link, WebSocket, JSON lines) in real time.
 // Counts and errors go to stderr, so that `--send jsonl:-` (the default) owns stdout.
+#include <atomic>
 #include <csignal>
 #include <filesystem>
 #include <iostream>

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <optional>
 
 #include "headmotion/core/text.h"
 #include "headmotion/live/encode.h"
@@ -13,6 +14,9 @@
 
 namespace headmotion::live {
 namespace {
+
+// Keeps every OSC packet within encode.cc's buffer.
+constexpr size_t kMaxOscAddress = 256;
 
 Error SendError(const SenderUrl& url, ErrorCode code, const std::string& message) {
   return MakeError(code, "", "", "--send " + url.text + ": " + message);
@@ -192,9 +196,12 @@ Result<std::unique_ptr<PoseSender>> OpenSender(const SenderUrl& url,
     addresses.rotation = QueryOr(url, "rotation", addresses.rotation);
     addresses.quaternion = QueryOr(url, "quaternion", addresses.quaternion);
     for (const std::string* a : {&addresses.position, &addresses.rotation, &addresses.quaternion}) {
-      if (!a->empty() && ((*a)[0] != '/' || a->find_first_of(" #*,?[]{}") != std::string::npos)) {
+      if (!a->empty() && ((*a)[0] != '/' || a->size() > kMaxOscAddress ||
+                          a->find_first_of(" #*,?[]{}") != std::string::npos)) {
         return SendError(url, ErrorCode::kInvalidArgument,
-                         "OSC address '" + *a + "' must start with '/' and hold no space or # * , ? [ ] { }");
+                         "OSC address '" + *a + "' must start with '/', hold at most " +
+                             std::to_string(kMaxOscAddress) +
+                             " bytes and no space or # * , ? [ ] { }");
       }
     }
     if (addresses.position.empty() && addresses.rotation.empty() && addresses.quaternion.empty()) {

@@ -4,6 +4,7 @@
 #include <websocketpp/server.hpp>
 
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <deque>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include <mutex>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 namespace headmotion::live::internal {
 namespace {
@@ -98,9 +100,14 @@ class AsioWebSocketServer final : public WebSocketServer {
       asio::post(server_.get_io_service(), [this, last] {
         websocketpp::lib::error_code ec;
         server_.stop_listening(ec);
+        // Handles first: a close may call the close handler, which edits clients_.
+        std::vector<Handle> handles;
         for (auto& [handle, queue] : clients_) {
           if (!last.empty()) queue.push_back(last);
           Flush(handle, queue);
+          handles.push_back(handle);
+        }
+        for (const Handle& handle : handles) {
           server_.close(handle, websocketpp::close::status::going_away, "end of stream", ec);
         }
       });
