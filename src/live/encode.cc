@@ -35,12 +35,13 @@ void AppendFloat(std::vector<char>& out, double value) {
 std::string PoseJson(const Pose& pose) {
   const EulerDegrees e = ToEulerDegrees(pose);
   const Eigen::Quaterniond q = pose.rotation.normalized();
-  nlohmann::json j = {
+  // In the documented order; + 0.0 turns a negative zero into zero.
+  nlohmann::ordered_json j = {
       {"time_s", pose.time_s},
       {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}},
-      {"yaw_deg", e.yaw},
-      {"pitch_deg", e.pitch},
-      {"roll_deg", e.roll},
+      {"yaw_deg", e.yaw + 0.0},
+      {"pitch_deg", e.pitch + 0.0},
+      {"roll_deg", e.roll + 0.0},
       {"translation_m", {pose.translation_m.x(), pose.translation_m.y(), pose.translation_m.z()}},
   };
   return j.dump();

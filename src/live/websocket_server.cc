@@ -48,12 +48,16 @@ class AsioWebSocketServer final : public WebSocketServer {
     server_.init_asio(ec);
     if (ec) return Fail(error, ec.message());
     server_.set_reuse_addr(true);  // Still refuses a port another socket listens on.
-    server_.set_socket_init_handler([this](Handle, asio::ip::tcp::socket& socket) {
+    // After the accept (an init handler would run on the socket before it is open).
+    server_.set_tcp_post_init_handler([this](Handle h) {
+      websocketpp::lib::error_code lookup;
+      Server::connection_ptr con = server_.get_con_from_hdl(h, lookup);
+      if (lookup || !con) return;
       asio::error_code ignored;
-      socket.set_option(asio::socket_base::send_buffer_size(
-                            static_cast<int>(options_.socket_buffer_bytes)),
-                        ignored);
-      socket.set_option(asio::ip::tcp::no_delay(true), ignored);
+      con->get_socket().set_option(
+          asio::socket_base::send_buffer_size(static_cast<int>(options_.socket_buffer_bytes)),
+          ignored);
+      con->get_socket().set_option(asio::ip::tcp::no_delay(true), ignored);
     });
     server_.set_open_handler([this](Handle h) { OnOpen(h); });
     server_.set_close_handler([this](Handle h) { Forget(h); });

@@ -7,6 +7,7 @@
 #include <fcntl.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -24,14 +25,16 @@ using testing::RunCli;
 using testing::TempDir;
 using testing::UdpReceiver;
 
-// A track turning left at one degree per frame.
-std::string WriteTrack(const std::string& name, int frames, double fps) {
+// A track turning left at one degree per frame, in `dir` (TempDir() empties the test's folder
+// on every call, so each test calls it once).
+std::string WriteTrack(const std::filesystem::path& dir, const std::string& name, int frames,
+                       double fps) {
   motion::HeadTrack track;
   track.fps = fps;
   for (int i = 0; i < frames; ++i) {
     track.rotations.push_back(motion::FromYawPitchRoll({i * 3.14159265358979 / 180.0, 0, 0}));
   }
-  const std::string path = (TempDir() / name).string();
+  const std::string path = (dir / name).string();
   EXPECT_TRUE(motion::WriteHeadTrack(track, path).ok());
   return path;
 }
@@ -41,9 +44,10 @@ int Lines(const std::string& text) {
 }
 
 TEST(PlayCli, StreamsToUdpAndJsonlFile) {
-  const std::string track = WriteTrack("turn.csv", 30, 60.0);
+  const std::filesystem::path dir = TempDir();
+  const std::string track = WriteTrack(dir, "turn.csv", 30, 60.0);
   UdpReceiver receiver;
-  const std::string jsonl = (TempDir() / "poses.jsonl").string();
+  const std::string jsonl = (dir / "poses.jsonl").string();
   const std::string url = "opentrack://127.0.0.1:" + std::to_string(receiver.port());
   CommandResult r = RunCli({"play", track, "--speed", "4", "--send", url, "--send", "jsonl:" + jsonl});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -63,7 +67,8 @@ TEST(PlayCli, StreamsToUdpAndJsonlFile) {
 }
 
 TEST(PlayCli, WithoutSendWritesJsonLinesToStdout) {
-  const std::string track = WriteTrack("short.csv", 5, 100.0);
+  const std::filesystem::path dir = TempDir();
+  const std::string track = WriteTrack(dir, "short.csv", 5, 100.0);
   CommandResult r = RunCli({"play", track});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(Lines(r.out), 5);
@@ -74,7 +79,8 @@ TEST(PlayCli, WithoutSendWritesJsonLinesToStdout) {
 
 // One bad --send per case: one line on stderr, a non-zero exit, nothing sent or written.
 TEST(PlayCli, RefusesBadUrlsAndPortsBeforeAnyWork) {
-  const std::string track = WriteTrack("bad.csv", 5, 100.0);
+  const std::filesystem::path dir = TempDir();
+  const std::string track = WriteTrack(dir, "bad.csv", 5, 100.0);
   const int listening = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   sockaddr_in a{};
   a.sin_family = AF_INET;
@@ -101,14 +107,15 @@ TEST(PlayCli, RefusesBadUrlsAndPortsBeforeAnyWork) {
     EXPECT_NE(r.err.find(reason), std::string::npos) << r.err;
   }
   close(listening);
-  CommandResult missing = RunCli({"play", (TempDir() / "none.csv").string(), "--send", busy});
+  CommandResult missing = RunCli({"play", (dir / "none.csv").string(), "--send", busy});
   EXPECT_NE(missing.exit_code, 0);
   EXPECT_EQ(Lines(missing.err), 1) << missing.err;
 }
 
 TEST(PlayCli, StalledAndDisconnectingWebSocketClientsNeverSlowTheStream) {
   const int frames = 400;
-  const std::string track = WriteTrack("long.csv", frames, 200.0);  // 2 s
+  const std::filesystem::path dir = TempDir();
+  const std::string track = WriteTrack(dir, "long.csv", frames, 200.0);  // 2 s
   UdpReceiver receiver;
   const int port = testing::FreeTcpPort();
   CommandResult r;
@@ -141,8 +148,9 @@ TEST(PlayCli, StalledAndDisconnectingWebSocketClientsNeverSlowTheStream) {
 }
 
 TEST(PlayCli, SigintStopsCleanlyWithCounts) {
-  const std::string track = WriteTrack("loop.csv", 50, 100.0);
-  const std::string err_path = (TempDir() / "err.txt").string();
+  const std::filesystem::path dir = TempDir();
+  const std::string track = WriteTrack(dir, "loop.csv", 50, 100.0);
+  const std::string err_path = (dir / "err.txt").string();
   UdpReceiver receiver;
   const std::string url = "vmc://127.0.0.1:" + std::to_string(receiver.port());
   const std::string cli = testing::CliPath();

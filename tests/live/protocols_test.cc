@@ -144,8 +144,12 @@ TEST(OscSender, VrchatTrackerAddressesEulerInUnityConvention) {
     ExpectUnityView(ViewFromUnityEuler(r.f(0), r.f(1), r.f(2)), axis);
     ExpectUnityView(ViewFromUnityQuaternion(q.f(0), q.f(1), q.f(2), q.f(3)), axis);
     // In words: Unity's Y angle is negative for a turn to the left, X positive for a nod down.
-    if (axis == Axis::kYawLeft) EXPECT_NEAR(r.f(1), -kAngle, 1e-4);
-    if (axis == Axis::kPitchDown) EXPECT_NEAR(r.f(0), kAngle, 1e-4);
+    if (axis == Axis::kYawLeft) {
+      EXPECT_NEAR(r.f(1), -kAngle, 1e-4);
+    }
+    if (axis == Axis::kPitchDown) {
+      EXPECT_NEAR(r.f(0), kAngle, 1e-4);
+    }
   }
 }
 
