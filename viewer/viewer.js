@@ -514,6 +514,7 @@ const live = {
   time: null,       // media time of the last pose
   quaternion: null, // [x, y, z, w] of the last pose
   audioUrl: null,
+  audioReady: false,
 };
 const LIVE_RESYNC_S = 0.15;
 
@@ -532,11 +533,12 @@ function applyLivePose(message) {
   dom.pitch.textContent = `${message.pitch_deg.toFixed(2)}°`;
   dom.roll.textContent = `${message.roll_deg.toFixed(2)}°`;
   dom.time.textContent = formatTime(message.time_s);
-  if (live.audioUrl && !dom.audio.error) {
+  if (live.audioReady && !dom.audio.error) {
+    // A looping stream's times run past the audio's end: the audio loops with it.
+    const length = dom.audio.duration;
+    const target = Number.isFinite(length) && length > 0 ? message.time_s % length : message.time_s;
+    if (Math.abs(dom.audio.currentTime - target) > LIVE_RESYNC_S) dom.audio.currentTime = target;
     if (dom.audio.paused) dom.audio.play().catch(() => setStatus('Live: click the page to hear the audio.'));
-    if (Math.abs(dom.audio.currentTime - message.time_s) > LIVE_RESYNC_S) {
-      dom.audio.currentTime = message.time_s;
-    }
   }
 }
 
@@ -557,8 +559,20 @@ function connectLive(url) {
         const http = new URL(url);
         http.protocol = http.protocol === 'wss:' ? 'https:' : 'http:';
         live.audioUrl = new URL(message.audio, http).href;
-        dom.audio.playbackRate = message.speed || 1;
-        setAudio(live.audioUrl, live.audioUrl);
+        // Played from memory, so that it can be seeked to the pose times (the server answers
+        // no byte ranges).
+        fetch(live.audioUrl)
+          .then((response) => {
+            if (!response.ok) throw new Error(`${live.audioUrl}: HTTP ${response.status}`);
+            return response.blob();
+          })
+          .then((blob) => {
+            setAudio(URL.createObjectURL(blob), live.audioUrl);
+            dom.audio.defaultPlaybackRate = message.speed || 1;
+            dom.audio.playbackRate = message.speed || 1;
+            dom.audio.addEventListener('loadedmetadata', () => { live.audioReady = true; }, { once: true });
+          })
+          .catch((error) => setStatus(`Live: ${error.message}`, true));
       }
     } else if (message.type === 'pose') {
       applyLivePose(message);
@@ -573,7 +587,7 @@ function connectLive(url) {
     if (!live.ended) setStatus(`Live: ${url} closed`, true);
   });
   socket.addEventListener('error', () => setStatus(`Live: cannot connect to ${url}`, true));
-  document.addEventListener('click', () => { if (live.audioUrl) dom.audio.play().catch(() => {}); });
+  document.addEventListener('click', () => { if (live.audioReady) dom.audio.play().catch(() => {}); });
 }
 
 window.headmotionViewer.live = {
