@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "headmotion/motion/export.h"
+#include "headmotion/motion/import.h"
 #include "live/receivers.h"
 #include "support/test_support.h"
 
@@ -64,6 +65,35 @@ TEST(PlayCli, StreamsToUdpAndJsonlFile) {
   EXPECT_EQ(Lines(text), 30);
   EXPECT_NEAR(nlohmann::json::parse(text.substr(0, text.find('\n'))).at("yaw_deg").get<double>(),
               0.0, 1e-9);
+}
+
+// A real capture (BEAT2 SMPL-X, 1906 frames at 30 fps) played 100 times faster: every frame
+// reaches the receiver as the head track `import` reads, in order.
+TEST(PlayCli, RealCaptureReachesVmcReceiverFrameByFrame) {
+  if (!testing::HaveShared()) GTEST_SKIP() << "no shared data";
+  const std::string take = testing::SharedPath("corpus/beat2/2_scott_0_1_1.npz");
+  const std::filesystem::path dir = TempDir();
+  const std::string csv = (dir / "take.csv").string();
+  ASSERT_EQ(RunCli({"import", take, "-o", csv}).exit_code, 0);
+  Result<motion::HeadTrack> track = motion::ImportHeadTrack(csv, motion::ImportOptions{});
+  ASSERT_TRUE(track);
+  UdpReceiver receiver;
+  const std::string url = "vmc://127.0.0.1:" + std::to_string(receiver.port());
+  CommandResult r = RunCli({"play", take, "--speed", "100", "--send", url});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto datagrams = receiver.ReceiveAll(1000, 300, 4000);
+  ASSERT_EQ(static_cast<int64_t>(datagrams.size()), track->size());
+  double worst = 0.0;
+  for (size_t i = 0; i < datagrams.size(); ++i) {
+    auto packet = testing::ParseOsc(datagrams[i]);
+    ASSERT_TRUE(packet);
+    const testing::OscMessage* head = packet->Find("/VMC/Ext/Bone/Pos");
+    ASSERT_NE(head, nullptr);
+    // Back from Unity's frame: (qx, qy, qz, qw) = (x, -y, -z, w).
+    const Eigen::Quaterniond sent(head->f(7), head->f(4), -head->f(5), -head->f(6));
+    worst = std::max(worst, sent.angularDistance(track->rotations[i]));
+  }
+  EXPECT_LT(worst, 1e-6);  // float32 on the wire
 }
 
 TEST(PlayCli, WithoutSendWritesJsonLinesToStdout) {
