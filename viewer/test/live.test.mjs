@@ -16,41 +16,15 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 import { startServer } from '../serve.mjs';
+import { argValue, check, failures, requireBrowser } from './harness.mjs';
 
-const SKIP = 77;
 const here = path.dirname(fileURLToPath(import.meta.url));
 const repoRoot = path.resolve(here, '..', '..');
 const viewerDir = path.join(repoRoot, 'viewer');
-const argValue = (name, fallback) => {
-  const i = process.argv.indexOf(name);
-  return i >= 0 && i + 1 < process.argv.length ? process.argv[i + 1] : fallback;
-};
 const cli = path.resolve(argValue('--cli', path.join(repoRoot, 'build/release/apps/headmotion/headmotion')));
 const outDir = path.resolve(argValue('--out', path.join(repoRoot, 'build/viewer-live-test')));
 const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
-
-function skip(reason) {
-  console.log(`SKIP: ${reason}`);
-  process.exit(SKIP);
-}
-let failures = 0;
-function check(condition, message) {
-  if (condition) return;
-  failures += 1;
-  console.error(`FAIL: ${message}`);
-}
-
-if (!fs.existsSync(chromiumPath)) skip(`${chromiumPath} not found (apt-get install chromium)`);
-for (const module of ['three', 'playwright-core']) {
-  if (!fs.existsSync(path.join(viewerDir, 'node_modules', module, 'package.json'))) {
-    skip(`viewer/node_modules/${module} missing (npm ci --prefix viewer)`);
-  }
-}
-if (!fs.existsSync(cli)) {
-  console.error(`FAIL: headmotion CLI not found at ${cli}`);
-  process.exit(1);
-}
-const { chromium } = await import(path.join(viewerDir, 'node_modules', 'playwright-core', 'index.mjs'));
+const chromium = await requireBrowser({ viewerDir, chromiumPath, cli });
 
 // A 4 s track at 30 fps: yaw = 25 sin(2 pi t / 2) degrees, nothing else.
 const FPS = 30;
@@ -140,5 +114,5 @@ try {
 const { code } = await exited;
 check(code === 0, `play exit ${code}: ${playErr}`);
 check(/clients 1/.test(playErr), `play counts: ${playErr}`);
-console.log(failures ? `${failures} failure(s)` : 'viewer live mode: ok');
-process.exit(failures ? 1 : 0);
+console.log(failures() ? `${failures()} failure(s)` : 'viewer live mode: ok');
+process.exit(failures() ? 1 : 0);

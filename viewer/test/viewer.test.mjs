@@ -15,16 +15,11 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 import { startServer } from '../serve.mjs';
+import { argValue, check, failures, requireBrowser, skip } from './harness.mjs';
 
-const SKIP = 77;
 const here = path.dirname(fileURLToPath(import.meta.url));
 const repoRoot = path.resolve(here, '..', '..');
 const viewerDir = path.join(repoRoot, 'viewer');
-
-function argValue(name, fallback) {
-  const i = process.argv.indexOf(name);
-  return i >= 0 && i + 1 < process.argv.length ? process.argv[i + 1] : fallback;
-}
 
 const cli = path.resolve(argValue('--cli', path.join(repoRoot, 'build/release/apps/headmotion/headmotion')));
 const outDir = path.resolve(argValue('--out', path.join(repoRoot, 'build/viewer-test')));
@@ -38,33 +33,15 @@ const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
 const SEEK_TOLERANCE_DEG = 0.01;
 const PLAYBACK_TOLERANCE_DEG = 0.05;
 
-function skip(reason) {
-  console.log(`SKIP: ${reason}`);
-  process.exit(SKIP);
-}
-
-let failures = 0;
-function check(condition, message) {
-  if (condition) return;
-  failures += 1;
-  console.error(`FAIL: ${message}`);
-}
-
 // ---------------------------------------------------------------------------------------------
 // Prerequisites.
 
-if (!fs.existsSync(chromiumPath)) skip(`${chromiumPath} not found (apt-get install chromium)`);
-for (const module of ['three', 'playwright-core']) {
-  if (!fs.existsSync(path.join(viewerDir, 'node_modules', module, 'package.json'))) {
-    skip(`viewer/node_modules/${module} missing (npm ci --prefix viewer)`);
-  }
-}
-if (!fs.existsSync(audioPath)) skip(`${audioPath} not found (apt-get install pocketsphinx-testdata)`);
-if (!fs.existsSync(cli)) {
-  console.error(`FAIL: headmotion CLI not found at ${cli}`);
-  process.exit(1);
-}
-const { chromium } = await import(path.join(viewerDir, 'node_modules', 'playwright-core', 'index.mjs'));
+const chromium = await requireBrowser({
+  viewerDir, chromiumPath, cli,
+  extra: () => {
+    if (!fs.existsSync(audioPath)) skip(`${audioPath} not found (apt-get install pocketsphinx-testdata)`);
+  },
+});
 
 // ---------------------------------------------------------------------------------------------
 // Motion files and the reference rotation.
@@ -325,8 +302,8 @@ try {
 for (const shot of screenshots) console.log(`screenshot: ${shot}`);
 console.log(`browser checks took ${((Date.now() - began) / 1000).toFixed(1)} s`);
 fs.rmSync(dataDir, { recursive: true, force: true });
-if (failures > 0) {
-  console.error(`${failures} check(s) failed`);
+if (failures() > 0) {
+  console.error(`${failures()} check(s) failed`);
   process.exit(1);
 }
 console.log('viewer test passed');
