@@ -126,9 +126,9 @@ HM_REGISTER_COMMAND(play, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   sub->add_option("--send", args->send,
                   "Receiver URL, repeatable: vmc://HOST[:39539], osc://HOST[:9000][?position="
                   "ADDR&rotation=ADDR&quaternion=ADDR], opentrack://HOST[:4242], livelink://HOST"
-                  "[:11111][?subject=NAME&device=ID&fps=N], ws://HOST:PORT (a server bound to "
-                  "HOST exactly: ws://127.0.0.1:8765 is reachable from this machine only; port 0 "
-                  "picks a free one), jsonl:- or jsonl:FILE. Default: jsonl:- (stdout)")
+                  "[:11111][?subject=NAME&device=ID&fps=N], ws://[HOST]:PORT (a server bound to "
+                  "HOST exactly, 127.0.0.1 when none is given: ws://:8765 is reachable from this "
+                  "machine only; port 0 picks a free one), jsonl:- or jsonl:FILE. Default: jsonl:- (stdout)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sub->footer(

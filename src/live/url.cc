@@ -118,6 +118,8 @@ Result<SenderUrl> ParseSenderUrl(const std::string& text) {
   } else {
     url.host = rest;
   }
+  // A server with no host named binds the loopback interface only.
+  if (url.host.empty() && url.scheme == Scheme::kWebSocket) url.host = "127.0.0.1";
   if (url.host.empty()) {
     return UrlError(text, "no host (e.g. " + std::string(info->name) + "://127.0.0.1" +
                               (info->default_port ? "" : ":PORT") + ")");

@@ -30,6 +30,9 @@ TEST(SenderUrl, HostPortQueryAndIpv6) {
   ASSERT_TRUE(v6);
   EXPECT_EQ(v6->host, "::1");
   EXPECT_EQ(v6->port, 8765);
+  Result<SenderUrl> local = ParseSenderUrl("ws://:8765");  // No host: loopback only.
+  ASSERT_TRUE(local);
+  EXPECT_EQ(local->host, "127.0.0.1");
   Result<SenderUrl> any = ParseSenderUrl("ws://127.0.0.1:0");
   ASSERT_TRUE(any);
   EXPECT_EQ(any->port, 0);

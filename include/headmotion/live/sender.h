@@ -14,8 +14,8 @@
 //   opentrack://HOST[:PORT]    opentrack "UDP over network" input (default port 4242)
 //   livelink://HOST[:PORT][?subject=NAME&device=ID&fps=N]
 //                              Unreal Live Link Face packets (default port 11111)
-//   ws://HOST:PORT             a WebSocket server on HOST (port 0: any free port), sending
-//                              each pose as JSON, serving the audio at /audio
+//   ws://[HOST]:PORT           a WebSocket server on HOST (none: 127.0.0.1; port 0: any free
+//                              port), sending each pose as JSON, serving the audio at /audio
 // Servers bind exactly the host given (127.0.0.1 for a local viewer); UDP senders send to it.
 // Opening checks everything that can be checked before playing: syntax, scheme, port range,
 // that the host resolves and that a server's port is free.
