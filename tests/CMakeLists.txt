@@ -11,7 +11,8 @@ target_compile_definitions(headmotion_test_support PRIVATE
 
 # Every <stage>/*_test.cc becomes one test executable linked against that stage alone (and the
 # stages it depends on), so that a test reaching into a later stage fails to link.
-foreach(stage core archive audio pitch prosody motion corpus database synthesis render evaluation)
+foreach(stage core archive audio pitch prosody motion corpus database synthesis render evaluation
+        live)
   file(GLOB stage_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*_test.cc)
   foreach(test_source ${stage_tests})
     get_filename_component(test_name ${test_source} NAME_WE)
@@ -53,5 +54,15 @@ if(HEADMOTION_NODE)
 else()
   add_test(NAME viewer_e2e COMMAND sh -c "echo 'SKIP: node not found'; exit 77")
 endif()
+# The viewer's live mode against `headmotion play --send ws://` (viewer/test/live.test.mjs).
+if(HEADMOTION_NODE)
+  add_test(NAME viewer_live_e2e
+           COMMAND ${HEADMOTION_NODE} ${PROJECT_SOURCE_DIR}/viewer/test/live.test.mjs
+                   --cli $<TARGET_FILE:headmotion_cli> --out ${CMAKE_CURRENT_BINARY_DIR}/viewer-live)
+else()
+  add_test(NAME viewer_live_e2e COMMAND sh -c "echo 'SKIP: node not found'; exit 77")
+endif()
+set_tests_properties(viewer_live_e2e PROPERTIES LABELS viewer SKIP_RETURN_CODE 77 TIMEOUT 120
+                     RESOURCE_LOCK viewer_browser)
 set_tests_properties(viewer_e2e PROPERTIES LABELS viewer SKIP_RETURN_CODE 77 TIMEOUT 300
                      RESOURCE_LOCK viewer_browser)
