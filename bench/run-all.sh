@@ -6,6 +6,8 @@ b="$root/build/release/bench"
 echo "== pitch accuracy on FDA-UE (with Praat as peer)"; "$b/pitch_accuracy" --praat
 echo "== agreement with Praat on LibriVox"; "$b/pitch_agreement"
 echo "== agreement with Praat on LibriVox, single pass"; "$b/pitch_agreement" --single-pass
+echo "== streamed tracker against the whole file, by lag"; "$b/pitch_stream_agreement"
+echo "== streamed tracker, CPU per second of audio, one core"; taskset -c 0 "$b/pitch_stream_bench"
 echo "== frame autocorrelation by route and kernel"; "$b/autocorrelation_bench"
 echo "== speed against Praat"; "$root/bench/pitch_speed.sh"
 echo "== ball-head renderer, one core"; taskset -c 0 "$b/render_bench"

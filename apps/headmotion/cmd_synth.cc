@@ -182,6 +182,13 @@ int Run(const SynthArgs& args) {
     options.index = &*index;
   }
 
+  // A pipe or device is read once into a temporary file (before the jobs, so that variants of
+  // one piped input share it); errors name the argument.
+  std::map<std::string, Result<ReadableInput>> inputs;
+  for (const Job& j : *jobs) {
+    if (inputs.count(j.audio) == 0) inputs.emplace(j.audio, cli::OpenAudioArgument(j.audio));
+  }
+
   std::vector<std::optional<Error>> errors(jobs->size());
   std::vector<std::vector<std::string>> warnings(jobs->size());
   const bool terminal = isatty(STDERR_FILENO) != 0 && !args.quiet && batch;
@@ -189,11 +196,10 @@ int Run(const SynthArgs& args) {
   ParallelFor(
       jobs->size(), args.jobs,
       [&](size_t i) {
-        Job job = (*jobs)[i];
+        const Job& job = (*jobs)[i];
         synthesis::SynthesisParams p = params;
         p.output.seed = job.seed;
-        // A pipe or device is read once into a temporary file; errors name the argument.
-        Result<ReadableInput> audio = cli::OpenAudioArgument(job.audio);
+        const Result<ReadableInput>& audio = inputs.at(job.audio);
         if (!audio) {
           errors[i] = audio.error();
           return;

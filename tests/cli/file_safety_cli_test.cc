@@ -206,6 +206,15 @@ TEST_F(FileSafetyCliTest, PipesAndStandardInputWorkAsAudio) {
     CommandResult s = testing::RunCliWithInput({"synth", "/dev/stdin", "-o", b}, wav_);
     ASSERT_EQ(s.exit_code, 0) << s.err;
     EXPECT_EQ(ReadFile(a), ReadFile(b));
+    // Variants of one piped input read the pipe once and share it.
+    const fs::path variants = dir_ / "variants";
+    CommandResult v = testing::RunCliWithInput(
+        {"synth", "/dev/stdin", "--variants", "2", "--format", "csv", "-o", variants.string(),
+         "--quiet"},
+        wav_);
+    ASSERT_EQ(v.exit_code, 0) << v.err;
+    EXPECT_EQ(ReadFile(variants / "stdin-1.csv"), ReadFile(a));
+    EXPECT_TRUE(fs::exists(variants / "stdin-2.csv"));
   }
   // Not audio through a pipe: named by the argument, not by the temporary copy.
   const fs::path text = dir_ / "t.txt";
