@@ -218,34 +218,20 @@ Result<std::string> ReadFileBytes(const std::string& path, uint64_t limit) {
     close(fd);
     return UnreadableError(path, EISDIR);
   }
-  const std::string limit_text = FormatByteSize(limit);
   if (S_ISREG(st.st_mode) && static_cast<uint64_t>(st.st_size) > limit) {
     close(fd);
     return MakeError(ErrorCode::kData, path, "",
                      "is " + FormatByteSize(static_cast<uint64_t>(st.st_size)) +
-                         ", over the limit of " + limit_text + " for an input file");
+                         ", over the limit of " + FormatByteSize(limit) + " for an input file");
   }
   std::string bytes;
   if (S_ISREG(st.st_mode)) bytes.reserve(static_cast<size_t>(st.st_size));
-  char buffer[1 << 16];
-  while (true) {
-    const ssize_t n = read(fd, buffer, sizeof buffer);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int e = errno;
-      close(fd);
-      return MakeError(ErrorCode::kIo, path, "", std::string("read failed: ") + std::strerror(e));
-    }
-    if (n == 0) break;
-    if (bytes.size() + static_cast<size_t>(n) > limit) {
-      close(fd);
-      return MakeError(ErrorCode::kData, path, "",
-                       "delivers more than the limit of " + limit_text +
-                           " for an input (a device or pipe without end?)");
-    }
-    bytes.append(buffer, static_cast<size_t>(n));
-  }
+  Status status = ReadBounded(fd, path, limit, [&](const char* data, size_t size) {
+    bytes.append(data, size);
+    return Status::Ok();
+  });
   close(fd);
+  if (!status) return status.error();
   return bytes;
 }
 

@@ -154,6 +154,27 @@ Status CheckDistinctFiles(const std::vector<FileUse>& files) {
   return Status::Ok();
 }
 
+Status ReadBounded(int fd, const std::string& name, uint64_t limit,
+                   const std::function<Status(const char* data, size_t size)>& sink) {
+  char buffer[1 << 16];
+  uint64_t total = 0;
+  while (true) {
+    const ssize_t n = read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      return MakeError(ErrorCode::kIo, name, "", std::string("read failed: ") + std::strerror(errno));
+    }
+    if (n == 0) return Status::Ok();
+    total += static_cast<uint64_t>(n);
+    if (total > limit) {
+      return MakeError(ErrorCode::kData, name, "",
+                       "delivers more than the limit of " + FormatByteSize(limit) +
+                           " for an input (a device or pipe without end?)");
+    }
+    HM_RETURN_IF_ERROR(sink(buffer, static_cast<size_t>(n)));
+  }
+}
+
 Result<ReadableInput> ReadableInput::Open(const std::string& name, uint64_t limit) {
   ReadableInput input;
   input.name_ = name;
@@ -178,35 +199,18 @@ Result<ReadableInput> ReadableInput::Open(const std::string& name, uint64_t limi
                      "cannot copy the stream to " + spool + ": " + std::strerror(e));
   }
   input.path_ = spool;
-  char buffer[1 << 16];
-  uint64_t total = 0;
-  Status status = Status::Ok();
-  while (status) {
-    const ssize_t n = read(in, buffer, sizeof buffer);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      status = MakeError(ErrorCode::kIo, name, "", std::string("read failed: ") + std::strerror(errno));
-      break;
-    }
-    if (n == 0) break;
-    total += static_cast<uint64_t>(n);
-    if (total > limit) {
-      status = MakeError(ErrorCode::kData, name, "",
-                         "delivers more than the limit of " + FormatByteSize(limit) +
-                             " for an input (a device or pipe without end?)");
-      break;
-    }
-    for (ssize_t done = 0; done < n;) {
-      const ssize_t w = write(out, buffer + done, static_cast<size_t>(n - done));
+  Status status = ReadBounded(in, name, limit, [&](const char* data, size_t size) -> Status {
+    for (size_t done = 0; done < size;) {
+      const ssize_t w = write(out, data + done, size - done);
       if (w < 0 && errno == EINTR) continue;
       if (w < 0) {
-        status = MakeError(ErrorCode::kIo, name, "",
-                           "cannot copy the stream to " + spool + ": " + std::strerror(errno));
-        break;
+        return MakeError(ErrorCode::kIo, name, "",
+                         "cannot copy the stream to " + spool + ": " + std::strerror(errno));
       }
-      done += w;
+      done += static_cast<size_t>(w);
     }
-  }
+    return Status::Ok();
+  });
   close(in);
   if (close(out) != 0 && status) {
     status = MakeError(ErrorCode::kIo, name, "", "cannot copy the stream to " + spool);

@@ -21,6 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::CommandResult;
+using testing::HiddenFiles;
 using testing::ReadFile;
 using testing::RunCli;
 using testing::TempDir;
@@ -36,14 +37,6 @@ void ExpectOneErrorLine(const CommandResult& r, const std::string& needle) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_EQ(r.err.back(), '\n');
   EXPECT_NE(r.err.find(needle), std::string::npos) << "expected '" << needle << "' in " << r.err;
-}
-
-std::vector<std::string> HiddenFiles(const fs::path& dir) {
-  std::vector<std::string> hidden;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.path().filename().string().front() == '.') hidden.push_back(e.path().string());
-  }
-  return hidden;
 }
 
 class FileSafetyCliTest : public ::testing::Test {

@@ -18,18 +18,10 @@ namespace headmotion {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::HiddenFiles;
 using testing::ReadFile;
 using testing::TempDir;
 using testing::WriteFile;
-
-// Every file in `dir` whose name starts with '.': the temporaries a write leaves behind.
-std::vector<std::string> HiddenFiles(const fs::path& dir) {
-  std::vector<std::string> hidden;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.path().filename().string().front() == '.') hidden.push_back(e.path().string());
-  }
-  return hidden;
-}
 
 TEST(AtomicFileTest, WritesANewFileAndLeavesNoTemporary) {
   const fs::path dir = TempDir();

@@ -36,6 +36,14 @@ std::string ReadFile(const fs::path& path) {
   return ss.str();
 }
 
+std::vector<std::string> HiddenFiles(const fs::path& dir) {
+  std::vector<std::string> hidden;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().filename().string().front() == '.') hidden.push_back(e.path().string());
+  }
+  return hidden;
+}
+
 void WriteFile(const fs::path& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));

@@ -31,6 +31,8 @@ CommandResult RunCliWithInput(const std::vector<std::string>& args, const std::s
 std::string CliPath();
 
 std::string ReadFile(const std::filesystem::path& path);
+// Every file in `dir` whose name starts with '.': the temporaries a write leaves behind.
+std::vector<std::string> HiddenFiles(const std::filesystem::path& dir);
 void WriteFile(const std::filesystem::path& path, const std::string& bytes);
 
 }  // namespace headmotion::testing

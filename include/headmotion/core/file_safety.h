@@ -21,6 +21,7 @@
 #include <sys/types.h>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,6 +37,12 @@ inline constexpr uint64_t kMaxInputBytes = uint64_t{1} << 30;  // 1 GiB
 // The most audio a pipe or device may deliver (bytes), spooled to a temporary file: three
 // hours of 48 kHz 32-bit float stereo audio, with room to spare.
 inline constexpr uint64_t kMaxAudioStreamBytes = uint64_t{16} << 30;  // 16 GiB
+
+// Reads `fd` to its end in blocks, handing each to `sink`. Fails, naming `name`, on a read
+// error, when more than `limit` bytes arrive ("a device or pipe without end?"), or with the
+// first error `sink` returns. The one read loop of ReadFileBytes and ReadableInput.
+Status ReadBounded(int fd, const std::string& name, uint64_t limit,
+                   const std::function<Status(const char* data, size_t size)>& sink);
 
 // One file a run reads or writes. `role` names it in errors ("the audio", "--explain").
 struct FileUse {
