@@ -69,7 +69,13 @@ std::atomic<pid_t> g_children[kChildSlots];
 extern "C" void OnInterrupt(int signal_number) {
   for (std::atomic<pid_t>& child : g_children) {
     const pid_t pid = child.load();
-    if (pid > 0) kill(pid, SIGKILL);
+    if (pid > 0) {
+      kill(pid, SIGKILL);
+      // Reaped before the unlinks below: a child inside open(O_CREAT) finishes that call
+      // before SIGKILL lands, and would otherwise recreate a temporary just removed.
+      while (waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
+      }
+    }
   }
   for (PathSlot& slot : g_paths) {
     if (slot.state.load() == 2) unlink(slot.path.data());
