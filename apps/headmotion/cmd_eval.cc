@@ -24,6 +24,7 @@ struct EvalArgs {
   int seeds = 3;
   int jobs = 0;
   std::vector<std::string> synthesis_params;
+  double live_lookahead_s = synthesis::LiveParams{}.lookahead_s;
   bool quiet = false;
 };
 
@@ -56,6 +57,10 @@ int Run(const EvalArgs& args) {
   evaluation::EvalParams params;
   params.seeds = args.seeds;
   params.jobs = args.jobs;
+  params.live.lookahead_s = args.live_lookahead_s;
+  if (Status valid = params.live.Validate(); !valid) {
+    return cli::ReportError(valid.error().InFile("--live-lookahead"));
+  }
   for (const std::string& assignment : args.synthesis_params) {
     Status set = evaluation::SetSynthesisParam(&params.synthesis, assignment);
     if (!set) return cli::ReportError(set.error());
@@ -102,6 +107,9 @@ HM_REGISTER_COMMAND(eval, [](CLI::App& app) -> headmotion::cli::CommandRunner {
                   "Write every system's motion as head-track CSV to DIR/<take>/<system>.csv");
   sub->add_option("--synthesis-param", args->synthesis_params,
                   "Override a synthesis default, NAME=VALUE (e.g. match.phrases=0); repeatable");
+  sub->add_option("--live-lookahead", args->live_lookahead_s,
+                  "Lookahead of the system headmotion-live (s)")
+      ->check(cli::Number(0.0, 2.0));
   sub->add_option("-j,--jobs", args->jobs, "Threads over held-out takes (0 = one per core)")
       ->check(headmotion::cli::WholeNumber(0, 4096));
   sub->add_option("-o,--output", args->output, "Report folder")->required();

@@ -15,6 +15,7 @@
 #include "headmotion/database/build.h"
 #include "headmotion/motion/formats/head_track_csv/head_track_csv.h"
 #include "headmotion/synthesis/matching.h"
+#include "headmotion/synthesis/stream.h"
 #include "headmotion/synthesis/synthesize.h"
 
 namespace headmotion::evaluation {
@@ -32,6 +33,7 @@ enum System : size_t {
   kHeadmotion,
   kGreedy,
   kNoStage1,
+  kLive,
   kSystemCount
 };
 
@@ -346,6 +348,7 @@ struct TakeContext {
   const EvalParams* params = nullptr;
   const database::Database* db = nullptr;
   const synthesis::InputAnalysis* input = nullptr;
+  const audio::Signal* audio = nullptr;  // The held-out take's speech, for the live system.
   std::vector<const AngleSeries*> train_angles = {};
   NoiseModel noise = {};
   AngleSeries real = {};
@@ -353,6 +356,28 @@ struct TakeContext {
   int64_t frames = 0;
   double t0 = 0.0;  // The timeline's start on the take's audio (s).
 };
+
+// The streaming synthesiser on a recording, fed in chunks of 10 ms as a microphone would.
+Result<motion::HeadTrack> LiveMotion(const audio::Signal& signal, const database::Database& db,
+                                     const synthesis::SynthesisParams& params,
+                                     const synthesis::LiveParams& live,
+                                     synthesis::Explanation& explanation) {
+  Result<synthesis::StreamSynthesizer> stream =
+      synthesis::StreamSynthesizer::Create(db, signal.sample_rate, params, live);
+  if (!stream) return stream.error().InFile(signal.source.path);
+  stream->LogChoices(&explanation.segments);
+  const auto chunk = static_cast<size_t>(std::max(1.0, std::round(signal.sample_rate / 100.0)));
+  std::vector<synthesis::StreamPose> poses;
+  for (size_t at = 0; at < signal.samples.size(); at += chunk) {
+    const size_t count = std::min(chunk, signal.samples.size() - at);
+    Status pushed = stream->Push(std::span<const float>(signal.samples.data() + at, count));
+    if (!pushed) return pushed.error().InFile(signal.source.path);
+    stream->Pull(poses);
+  }
+  HM_RETURN_IF_ERROR(stream->Finish());
+  stream->Pull(poses);
+  return synthesis::PosesToTrack(poses, params.output.fps, params.output.translation);
+}
 
 // Run `k` of system `s`.
 Result<SystemRun> RunSystem(const TakeContext& c, size_t s, int k) {
@@ -385,6 +410,20 @@ Result<SystemRun> RunSystem(const TakeContext& c, size_t s, int k) {
       run.series = ProceduralMotion(c.speech.intensity_db, params.fps, c.t0, c.noise.std_rad,
                                     params.procedural, seed);
       break;
+    case kLive: {
+      synthesis::SynthesisParams sp = params.synthesis;
+      sp.output.fps = params.fps;
+      sp.output.translation = false;
+      sp.output.seed = static_cast<uint64_t>(k);
+      synthesis::Explanation ex;
+      Result<motion::HeadTrack> m = LiveMotion(*c.audio, *c.db, sp, params.live, ex);
+      if (!m) return m.error();
+      run.explanation = std::move(ex);
+      Result<AngleSeries> a = EvalAngles(*m, c.t0, params.fps, n);
+      if (!a) return a.error();
+      run.series = std::move(*a);
+      break;
+    }
     default: {
       synthesis::SynthesisParams sp = params.synthesis;
       sp.output.fps = params.fps;
@@ -516,6 +555,9 @@ Result<TakeEvaluation> EvaluateTake(const corpus::Take& held,
   Result<synthesis::InputAnalysis> input = synthesis::AnalyzeInputPitch(analysed.pitch, *db);
   if (!input) return input.error();
   c.input = &*input;
+  Result<audio::Signal> audio = audio::DecodeMono(held.audio_path);
+  if (!audio) return audio.error();
+  c.audio = &*audio;
 
   const int seeds = std::max(1, params.seeds);
   std::vector<std::vector<SystemRun>> runs(kSystemCount);
@@ -565,7 +607,8 @@ const std::vector<std::string>& SystemNames() {
                                                  "procedural",
                                                  "headmotion",
                                                  "headmotion-greedy",
-                                                 "headmotion-no-stage1"};
+                                                 "headmotion-no-stage1",
+                                                 "headmotion-live"};
   HM_ASSERT(names.size() == kSystemCount);
   return names;
 }

@@ -233,6 +233,7 @@ std::string Reading(const EvalReport& report) {
       << F3(SummaryMean(report, index("procedural"), "coupling_gain_pooled")) << ", no stage 1 "
       << F3(SummaryMean(report, index("headmotion-no-stage1"), "coupling_gain_pooled"))
       << ", greedy " << F3(SummaryMean(report, index("headmotion-greedy"), "coupling_gain_pooled"))
+      << ", live " << F3(SummaryMean(report, index("headmotion-live"), "coupling_gain_pooled"))
       << ").\n";
   const double beat_real = SummaryMean(report, index("real"), "beat_consistency");
   const double beat_null = SummaryMean(report, index("real"), "beat_consistency_null");

@@ -101,83 +101,103 @@ int64_t RecordedRun(const database::Database& db, int64_t take, int64_t frame, i
   return n;
 }
 
+IdleSway::IdleSway(const database::Database& db, const JoinParams& params, uint64_t seed)
+    : db_(&db),
+      params_(params),
+      rng_(seed ^ 0x1d1e5a7f00d5eedULL),
+      step_(db.build().params.pitch.time_step_s),
+      piece_(FramesOf(params.idle_piece_s, step_)),
+      exhausted_(params.idle_amplitude == 0.0) {}
+
+bool IdleSway::NextPiece() {
+  const database::Database& db = *db_;
+  const double sigma = params_.idle_sigma_s / step_;
+  const auto pad = static_cast<int64_t>(std::ceil(3.0 * sigma));
+  // A stretch of recorded motion without gaps; shorter pieces when none is found.
+  int64_t take = -1, start = 0;
+  for (int64_t len = piece_; len >= 8 && take < 0; len /= 2) {
+    for (int attempt = 0; attempt < 32 && take < 0; ++attempt) {
+      const auto t = static_cast<int64_t>(rng_.Below(db.take_count()));
+      const database::TakeInfo& info = db.take(static_cast<size_t>(t));
+      if (info.frame_count < len) continue;
+      const auto s =
+          static_cast<int64_t>(rng_.Below(static_cast<uint64_t>(info.frame_count - len + 1)));
+      bool complete = true;
+      for (int64_t i = s; i < s + len && complete; ++i) {
+        complete = db.has_motion(static_cast<size_t>(t), i);
+      }
+      if (complete) {
+        take = t;
+        start = s;
+        piece_ = len;
+      }
+    }
+  }
+  if (take < 0) return false;  // No motion to sway with: the head stays neutral.
+  const database::TakeInfo& info = db.take(static_cast<size_t>(take));
+  const Eigen::Quaterniond neutral = info.neutral.rotation.cast<double>();
+  const Eigen::Vector3d neutral_pos = info.neutral.translation.cast<double>();
+  phi_.clear();
+  pos_.clear();
+  // Padded by the filter's reach where the take has motion, so the ends are not flattened.
+  int64_t lo = start, hi = start + piece_;
+  while (lo > 0 && start - lo < pad && db.has_motion(static_cast<size_t>(take), lo - 1)) --lo;
+  while (hi < info.frame_count && hi - start - piece_ < pad &&
+         db.has_motion(static_cast<size_t>(take), hi)) {
+    ++hi;
+  }
+  for (int64_t i = lo; i < hi; ++i) {
+    const database::Pose p = db.pose(static_cast<size_t>(take), i);
+    phi_.push_back(RelativeTo(p.rotation.cast<double>(), neutral));
+    pos_.push_back(info.has_translation ? Eigen::Vector3d(p.translation.cast<double>() - neutral_pos)
+                                        : Eigen::Vector3d::Zero());
+  }
+  GaussianLowPass(phi_, sigma);
+  GaussianLowPass(pos_, sigma);
+  // Each piece starts where the previous one ended; the offset this needs fades out over
+  // half the piece, slowly enough to stay a sway.
+  offset_ = start - lo;
+  const Eigen::Vector3d p0 = params_.idle_amplitude * phi_[static_cast<size_t>(offset_)];
+  const Eigen::Vector3d x0 = params_.idle_amplitude * pos_[static_cast<size_t>(offset_)];
+  d_phi_ = started_ ? Eigen::Vector3d(last_phi_ - p0) : Eigen::Vector3d::Zero();
+  d_pos_ = started_ ? Eigen::Vector3d(last_pos_ - x0) : Eigen::Vector3d::Zero();
+  fade_ = std::max(1.0, 0.5 * static_cast<double>(piece_));
+  index_ = 0;
+  length_ = piece_;
+  return true;
+}
+
+void IdleSway::Next(Eigen::Vector3d& phi, Eigen::Vector3d& position) {
+  if (!exhausted_ && index_ >= length_) exhausted_ = !NextPiece();
+  if (exhausted_) {
+    phi.setZero();
+    position.setZero();
+    return;
+  }
+  const auto src = static_cast<size_t>(offset_ + index_);
+  const double g = RaisedCosineDecay(static_cast<double>(index_) / fade_);
+  phi = params_.idle_amplitude * phi_[src] + g * d_phi_;
+  position = params_.idle_amplitude * pos_[src] + g * d_pos_;
+  last_phi_ = phi;
+  last_pos_ = position;
+  started_ = true;
+  ++index_;
+}
+
+size_t IdleSway::memory_bytes() const {
+  return (phi_.capacity() + pos_.capacity()) * sizeof(Eigen::Vector3d);
+}
+
 MotionCurve IdleMotion(const database::Database& db, int64_t frames, double first_time_s,
                        const JoinParams& params, uint64_t seed) {
   MotionCurve curve;
   curve.step_s = db.build().params.pitch.time_step_s;
   curve.first_time_s = first_time_s;
   const auto n = static_cast<size_t>(std::max<int64_t>(frames, 0));
-  curve.phi.assign(n, Eigen::Vector3d::Zero());
-  curve.position.assign(n, Eigen::Vector3d::Zero());
-  if (n == 0 || params.idle_amplitude == 0.0) return curve;
-  const double step = curve.step_s;
-  const double sigma = params.idle_sigma_s / step;
-  const auto pad = static_cast<int64_t>(std::ceil(3.0 * sigma));
-  int64_t piece = FramesOf(params.idle_piece_s, step);
-  SplitMix64 rng(seed ^ 0x1d1e5a7f00d5eedULL);
-  std::vector<Eigen::Vector3d> phi, pos;
-  for (int64_t at = 0; at < static_cast<int64_t>(n);) {
-    // A stretch of recorded motion without gaps; shorter pieces when none is found.
-    int64_t take = -1, start = 0;
-    for (int64_t len = piece; len >= 8 && take < 0; len /= 2) {
-      for (int attempt = 0; attempt < 32 && take < 0; ++attempt) {
-        const auto t = static_cast<int64_t>(rng.Below(db.take_count()));
-        const database::TakeInfo& info = db.take(static_cast<size_t>(t));
-        if (info.frame_count < len) continue;
-        const auto s =
-            static_cast<int64_t>(rng.Below(static_cast<uint64_t>(info.frame_count - len + 1)));
-        bool complete = true;
-        for (int64_t i = s; i < s + len && complete; ++i) {
-          complete = db.has_motion(static_cast<size_t>(t), i);
-        }
-        if (complete) {
-          take = t;
-          start = s;
-          piece = len;
-        }
-      }
-    }
-    if (take < 0) break;  // No motion to sway with: the head stays neutral.
-    const database::TakeInfo& info = db.take(static_cast<size_t>(take));
-    const Eigen::Quaterniond neutral = info.neutral.rotation.cast<double>();
-    const Eigen::Vector3d neutral_pos = info.neutral.translation.cast<double>();
-    phi.clear();
-    pos.clear();
-    // Padded by the filter's reach where the take has motion, so the ends are not flattened.
-    int64_t lo = start, hi = start + piece;
-    while (lo > 0 && start - lo < pad && db.has_motion(static_cast<size_t>(take), lo - 1)) --lo;
-    while (hi < info.frame_count && hi - start - piece < pad &&
-           db.has_motion(static_cast<size_t>(take), hi)) {
-      ++hi;
-    }
-    for (int64_t i = lo; i < hi; ++i) {
-      const database::Pose p = db.pose(static_cast<size_t>(take), i);
-      phi.push_back(RelativeTo(p.rotation.cast<double>(), neutral));
-      pos.push_back(info.has_translation
-                        ? Eigen::Vector3d(p.translation.cast<double>() - neutral_pos)
-                        : Eigen::Vector3d::Zero());
-    }
-    GaussianLowPass(phi, sigma);
-    GaussianLowPass(pos, sigma);
-    // Each piece starts where the previous one ended; the offset this needs fades out over
-    // half the piece, slowly enough to stay a sway.
-    const Eigen::Vector3d p0 = params.idle_amplitude * phi[static_cast<size_t>(start - lo)];
-    const Eigen::Vector3d x0 = params.idle_amplitude * pos[static_cast<size_t>(start - lo)];
-    Eigen::Vector3d d_phi = Eigen::Vector3d::Zero(), d_pos = Eigen::Vector3d::Zero();
-    if (at > 0) {
-      d_phi = curve.phi[static_cast<size_t>(at - 1)] - p0;
-      d_pos = curve.position[static_cast<size_t>(at - 1)] - x0;
-    }
-    const double fade = std::max(1.0, 0.5 * static_cast<double>(piece));
-    for (int64_t i = 0; i < piece && at + i < static_cast<int64_t>(n); ++i) {
-      const auto k = static_cast<size_t>(at + i);
-      const auto src = static_cast<size_t>(start - lo + i);
-      const double g = RaisedCosineDecay(static_cast<double>(i) / fade);
-      curve.phi[k] = params.idle_amplitude * phi[src] + g * d_phi;
-      curve.position[k] = params.idle_amplitude * pos[src] + g * d_pos;
-    }
-    at += piece;
-  }
+  curve.phi.resize(n);
+  curve.position.resize(n);
+  IdleSway sway(db, params, seed);
+  for (size_t k = 0; k < n; ++k) sway.Next(curve.phi[k], curve.position[k]);
   return curve;
 }
 

@@ -24,6 +24,7 @@
 #include "headmotion/evaluation/baselines.h"
 #include "headmotion/evaluation/metrics.h"
 #include "headmotion/synthesis/params.h"
+#include "headmotion/synthesis/stream.h"
 
 namespace headmotion::evaluation {
 
@@ -45,6 +46,7 @@ struct EvalParams {
   ProceduralParams procedural;
   database::BuildParams build;
   synthesis::SynthesisParams synthesis;  // output.fps/seed/translation set per run.
+  synthesis::LiveParams live;            // Of the system headmotion-live.
 };
 
 struct EvalRequest {

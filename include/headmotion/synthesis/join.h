@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "headmotion/core/random.h"
 #include "headmotion/database/database.h"
 #include "headmotion/motion/head_track.h"
 #include "headmotion/synthesis/params.h"
@@ -59,8 +60,33 @@ MotionCurve SegmentMotion(const database::Database& db, int64_t segment, int64_t
 int64_t RecordedRun(const database::Database& db, int64_t take, int64_t frame, int direction,
                     int64_t limit);
 
-// `frames` of idle sway (deterministic for a seed): pieces of recorded database motion,
-// low-passed (Gaussian, idle_sigma_s), scaled by idle_amplitude and joined end to start.
+// Idle sway frame by frame, for as long as asked (memory: one piece): pieces of recorded
+// database motion of idle_piece_s, low-passed (Gaussian, idle_sigma_s), scaled by
+// idle_amplitude and joined end to start. Deterministic for a seed; zeros when the database
+// has no stretch of motion to sway with or idle_amplitude is 0.
+class IdleSway {
+ public:
+  IdleSway(const database::Database& db, const JoinParams& params, uint64_t seed);
+  void Next(Eigen::Vector3d& phi, Eigen::Vector3d& position);
+  size_t memory_bytes() const;
+
+ private:
+  bool NextPiece();
+  const database::Database* db_;
+  JoinParams params_;
+  SplitMix64 rng_;
+  double step_;
+  int64_t piece_;
+  bool exhausted_;
+  bool started_ = false;
+  std::vector<Eigen::Vector3d> phi_, pos_;  // The piece, low-passed, with its padding.
+  int64_t offset_ = 0, index_ = 0, length_ = 0;
+  double fade_ = 1.0;
+  Eigen::Vector3d d_phi_ = Eigen::Vector3d::Zero(), d_pos_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_phi_ = Eigen::Vector3d::Zero(), last_pos_ = Eigen::Vector3d::Zero();
+};
+
+// `frames` of IdleSway.
 MotionCurve IdleMotion(const database::Database& db, int64_t frames, double first_time_s,
                        const JoinParams& params, uint64_t seed);
 

@@ -47,6 +47,7 @@
 #include "headmotion/motion/head_track.h"
 #include "headmotion/pitch/stream.h"
 #include "headmotion/synthesis/params.h"
+#include "headmotion/synthesis/synthesize.h"
 
 namespace headmotion::synthesis {
 
@@ -103,6 +104,10 @@ class StreamSynthesizer {
   Status Finish();
   // Appends the poses that became final since the last call, in frame order.
   void Pull(std::vector<StreamPose>& out);
+  // From now on, every segment chosen is appended to `log` (nullptr: none, the default; a
+  // log grows with the stream). A choice's end_s is set when the next segment starts or the
+  // recording stops playing.
+  void LogChoices(std::vector<SegmentChoice>* log);
 
   double sample_rate() const;
   // The lookahead in effect (LiveParams::lookahead_s rounded to whole pitch frames) and the
