@@ -21,6 +21,7 @@
 #include <cstring>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "headmotion/audio/decode.h"
@@ -138,7 +139,7 @@ int main(int argc, char** argv) {
     const double cpu0 = CpuSeconds();
     std::printf("hour  memory_bytes  peak_rss_kb  cpu_ms_per_audio_s\n");
     while (streamed < hours * 3600.0) {
-      for (const std::vector<float>* part : {&speech->samples, &silence}) {
+      for (const std::vector<float>* part : {&std::as_const(speech->samples), &silence}) {
         for (size_t at = 0; at < part->size(); at += chunk) {
           const size_t n = std::min(chunk, part->size() - at);
           Status st = s->Push(std::span<const float>(part->data() + at, n));

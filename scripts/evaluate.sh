@@ -30,6 +30,17 @@ end=$(date +%s%N)
   --synthesis-param join.drift_time_s=0.8 --synthesis-param join.lead_in_s=0 \
   --synthesis-param join.lead_out_s=0
 
+# The live system's lookahead sweep: its coupling gain and seam jerk per lookahead.
+lookaheads="0.05 0.1 0.2 0.4"
+for la in $lookaheads; do
+  "$bin" eval "$manifest" --leave-one-out --seeds "$seeds" -q --live-lookahead "$la" \
+    -o "$work/live-$la"
+done
+# Summary mean of SYSTEM's METRIC in a report.json, to 3 decimals.
+metric() {
+  python3 -c 'import json,sys; v=json.load(open(sys.argv[1]))["summary"][sys.argv[2]][sys.argv[3]]["mean"]; print("null" if v is None else "%.3f" % v)' "$@"
+}
+
 # The report's text up to its figures (which stay in the report folder).
 body() { sed -n '/^## Speech-motion coupling/,/^## Figures/p' "$1" | sed '$d'; }
 tables() { sed -n '/^## Speech-motion coupling/,/^## Reading/p' "$1" | sed '$d' | sed 's/^## /### /'; }
@@ -56,5 +67,18 @@ tables() { sed -n '/^## Speech-motion coupling/,/^## Reading/p' "$1" | sed '$d' 
   echo "idle sway alone in pauses). The changes and their reasons: evaluation.md, \"Tuning\"."
   echo
   tables "$work/before/report.md"
+  echo
+  echo "## Live: the lookahead"
+  echo
+  echo "\`headmotion-live\` (the streaming synthesiser, docs/live.md) with each lookahead, the"
+  echo "same leave-one-out run (\`--live-lookahead S\`); batch \`headmotion\` and \`procedural\` of"
+  echo "the same runs for reference."
+  echo
+  echo "| lookahead (s) | live coupling_gain_pooled | live seam_jerk_p95_ratio | live hellinger_velocity | headmotion coupling_gain_pooled | procedural coupling_gain_pooled |"
+  echo "|---|---|---|---|---|---|"
+  for la in $lookaheads; do
+    r="$work/live-$la/report.json"
+    echo "| $la | $(metric "$r" headmotion-live coupling_gain_pooled) | $(metric "$r" headmotion-live seam_jerk_p95_ratio) | $(metric "$r" headmotion-live hellinger_velocity) | $(metric "$r" headmotion coupling_gain_pooled) | $(metric "$r" procedural coupling_gain_pooled) |"
+  done
 } > "$root/docs/evaluation-results.md"
 echo "wrote $root/docs/evaluation-results.md"
