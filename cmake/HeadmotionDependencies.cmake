@@ -23,6 +23,8 @@ find_path(OSCPACK_INCLUDE_DIR oscpack/osc/OscOutboundPacketStream.h REQUIRED)
 find_library(OSCPACK_LIBRARY oscpack REQUIRED)
 find_package(websocketpp REQUIRED)
 find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)
+# Microphone input of `headmotion live --mic` (portaudio19-dev, MIT): linked into the CLI only.
+pkg_check_modules(PORTAUDIO REQUIRED IMPORTED_TARGET portaudio-2.0)
 if(HEADMOTION_TESTS)
   find_package(GTest REQUIRED)
 endif()
