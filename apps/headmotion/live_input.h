@@ -1,0 +1,85 @@
+// The audio sources of `headmotion live`, behind one interface: raw PCM from a file
+// descriptor (standard input), an audio file decoded block by block (as fast as it decodes,
+// or paced at its own speed), and a microphone through PortAudio. Each hands out mono float
+// blocks (full scale 1) as they arrive; none of them waits by spinning.
+//
+//   InstallStopHandler();                      // SIGINT / SIGTERM end the reading
+//   Result<std::unique_ptr<LiveInput>> in = OpenPcm(STDIN_FILENO, "-", 16000,
+//   SampleFormat::kS16le); std::vector<float> block; for (;;) {
+//     Result<bool> more = (*in)->Read(block);
+//     if (!more) fail(more.error());
+//     if (!*more) break;                       // the end of the input, or a stop request
+//     use(block);
+//   }
+//   RestoreSignalHandlers();                   // the cleanup of temporaries, for the writes
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "headmotion/core/result.h"
+
+namespace headmotion::cli {
+
+class LiveInput {
+ public:
+  virtual ~LiveInput() = default;
+  // Samples per second of the blocks Read gives.
+  virtual double sample_rate() const = 0;
+  // The input as errors and messages name it ("-", the file, "microphone NAME").
+  virtual const std::string& name() const = 0;
+  // Replaces `block` with the samples that arrived next (at least one) and returns true;
+  // returns false at the end of the input or once a stop was requested (StopRequested).
+  // Blocks until samples arrive. Errors name the input.
+  virtual Result<bool> Read(std::vector<float>& block) = 0;
+  // What went wrong without ending the input (a partial sample at the end, audio the
+  // microphone lost), one line each; complete once Read has returned false.
+  virtual std::vector<std::string> warnings() const { return {}; }
+};
+
+enum class SampleFormat { kS16le, kF32le };
+
+// Raw mono PCM read from `fd` (standard input: "-") in blocks of 10 ms or whatever has
+// arrived: blocking reads, so that a stalled producer costs no CPU. A byte count that ends
+// inside a sample drops that sample, with a warning.
+Result<std::unique_ptr<LiveInput>> OpenPcm(int fd, const std::string& name, double sample_rate,
+                                           SampleFormat format);
+
+// An audio file (anything audio::MonoStream decodes), mixed to mono and resampled to
+// `sample_rate` (0: the file's own rate). Blocks come as fast as they decode, or with
+// `realtime` in 10 ms blocks, each when the time it ends has passed since the first Read
+// (slept for, as a microphone would deliver them).
+Result<std::unique_ptr<LiveInput>> OpenAudioFile(const std::string& path, double sample_rate,
+                                                 bool realtime);
+
+// A microphone: `device` is an input device's index or a part of its name (case-insensitive;
+// it must name one device), empty for the default input device; recorded in mono at
+// `sample_rate` (0: the device's default rate) in blocks of 10 ms. Fails with one line
+// beginning "no audio input device" where there is none.
+Result<std::unique_ptr<LiveInput>> OpenMicrophone(const std::string& device, double sample_rate);
+
+struct InputDevice {
+  int index = 0;
+  std::string name;
+  std::string host_api;  // "ALSA", "JACK Audio Connection Kit", ...
+  double default_rate_hz = 0.0;
+  int max_input_channels = 0;
+  bool is_default = false;
+};
+// The devices that can record (at least one input channel). Fails as OpenMicrophone does
+// where there is none.
+Result<std::vector<InputDevice>> ListInputDevices();
+
+// SIGINT and SIGTERM set the stop request instead of ending the process: a blocking Read
+// returns false at once (its wait also watches the request), the command finishes the stream
+// and writes its outputs. Installed without SA_RESTART, so that any other blocking call
+// returns EINTR. Signals ignored when the process started (nohup) stay ignored.
+void InstallStopHandler();
+// Puts back the handlers InstallStopHandler replaced (main's InstallInterruptCleanup, which
+// removes the temporaries of an output being written when the process is interrupted).
+void RestoreSignalHandlers();
+bool StopRequested();
+
+}  // namespace headmotion::cli
