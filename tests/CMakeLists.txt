@@ -31,6 +31,7 @@ set(cli_test_deps_import_cli_test headmotion::motion)
 set(cli_test_deps_blender_test headmotion::motion)
 set(cli_test_deps_synth_cli_test headmotion::database)
 set(cli_test_deps_play_cli_test headmotion::motion)
+set(cli_test_deps_live_cli_test headmotion::motion headmotion::audio)
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cc)
 foreach(test_source ${cli_tests})
   get_filename_component(test_name ${test_source} NAME_WE)
@@ -43,6 +44,7 @@ endforeach()
 # run can leave out this check of file compatibility (the exporters run under the sanitizers in
 # motion_export_test), which spends its minute and a half in Blender, not in headmotion.
 set_tests_properties(cli_blender_test PROPERTIES LABELS "cli;blender")
+set_tests_properties(cli_live_cli_test PROPERTIES LABELS "cli;live")
 
 # The browser viewer's end-to-end test (viewer/test/viewer.test.mjs): headless Chromium driven
 # by playwright-core (npm ci --prefix viewer, `make viewer-deps`). It exits 77, a skip, when the
