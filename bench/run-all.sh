@@ -8,6 +8,9 @@ echo "== agreement with Praat on LibriVox"; "$b/pitch_agreement"
 echo "== agreement with Praat on LibriVox, single pass"; "$b/pitch_agreement" --single-pass
 echo "== streamed tracker against the whole file, by lag"; "$b/pitch_stream_agreement"
 echo "== streamed tracker, CPU per second of audio, one core"; taskset -c 0 "$b/pitch_stream_bench"
+echo "== streaming synthesiser: latency and CPU at real-time pace, memory over three hours"
+"$b/live_latency"
+"$b/live_latency" --fast --lookahead 0.1 --hours 3
 echo "== frame autocorrelation by route and kernel"; "$b/autocorrelation_bench"
 echo "== speed against Praat"; "$root/bench/pitch_speed.sh"
 echo "== ball-head renderer, one core"; taskset -c 0 "$b/render_bench"
