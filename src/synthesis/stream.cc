@@ -122,9 +122,9 @@ class WindowCleaner {
 
   void Add(const pitch::PitchFrame& frame) { raw_.push_back(frame); }
 
-  // Cleans the window [first, newest] (first = newest frame index - (size - 1)) with `range`;
-  // returns false when the cleaning fails (it does not for valid frames).
-  bool Clean(const prosody::PitchRange& range, int64_t keep_after, bool at_end = false) {
+  // Cleans the window [first(), last()] with `range`, first dropping the frames before
+  // keep_after - back; at_end: the newest frame is the last of the stream.
+  void Clean(const prosody::PitchRange& range, int64_t keep_after, bool at_end = false) {
     // Drop frames no longer needed: everything before keep_after - back.
     while (static_cast<int64_t>(raw_.size()) > 0 && first_ < keep_after - back_) {
       raw_.pop_front();
@@ -142,12 +142,13 @@ class WindowCleaner {
     p.floor_hz = range.floor_hz;
     p.ceiling_hz = range.ceiling_hz;
     Result<prosody::CleanPitch> clean = prosody::CleanTrack(track, p);
-    if (!clean) return false;
-    clean_.resize(raw_.size());
+    clean_.assign(raw_.size(), CleanFrame{});
+    // The tracker's frames are finite and the range valid, so the cleaning does not fail;
+    // were it to, the window would count as unvoiced rather than stop the stream.
+    if (!clean) return;
     for (size_t i = 0; i < raw_.size(); ++i) {
       clean_[i] = {clean->f0_hz(static_cast<int64_t>(i)), clean->flags(static_cast<int64_t>(i))};
     }
-    return true;
   }
 
   int64_t first() const { return first_; }
@@ -299,7 +300,9 @@ struct StreamSynthesizer::State {
     lead_out = prosody::FramesOf(p.join.lead_out_s, step);
   }
 
-  // Analysis.
+  // Analysis: Ingest takes a pitch frame in; OnPitchFrame also finalises the frame the
+  // lookahead now allows.
+  void Ingest(const pitch::PitchFrame& f);
   void OnPitchFrame(const pitch::PitchFrame& f);
   void FinalizeFrame(int64_t j);
   void OnOnset(int64_t j);
@@ -376,15 +379,19 @@ struct StreamSynthesizer::State {
   int64_t samples = 0;
 };
 
-void StreamSynthesizer::State::OnPitchFrame(const pitch::PitchFrame& f) {
+void StreamSynthesizer::State::Ingest(const pitch::PitchFrame& f) {
   if (frames_in == 0) first_frame_s = f.time_s;
   if (f.f0_hz > 0.0) range.Add(f.f0_hz);
   if (frames_in % kRangeUpdateFrames == 0) range.Update();
   cleaner.Add(f);
   ++frames_in;
+}
+
+void StreamSynthesizer::State::OnPitchFrame(const pitch::PitchFrame& f) {
+  Ingest(f);
   const int64_t j = frames_in - 1 - lookahead;
   if (j < 0) return;
-  if (!cleaner.Clean(range.range(), j)) return;
+  cleaner.Clean(range.range(), j);
   FinalizeFrame(j);
 }
 
@@ -765,15 +772,10 @@ Status StreamSynthesizer::Finish() {
   s.scratch.clear();
   if (Status st = s.pitch.Finish(s.scratch); !st) return s.Fail(st.error());
   s.finished = true;
-  for (const pitch::PitchFrame& f : s.scratch) {
-    if (s.frames_in == 0) s.first_frame_s = f.time_s;
-    if (f.f0_hz > 0.0) s.range.Add(f.f0_hz);
-    if (s.frames_in % kRangeUpdateFrames == 0) s.range.Update();
-    s.cleaner.Add(f);
-    ++s.frames_in;
-  }
+  for (const pitch::PitchFrame& f : s.scratch) s.Ingest(f);
   // The rest is cleaned with the end of the track as the end of the window.
-  if (s.frames_final < s.frames_in && s.cleaner.Clean(s.range.range(), s.frames_final, true)) {
+  if (s.frames_final < s.frames_in) {
+    s.cleaner.Clean(s.range.range(), s.frames_final, true);
     for (int64_t j = s.frames_final; j < s.frames_in; ++j) s.FinalizeFrame(j);
   }
   s.EmitPoses(true);
