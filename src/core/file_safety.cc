@@ -67,7 +67,15 @@ PathSlot g_paths[kPathSlots];
 constexpr int kChildSlots = 16;
 std::atomic<pid_t> g_children[kChildSlots];
 
+// DeferInterrupts: how many are alive, and the signal that came meanwhile (0: none).
+std::atomic<int> g_defer{0};
+std::atomic<int> g_pending{0};
+
 extern "C" void OnInterrupt(int signal_number) {
+  if (g_defer.load() > 0) {
+    g_pending.store(signal_number);
+    return;
+  }
   for (std::atomic<pid_t>& child : g_children) {
     const pid_t pid = child.load();
     if (pid > 0) {
@@ -275,6 +283,15 @@ KillOnInterrupt::KillOnInterrupt(pid_t pid) {
 
 KillOnInterrupt::~KillOnInterrupt() {
   if (slot_ >= 0) g_children[slot_].store(0);
+}
+
+DeferInterrupts::DeferInterrupts() { g_defer.fetch_add(1); }
+
+DeferInterrupts::~DeferInterrupts() {
+  if (g_defer.fetch_sub(1) == 1) {
+    const int pending = g_pending.exchange(0);
+    if (pending != 0) OnInterrupt(pending);
+  }
 }
 
 void InstallInterruptCleanup() {

@@ -10,6 +10,7 @@
 
 #include <cerrno>
 #include <chrono>
+#include <optional>
 #include <cstdlib>
 #include <cstring>
 
@@ -88,6 +89,9 @@ Status Subprocess::Start(const std::string& executable, const std::vector<std::s
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   pid_t pid = -1;
+  // A SIGINT / SIGTERM between the start of the child and its registration below waits for
+  // the registration, so that the cleanup kills the child before removing its output.
+  std::optional<DeferInterrupts> hold(std::in_place);
   const int rc = posix_spawn(&pid, executable.c_str(), &actions, &attr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
@@ -103,6 +107,7 @@ Status Subprocess::Start(const std::string& executable, const std::vector<std::s
   // SIGINT / SIGTERM of this process end the child too: it runs in its own process group,
   // out of reach of a terminal's Ctrl-C, and would otherwise finish writing its output.
   kill_on_interrupt_ = std::make_unique<KillOnInterrupt>(pid);
+  hold.reset();
   input_fd_ = input[1];
   // Non-blocking, so that a child that stops reading is noticed by the timeout in Write.
   fcntl(input_fd_, F_SETFL, fcntl(input_fd_, F_GETFL) | O_NONBLOCK);

@@ -93,6 +93,19 @@ class KillOnInterrupt {
   int slot_ = -1;
 };
 
+// While one exists, SIGINT / SIGTERM are held back: the cleanup runs (and ends the process)
+// when the last one goes. For the moment between starting a child and registering it
+// (KillOnInterrupt), in which the cleanup could not kill it:
+//
+//   { DeferInterrupts hold;  posix_spawn(&pid, ...);  kill_on_interrupt.emplace(pid); }
+class DeferInterrupts {
+ public:
+  DeferInterrupts();
+  DeferInterrupts(const DeferInterrupts&) = delete;
+  DeferInterrupts& operator=(const DeferInterrupts&) = delete;
+  ~DeferInterrupts();
+};
+
 // Installs the SIGINT / SIGTERM handler that kills the registered children, removes the
 // registered temporaries and then ends the process by the same signal. Idempotent.
 void InstallInterruptCleanup();
