@@ -29,9 +29,12 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 int g_wake[2] = {-1, -1};
-constexpr int kStopSignals[] = {SIGINT, SIGTERM};
-struct sigaction g_previous[2];
-bool g_replaced[2] = {false, false};
+// SIGPIPE too: standard output closed by its reader (`headmotion live - | consumer` with the
+// consumer gone) ends the stream as Ctrl-C does, so that -o is still written.
+constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGPIPE};
+constexpr int kStopSignalCount = 3;
+struct sigaction g_previous[kStopSignalCount];
+bool g_replaced[kStopSignalCount] = {false, false, false};
 
 extern "C" void OnStopSignal(int) {
   const int saved = errno;
@@ -437,7 +440,7 @@ void InstallStopHandler() {
   action.sa_handler = OnStopSignal;
   sigemptyset(&action.sa_mask);
   action.sa_flags = 0;  // No SA_RESTART: a blocking call returns EINTR.
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kStopSignalCount; ++i) {
     struct sigaction current {};
     sigaction(kStopSignals[i], nullptr, &current);
     if (current.sa_handler == SIG_IGN) continue;
@@ -447,7 +450,7 @@ void InstallStopHandler() {
 }
 
 void RestoreSignalHandlers() {
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < kStopSignalCount; ++i) {
     if (g_replaced[i]) sigaction(kStopSignals[i], &g_previous[i], nullptr);
     g_replaced[i] = false;
   }

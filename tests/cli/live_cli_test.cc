@@ -300,6 +300,35 @@ TEST_F(LiveCliTest, SigtermFinishesTheStreamAndWritesTheTrack) {
   EXPECT_LT(sent, kFrames);  // Stopped before the end of the file.
 }
 
+TEST_F(LiveCliTest, AReaderThatGoesAwayEndsTheStreamAndTheTrackIsWritten) {
+  // Standard output is a pipe whose reader has closed it: the first pose's write ends the
+  // stream as a signal would, and -o still gets what was synthesised.
+  const std::string out = Path("orphan.json"), err = Path("orphan.err");
+  std::vector<std::string> args = Live({Path("speech.wav"), "-o", out});
+  args.insert(args.begin(), testing::CliPath());
+  std::vector<char*> argv;
+  for (std::string& s : args) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  close(fds[0]);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
+  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  close(fds[1]);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 0) << testing::ReadFile(err);
+  Result<motion::HeadTrack> track = motion::ImportHeadTrack(out, motion::ImportOptions{});
+  ASSERT_TRUE(track) << track.error().ToString() << testing::ReadFile(err);
+  EXPECT_GT(track->size(), 0);
+}
+
 TEST_F(LiveCliTest, SendsEveryPoseToAUdpReceiver) {
   testing::UdpReceiver receiver;
   const std::string url = "vmc://127.0.0.1:" + std::to_string(receiver.port());
