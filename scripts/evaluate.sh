@@ -70,7 +70,7 @@ tables() { sed -n '/^## Speech-motion coupling/,/^## Reading/p' "$1" | sed '$d' 
   echo
   echo "## Live: the lookahead"
   echo
-  echo "\`headmotion-live\` (the streaming synthesiser, docs/live.md) with each lookahead, the"
+  echo "\`headmotion-live\` (the streaming synthesiser, docs/streaming.md) with each lookahead, the"
   echo "same leave-one-out run (\`--live-lookahead S\`); batch \`headmotion\` and \`procedural\` of"
   echo "the same runs for reference."
   echo

@@ -34,7 +34,7 @@ constexpr double kMinRate = 0.6;
 constexpr double kMaxRate = 1.7;
 // The rate follows its target through a one-pole filter of this time constant (s), so that
 // the motion's velocity does not jump.
-constexpr double kRateSmoothingS = 0.05;
+constexpr double kRateSmoothingS = 0.15;
 // Bins of the online range histogram per octave (0.1 semitone).
 constexpr double kRangeBinsPerOctave = 120.0;
 // The online range is re-estimated every this many frames.
