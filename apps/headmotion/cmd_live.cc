@@ -243,8 +243,9 @@ CommandRunner SetUpLive(CLI::App& app) {
                      ->check(CLI::IsMember({"s16le", "f32le"}))
                      ->capture_default_str();
   sub->add_option("--lookahead", args->lookahead_s,
-                  "Audio (s) a pose may wait for before it is final (default: the library's)")
-      ->check(Number(0, 10));
+                  "Audio (s) a pose may wait for before it is final (default " +
+                      FormatDouble(synthesis::LiveParams{}.lookahead_s) + ")")
+      ->check(Number(0, 2));
   sub->add_flag("--realtime", args->realtime,
                 "Read a file at its own speed, as if it were being spoken (default: as fast as "
                 "it decodes)");
@@ -277,7 +278,8 @@ CommandRunner SetUpLive(CLI::App& app) {
   sub->add_flag("-q,--quiet", args->quiet, "Print nothing but errors on stderr");
   sub->footer(
       "Poses are sent as they become final, lookahead plus the pitch tracker's delay after "
-      "the audio they belong to. SIGINT / SIGTERM end the input: the stream is finished, -o "
+      "the audio they belong to. SIGINT / SIGTERM (or a closed standard output) end the input: "
+      "the stream is finished, -o "
       "written and the senders closed (exit 0). Schema and details: docs/live.md.");
   return [args, mic, format] {
     args->mic = mic->count() > 0;
