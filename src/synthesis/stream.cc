@@ -351,7 +351,6 @@ struct StreamSynthesizer::State {
   bool voiced = false;           // Frame frames_final - 1 was voiced.
   int64_t last_voiced_end = -1;  // One past the last voiced final frame; -1 before any.
   int64_t phrases = 0, segments = 0;
-  bool phrase_open = false;
   std::deque<HeardSegment> heard;  // Within the stage-1 context.
   std::deque<std::pair<int64_t, double>> measured;  // Measured voiced frames: frame, semitones.
 
