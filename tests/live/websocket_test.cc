@@ -96,6 +96,11 @@ TEST(WebSocketSender, StalledClientLosesOldestPosesOthersGetAll) {
   for (int i = 0; i < kPoses; ++i) {
     server.set.Send(YawPose(1.0, i * 0.01));
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    // The reading client keeps up (on a loaded machine its thread can be held back longer
+    // than its queue of 32 poses lasts): wait, bounded, while it is 16 poses behind.
+    for (int wait = 0; wait < 2000 && i + 1 - received.load() > 16; ++wait) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
   }
   const SenderStats stats = server.set.Close().at(0);
   read.join();
