@@ -108,7 +108,9 @@ class AsioWebSocketServer final : public WebSocketServer {
         std::vector<Handle> handles;
         for (auto& [handle, queue] : clients_) {
           if (!last.empty()) queue.push_back(last);
-          Flush(handle, queue);
+          // Everything still queued (at most the queue's bound) goes to websocketpp now, ahead
+          // of the close frame, so that a client that keeps up gets every pose and the end.
+          Flush(handle, queue, /*all=*/true);
           handles.push_back(handle);
         }
         for (const Handle& handle : handles) {
@@ -149,11 +151,11 @@ class AsioWebSocketServer final : public WebSocketServer {
   // Hands the queue to websocketpp only while the client's previous messages have left its
   // buffer: a stalled client keeps its backlog here, bounded, instead of in websocketpp's
   // unbounded send queue. A timer retries while messages wait.
-  void Flush(Handle h, Queue& queue) {
+  void Flush(Handle h, Queue& queue, bool all = false) {
     websocketpp::lib::error_code ec;
     Server::connection_ptr con = server_.get_con_from_hdl(h, ec);
     if (ec || !con) return;
-    while (!queue.empty() && con->get_buffered_amount() == 0) {
+    while (!queue.empty() && (all || con->get_buffered_amount() == 0)) {
       ec = con->send(queue.front(), websocketpp::frame::opcode::text);
       queue.pop_front();
       if (ec) break;
