@@ -5,6 +5,7 @@
 
 #include "command.h"
 #include "headmotion/core/text.h"
+#include "headmotion/live/sender.h"
 
 namespace headmotion::cli {
 namespace {
@@ -75,6 +76,15 @@ int CheckFiles(const std::vector<FileUse>& files) {
 
 Result<ReadableInput> OpenAudioArgument(const std::string& path) {
   return ReadableInput::Open(path, kMaxAudioStreamBytes);
+}
+
+void AddSenderOutputs(const std::vector<std::string>& urls, std::vector<FileUse>& files) {
+  for (const std::string& url : urls) {
+    Result<live::SenderUrl> parsed = live::ParseSenderUrl(url);
+    if (parsed && parsed->scheme == live::Scheme::kJsonl && parsed->path != "-") {
+      files.push_back({parsed->path, "the output (--send " + url + ")", true});
+    }
+  }
 }
 
 }  // namespace headmotion::cli

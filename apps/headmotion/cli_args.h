@@ -23,6 +23,9 @@ CLI::Validator Number(double lo, double hi);
 // Refuses (one line on stderr, returns the exit code) a run whose outputs are the same file as
 // an input or as each other; 0 when they are distinct.
 int CheckFiles(const std::vector<FileUse>& files);
+// Appends the files that the --send URLs write (jsonl:FILE) as outputs, for CheckFiles. The
+// URLs have been checked (live::SenderSet::Check).
+void AddSenderOutputs(const std::vector<std::string>& urls, std::vector<FileUse>& files);
 
 // An audio argument opened for the library: pipes, devices and "-" (standard input) are read
 // once into a temporary file (core/file_safety.h ReadableInput).

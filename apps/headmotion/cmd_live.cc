@@ -117,12 +117,7 @@ int Run(const LiveArgs& args) {
   std::vector<FileUse> files = {{db_path, "the database", false}};
   if (!args.mic && args.input != "-") files.push_back({args.input, "the audio input", false});
   if (!args.output.empty()) files.push_back({args.output, "the motion output (-o)", true});
-  for (const std::string& url : urls) {
-    Result<live::SenderUrl> parsed = live::ParseSenderUrl(url);
-    if (parsed->scheme == live::Scheme::kJsonl && parsed->path != "-") {
-      files.push_back({parsed->path, "the output (--send " + url + ")", true});
-    }
-  }
+  AddSenderOutputs(urls, files);
   if (int refused = CheckFiles(files)) return refused;
   if (!args.output.empty()) {
     if (Status ok = CheckWritable(args.output); !ok) return ReportError(ok.error());

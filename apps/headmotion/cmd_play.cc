@@ -58,12 +58,7 @@ int Run(const PlayArgs& args) {
   if (Status ok = CheckAudio(args.audio); !ok) return ReportError(ok.error());
   std::vector<FileUse> files = {{args.motion.input, "the motion", false}};
   if (!args.audio.empty()) files.push_back({args.audio, "the audio (--audio)", false});
-  for (const std::string& url : urls) {
-    Result<live::SenderUrl> parsed = live::ParseSenderUrl(url);
-    if (parsed->scheme == live::Scheme::kJsonl && parsed->path != "-") {
-      files.push_back({parsed->path, "the output (--send " + url + ")", true});
-    }
-  }
+  AddSenderOutputs(urls, files);
   if (int refused = CheckFiles(files)) return refused;
 
   live::SenderOptions sender_options;
