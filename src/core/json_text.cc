@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <set>
+#include <string>
 #include <vector>
 
 namespace headmotion::internal {
@@ -41,30 +42,44 @@ size_t QuotedTokenOffset(std::string_view text, const std::string& what) {
   return text.find(std::string_view(what).substr(open + 1, close - open - 1));
 }
 
-// Remembers the first key repeated within one object.
-struct DuplicateKeyFinder {
-  std::vector<std::set<std::string>> open;
-  std::string duplicate;
-  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-        open.emplace_back();
-        break;
-      case json::parse_event_t::object_end:
-        if (!open.empty()) open.pop_back();
-        break;
-      case json::parse_event_t::key:
-        if (!open.empty() && !open.back().insert(parsed.get<std::string>()).second &&
-            duplicate.empty()) {
-          duplicate = parsed.get<std::string>();
-        }
-        break;
-      default:
-        break;
-    }
-    return true;
-  }
+struct RepeatedKey {
+  size_t at = std::string_view::npos;  // Offset of the key's opening quote.
+  std::string key;                     // Decoded.
 };
+
+// The first key that repeats a key of its own object, in a text that is valid JSON; `at` is
+// npos when there is none. Keys are compared decoded, so "a" and "\u0061" are the same key.
+RepeatedKey FindRepeatedKey(std::string_view text) {
+  struct Open {
+    bool object;
+    std::set<std::string> keys;
+  };
+  std::vector<Open> open;
+  bool expect_key = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char ch = text[i];
+    if (ch == '"') {
+      const size_t start = i;
+      for (++i; i < text.size() && text[i] != '"'; ++i) {
+        if (text[i] == '\\') ++i;
+      }
+      if (expect_key && !open.empty() && open.back().object) {
+        std::string key = json::parse(text.substr(start, i + 1 - start)).get<std::string>();
+        if (!open.back().keys.insert(key).second) return {start, std::move(key)};
+      }
+      expect_key = false;
+    } else if (ch == '{' || ch == '[') {
+      open.push_back({ch == '{', {}});
+      expect_key = ch == '{';
+    } else if (ch == '}' || ch == ']') {
+      if (!open.empty()) open.pop_back();
+      expect_key = false;
+    } else if (ch == ',') {
+      expect_key = !open.empty() && open.back().object;
+    }
+  }
+  return {};
+}
 
 }  // namespace
 
@@ -72,9 +87,12 @@ std::string JsonLineColumn(std::string_view text, size_t offset) {
   offset = std::min(offset, text.size());
   size_t line = 1, column = 1;
   for (size_t i = 0; i < offset; ++i) {
-    if (text[i] == '\n') {
+    // LF, CRLF and a lone CR each end a line.
+    if (text[i] == '\n' || (text[i] == '\r' && (i + 1 >= text.size() || text[i + 1] != '\n'))) {
       ++line;
       column = 1;
+    } else if (text[i] == '\r') {
+      // The CR of a CRLF: the LF ends the line.
     } else {
       ++column;
     }
@@ -93,17 +111,9 @@ Result<json> ParseJson(std::string_view text, const std::string& file,
         ErrorCode::kFormat, file, where(deep),
         options.label + " nests deeper than " + std::to_string(options.max_depth) + " levels");
   }
-  DuplicateKeyFinder finder;
   json doc;
   try {
-    if (options.refuse_duplicate_keys) {
-      doc = json::parse(text.begin(), text.end(),
-                        [&finder](int depth, json::parse_event_t event, json& parsed) {
-                          return finder(depth, event, parsed);
-                        });
-    } else {
-      doc = json::parse(text.begin(), text.end());
-    }
+    doc = json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
     // e.byte is 1-based and points just past the offending character.
     std::string what = e.what();
@@ -118,9 +128,11 @@ Result<json> ParseJson(std::string_view text, const std::string& file,
                      at == std::string::npos ? options.label + " text" : where(at),
                      options.label + ": " + e.what());
   }
-  if (!finder.duplicate.empty()) {
-    return MakeError(ErrorCode::kFormat, file, "",
-                     "key '" + finder.duplicate + "' appears twice in one object");
+  if (options.refuse_duplicate_keys) {
+    if (const RepeatedKey repeated = FindRepeatedKey(text); repeated.at != std::string_view::npos) {
+      return MakeError(ErrorCode::kFormat, file, where(repeated.at),
+                       "key '" + repeated.key + "' appears twice in one object");
+    }
   }
   return doc;
 }

@@ -20,6 +20,12 @@ TEST(JsonLineColumn, CountsLinesAndBytesFromOne) {
   EXPECT_EQ(JsonLineColumn("", 0), "line 1, column 1");
 }
 
+TEST(JsonLineColumn, CrlfAndLoneCrEndLinesAsLfDoes) {
+  EXPECT_EQ(JsonLineColumn("ab\r\ncd", 4), "line 2, column 1");
+  EXPECT_EQ(JsonLineColumn("ab\rcd", 4), "line 2, column 2");
+  EXPECT_EQ(JsonLineColumn("a\r\r\nb", 4), "line 3, column 1");
+}
+
 TEST(ParseJson, ParsesDocumentsOfEveryKind) {
   Result<nlohmann::json> doc = ParseJson(R"({"a": [1, 2.5, "x", null, true], "b": {}})", "f");
   ASSERT_TRUE(doc.ok()) << doc.error().ToString();
@@ -97,6 +103,12 @@ TEST(ParseJson, RepeatedKeysAreRefusedOnlyWhenAsked) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().file, "f.json");
   EXPECT_NE(r.error().message.find("key 'a' appears twice"), std::string::npos);
+  EXPECT_EQ(r.error().location, "line 1, column 33");  // The second "a" of the outer object.
+  // Keys are compared decoded; a colon inside a key is part of it.
+  Result<nlohmann::json> escaped = ParseJson("{\"a:b\": 1,\n \"a\\u003ab\": 2}", "f", strict);
+  ASSERT_FALSE(escaped.ok());
+  EXPECT_EQ(escaped.error().location, "line 2, column 2");
+  EXPECT_NE(escaped.error().message.find("key 'a:b' appears twice"), std::string::npos);
   // The same key in sibling or nested objects is no repetition.
   EXPECT_TRUE(ParseJson(R"({"a": {"a": 1}, "b": [{"x": 1}, {"x": 2}]})", "f", strict).ok());
 }

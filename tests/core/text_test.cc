@@ -101,6 +101,15 @@ TEST(Split, KeepsEmptyFieldsAndTheLastOne) {
   EXPECT_EQ(Split("a b", ' '), (V{"a", "b"}));
 }
 
+TEST(SplitLines, EndsLinesAtLfCrlfAndLoneCr) {
+  using V = std::vector<std::string_view>;
+  EXPECT_EQ(SplitLines("a\nb\r\nc\rd"), (V{"a", "b", "c", "d"}));
+  EXPECT_EQ(SplitLines("a\r\n"), (V{"a", ""}));
+  EXPECT_EQ(SplitLines("a\r\r\nb"), (V{"a", "", "b"}));
+  EXPECT_EQ(SplitLines("\n\r"), (V{"", "", ""}));
+  EXPECT_EQ(SplitLines(""), (V{""}));
+}
+
 TEST(ToLower, FoldsAsciiLettersOnly) {
   EXPECT_EQ(ToLower("BVH File.C3D"), "bvh file.c3d");
   EXPECT_EQ(ToLower("already lower 123"), "already lower 123");

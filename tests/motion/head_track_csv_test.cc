@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -99,6 +100,28 @@ TEST(HeadTrackCsvTest, ReadsColumnsByNameInAnyOrder) {
   EXPECT_EQ(t->valid, (std::vector<uint8_t>{1, 0, 1}));
   EXPECT_NEAR(ToYawPitchRoll(t->rotations[2]).yaw, kPi / 2, 1e-12);
   EXPECT_TRUE(Validate(*t).ok());
+}
+
+TEST(HeadTrackCsvTest, LfCrlfAndLoneCrLineEndsReadAlike) {
+  const std::string lf = "time_s,yaw_deg,pitch_deg,roll_deg\n0,10,-5,2\n0.1,0,0,0\n0.2,1,1,1\n";
+  std::string cr = lf, crlf;
+  std::replace(cr.begin(), cr.end(), '\n', '\r');
+  for (char c : lf) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  Result<HeadTrack> a = ParseHeadTrackCsv(lf, "lf.csv");
+  ASSERT_TRUE(a.ok()) << a.error().ToString();
+  for (const std::string& text : {cr, crlf}) {
+    Result<HeadTrack> b = ParseHeadTrackCsv(text, "b.csv");
+    ASSERT_TRUE(b.ok()) << b.error().ToString();
+    EXPECT_EQ(b->size(), 3);
+    EXPECT_EQ(b->rotations.size(), a->rotations.size());
+    for (size_t i = 0; i < a->rotations.size(); ++i) {
+      EXPECT_EQ(b->rotations[i].coeffs(), a->rotations[i].coeffs());
+    }
+  }
+  // Line numbers in errors count lone CRs as line ends too.
+  Result<HeadTrack> bad = ParseHeadTrackCsv("time_s,qw,qx,qy,qz\r0,1,0,0,0\rx,1,0,0,0\r", "c.csv");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().location.find("line 3"), std::string::npos) << bad.error().ToString();
 }
 
 TEST(HeadTrackCsvTest, FallsBackOnAnglesWithoutQuaternionColumns) {

@@ -17,6 +17,9 @@ std::optional<long long> ParseInt(std::string_view text);
 std::string FormatDouble(double value, int digits = 9);
 std::string_view Trim(std::string_view text);
 std::vector<std::string_view> Split(std::string_view text, char separator);
+// The lines of a text ended by LF, CRLF or a lone CR (classic Mac OS), without their ends; a
+// text that ends with a line end gives an empty last line, as Split does.
+std::vector<std::string_view> SplitLines(std::string_view text);
 std::string ToLower(std::string_view text);
 bool EndsWith(std::string_view text, std::string_view suffix);
 // Text safe to print on one terminal line: control characters and bytes that are not UTF-8

@@ -84,7 +84,7 @@ Result<HeadTrack> ParseHeadTrackCsv(std::string_view text, const std::string& fi
     return MakeError(ErrorCode::kFormat, file_name, location, message);
   };
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
-  std::vector<std::string_view> lines = Split(text, '\n');
+  std::vector<std::string_view> lines = SplitLines(text);
   if (lines.empty() || Trim(lines[0]).empty()) {
     return fail("line 1", "no header row: expected time_s,qw,qx,qy,qz,...");
   }

@@ -25,7 +25,7 @@ Result<InspectReport> InspectHeadTrackCsv(const std::string& path, const ImportO
   report.format = "head-track-csv";
   std::string_view header(*text);
   if (header.substr(0, 3) == "\xEF\xBB\xBF") header.remove_prefix(3);
-  header = Trim(header.substr(0, header.find('\n')));
+  header = Trim(SplitLines(header).front());
   for (std::string_view column : Split(header, ',')) {
     report.items.emplace_back(Trim(column));
     if (report.items.back().size() == 2 && report.items.back()[0] == 'q') {
