@@ -76,10 +76,14 @@ TEST(WebSocketSender, HelloThenPosesThenEnd) {
 
 TEST(WebSocketSender, StalledClientLosesOldestPosesOthersGetAll) {
   Server server = OpenServer();
+  // Each client reads its hello first: the server sends it once the client is registered, so
+  // no pose can go out before a client is there to get it.
   WebSocketClient stalled(server.port, /*receive_buffer_bytes=*/2048);
-  ASSERT_TRUE(stalled.upgraded());  // Then never reads again.
+  ASSERT_TRUE(stalled.upgraded());
+  ASSERT_TRUE(stalled.ReadText(2000));  // Then never reads again.
   WebSocketClient reader(server.port);
   ASSERT_TRUE(reader.upgraded());
+  ASSERT_TRUE(reader.ReadText(2000));
   constexpr int kPoses = 600;
   std::atomic<int> received{0};
   double last_time = -1.0;

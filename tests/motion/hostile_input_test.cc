@@ -241,7 +241,11 @@ TEST(HostileMotionJsonTest, RepeatedKeysAreRefused) {
   EXPECT_NE(t.error().message.find("'fps' appears twice"), std::string::npos)
       << t.error().ToString();
   EXPECT_EQ(t.error().file, "m.json");
-  EXPECT_EQ(t.error().location, "JSON text");
+  // Located at the second key.
+  const size_t second = twice.rfind("\"fps\"");
+  const auto line = 1 + std::count(twice.begin(), twice.begin() + static_cast<long>(second), '\n');
+  EXPECT_EQ(t.error().location.rfind("line " + std::to_string(line) + ", column ", 0), 0u)
+      << t.error().ToString();
   // The same file through the importer table.
   const std::filesystem::path path = TempDir() / "twice.json";
   WriteFile(path, twice);
