@@ -64,7 +64,10 @@ RepeatedKey FindRepeatedKey(std::string_view text) {
         if (text[i] == '\\') ++i;
       }
       if (expect_key && !open.empty() && open.back().object) {
-        std::string key = json::parse(text.substr(start, i + 1 - start)).get<std::string>();
+        const std::string_view raw = text.substr(start, std::min(i + 1, text.size()) - start);
+        const json decoded = json::parse(raw, nullptr, /*allow_exceptions=*/false);
+        std::string key = decoded.is_string() ? decoded.get<std::string>()
+                                              : std::string(raw.substr(1, raw.size() - 2));
         if (!open.back().keys.insert(key).second) return {start, std::move(key)};
       }
       expect_key = false;
@@ -110,6 +113,12 @@ Result<json> ParseJson(std::string_view text, const std::string& file,
     return MakeError(
         ErrorCode::kFormat, file, where(deep),
         options.label + " nests deeper than " + std::to_string(options.max_depth) + " levels");
+  }
+  // JSON has no place for a NUL byte, and nlohmann's parser takes one for the end of the text
+  // (so "1\0garbage" would read as 1).
+  if (const size_t nul = text.find('\0'); nul != std::string_view::npos) {
+    return MakeError(ErrorCode::kFormat, file, where(nul),
+                     options.label + " holds a NUL byte, which JSON does not allow");
   }
   json doc;
   try {

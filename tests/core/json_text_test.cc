@@ -113,6 +113,19 @@ TEST(ParseJson, RepeatedKeysAreRefusedOnlyWhenAsked) {
   EXPECT_TRUE(ParseJson(R"({"a": {"a": 1}, "b": [{"x": 1}, {"x": 2}]})", "f", strict).ok());
 }
 
+TEST(ParseJson, ANulByteIsRefusedWhereItIs) {
+  // nlohmann's parser would stop at the NUL and return the 1 before it.
+  const std::string text("1\0{\"a\": 1, \"a\": 2}", 19);
+  JsonParseOptions strict;
+  strict.refuse_duplicate_keys = true;
+  for (const JsonParseOptions& options : {JsonParseOptions{}, strict}) {
+    Result<nlohmann::json> r = ParseJson(text, "n.json", options);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().location, "line 1, column 2");
+    EXPECT_NE(r.error().message.find("NUL byte"), std::string::npos) << r.error().message;
+  }
+}
+
 TEST(ParseJson, ByteBaseLocatesErrorsInsideAContainer) {
   JsonParseOptions options;
   options.byte_base = 1000;
