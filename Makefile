@@ -2,7 +2,8 @@
 #   make demo   install Debian packages, build the CLI and the default database (release, no
 #               tests or benchmarks), run the main job
 #   make test   install Debian packages, build and run the whole test suite
-#               (release build, then AddressSanitizer + UBSan build, then fuzz smoke runs;
+#               (release build with gcc, then the AddressSanitizer + UBSan build with clang,
+#               which also holds the fuzzers, then fuzz smoke runs;
 #               docs/testing.md)
 # Both are idempotent. Set CI=true to turn warnings into errors.
 
@@ -51,10 +52,11 @@ test-asan: deps
 	cmake --build --preset asan -j $(JOBS)
 	ctest --preset asan -j $(JOBS)
 
+# The fuzzers live in the sanitizer build (clang): test-asan has built them already.
 test-fuzz: deps
-	cmake --preset fuzz -DHEADMOTION_WERROR=$(WERROR)
-	cmake --build --preset fuzz -j $(JOBS) --target headmotion_fuzzers
-	scripts/run-fuzzers.sh build/fuzz/tests/fuzz $(or $(FUZZ_SECONDS),15) $(JOBS)
+	cmake --preset asan -DHEADMOTION_WERROR=$(WERROR)
+	cmake --build --preset asan -j $(JOBS) --target headmotion_fuzzers
+	scripts/run-fuzzers.sh build/asan/tests/fuzz $(or $(FUZZ_SECONDS),15) $(JOBS)
 
 test: test-release test-asan test-fuzz
 

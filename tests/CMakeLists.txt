@@ -9,6 +9,8 @@ target_compile_definitions(headmotion_test_support PRIVATE
     HEADMOTION_SHARED_DIR="${HEADMOTION_SHARED_DIR}"
     HEADMOTION_CLI_PATH="$<TARGET_FILE:headmotion_cli>")
 
+headmotion_test_pch()
+
 # Every <stage>/*_test.cc becomes one test executable linked against that stage alone (and the
 # stages it depends on), so that a test reaching into a later stage fails to link.
 foreach(stage core archive audio pitch prosody motion corpus database synthesis render evaluation

@@ -6,9 +6,12 @@ target_compile_options(headmotion_cli PRIVATE ${HEADMOTION_WARNINGS})
 target_compile_definitions(headmotion_cli PRIVATE HEADMOTION_VERSION="${PROJECT_VERSION}")
 target_link_libraries(headmotion_cli PRIVATE headmotion::headmotion CLI11::CLI11 Threads::Threads
                       PkgConfig::PORTAUDIO)
-# Every command file includes CLI11 (header-only, about half of each file's compile time):
-# parsed once for all of them.
-target_precompile_headers(headmotion_cli PRIVATE <CLI/CLI.hpp>)
+# Every command file includes CLI11 (header-only, about half of each file's compile time) and
+# most of them Eigen through the motion headers: parsed once for all of them.
+if(HEADMOTION_PCH)
+  target_precompile_headers(headmotion_cli PRIVATE ${HEADMOTION_PCH_STD} <CLI/CLI.hpp>
+                            <Eigen/Geometry> <nlohmann/json.hpp>)
+endif()
 
 # The built-in default database, built from the shared corpus beside the binary, where
 # `headmotion synth` and `headmotion db info` find it without --db (database/database.h,

@@ -4,6 +4,7 @@ if(HEADMOTION_MOTION_SOURCES)
   headmotion_module(NAME motion
     SOURCES ${HEADMOTION_MOTION_SOURCES}
     PUBLIC_DEPS headmotion::core Eigen3::Eigen
-    PRIVATE_DEPS PkgConfig::LIBZIP PkgConfig::MATIO PkgConfig::ZLIB nlohmann_json::nlohmann_json)
+    PRIVATE_DEPS PkgConfig::LIBZIP PkgConfig::MATIO PkgConfig::ZLIB nlohmann_json::nlohmann_json
+    PRECOMPILE <Eigen/Geometry> <nlohmann/json.hpp>)
   target_include_directories(headmotion_motion SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR})
 endif()

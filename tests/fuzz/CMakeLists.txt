@@ -1,7 +1,8 @@
 # libFuzzer targets: every fuzz_*.cc here is one fuzzer over one parser, linked against the
-# stage of that parser only. Build with the `fuzz` preset (clang) and the target
-# headmotion_fuzzers, which builds these and the stages they need, nothing else (no CLI, no
-# default database); scripts/run-fuzzers.sh runs each briefly.
+# stage of that parser only. They are part of the sanitizer build (the `asan` preset, clang,
+# HEADMOTION_FUZZ), whose stages carry the coverage instrumentation libFuzzer steers by; the
+# target headmotion_fuzzers builds these and the stages they need, nothing else, and
+# scripts/run-fuzzers.sh runs each briefly.
 set(fuzz_stage_fuzz_archive headmotion::archive)
 set(fuzz_stage_fuzz_audio headmotion::pitch)
 set(fuzz_stage_fuzz_bvh headmotion::motion)
@@ -23,6 +24,7 @@ foreach(fuzz_source ${fuzz_sources})
   add_executable(${fuzz_name} ${fuzz_source})
   target_link_libraries(${fuzz_name} PRIVATE ${fuzz_stage_${fuzz_name}})
   target_include_directories(${fuzz_name} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(${fuzz_name} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(${fuzz_name} PRIVATE -fsanitize=fuzzer)
   add_dependencies(headmotion_fuzzers ${fuzz_name})
 endforeach()
