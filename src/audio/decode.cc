@@ -44,6 +44,20 @@ Error AudioError(ErrorCode code, const std::string& name, const std::string& mes
   return MakeError(code, name, "", message);
 }
 
+// One frame of interleaved channels mixed to mono (MixToMono); `scale` is 1 / channels.
+float MixFrame(const float* frame, int channels, float scale) {
+  float sum = 0.0f;
+  for (int c = 0; c < channels; ++c) sum += frame[c];
+  return channels == 1 ? sum : sum * scale;
+}
+
+Error NotFiniteError(const std::string& name, int64_t index, double sample_rate) {
+  const double t = static_cast<double>(index) / sample_rate;
+  return AudioError(ErrorCode::kData, name,
+                    "sample " + std::to_string(index) + " (at " + std::to_string(t) +
+                        " s) is not a finite number (NaN or infinity)");
+}
+
 // Streams resampled output into `out`.
 class StreamResampler {
  public:
@@ -266,16 +280,8 @@ Result<bool> MonoStream::Read(std::vector<float>& out) {
   if (got > 0) {
     const float scale = 1.0f / static_cast<float>(channels);
     for (sf_count_t i = 0; i < got; ++i) {
-      float sum = 0.0f;
-      const float* frame = s.interleaved.data() + i * channels;
-      for (int c = 0; c < channels; ++c) sum += frame[c];
-      const float v = channels == 1 ? sum : sum * scale;
-      if (!std::isfinite(v)) {
-        const double t = static_cast<double>(s.total + i) / s.info.samplerate;
-        return AudioError(ErrorCode::kData, name,
-                          "sample " + std::to_string(s.total + i) + " (at " + std::to_string(t) +
-                              " s) is not a finite number (NaN or infinity)");
-      }
+      const float v = MixFrame(s.interleaved.data() + i * channels, channels, scale);
+      if (!std::isfinite(v)) return NotFiniteError(name, s.total + i, s.info.samplerate);
       s.mono[static_cast<size_t>(i)] = v;
     }
     if (s.resampler) {
@@ -349,6 +355,54 @@ Result<Signal> DecodeMonoFromMemory(std::span<const uint8_t> bytes, const std::s
   Result<MonoStream> stream = MonoStream::OpenMemory(bytes, name, options);
   if (!stream) return stream.error();
   return DecodeAll(std::move(*stream), bytes.size());
+}
+
+void MixToMono(std::span<const float> interleaved, int channels, std::span<float> mono) {
+  HM_ASSERT(channels >= 1 && interleaved.size() % static_cast<size_t>(channels) == 0);
+  const size_t frames = interleaved.size() / static_cast<size_t>(channels);
+  HM_ASSERT(mono.size() == frames);
+  const float scale = 1.0f / static_cast<float>(channels);
+  for (size_t i = 0; i < frames; ++i) {
+    mono[i] = MixFrame(interleaved.data() + i * static_cast<size_t>(channels), channels, scale);
+  }
+}
+
+Result<Signal> SignalFromSamples(std::span<const float> interleaved, int channels,
+                                 double sample_rate, const std::string& name) {
+  if (channels < 1 || channels > kMaxChannels) {
+    return MakeError(ErrorCode::kInvalidArgument, name, "",
+                     "unsupported channel count " + std::to_string(channels) + " (1 to " +
+                         std::to_string(kMaxChannels) + ")");
+  }
+  if (!(sample_rate > 0.0) || !(sample_rate <= kMaxSampleRate)) {
+    return MakeError(ErrorCode::kInvalidArgument, name, "",
+                     "implausible sample rate " + FormatDouble(sample_rate, 6) +
+                         " Hz (above 0, at most " + std::to_string(kMaxSampleRate) + ")");
+  }
+  if (interleaved.size() % static_cast<size_t>(channels) != 0) {
+    return MakeError(ErrorCode::kInvalidArgument, name, "",
+                     std::to_string(interleaved.size()) + " samples are not a whole number of " +
+                         std::to_string(channels) + "-channel frames");
+  }
+  if (interleaved.empty()) return AudioError(ErrorCode::kData, name, "contains no audio samples");
+  Signal signal;
+  signal.sample_rate = sample_rate;
+  headmotion::internal::ReserveLarge(signal.samples,
+                                     interleaved.size() / static_cast<size_t>(channels));
+  signal.samples.resize(interleaved.size() / static_cast<size_t>(channels));
+  MixToMono(interleaved, channels, signal.samples);
+  for (size_t i = 0; i < signal.samples.size(); ++i) {
+    if (!std::isfinite(signal.samples[i])) {
+      return NotFiniteError(name, static_cast<int64_t>(i), sample_rate);
+    }
+  }
+  signal.source.path = name;
+  signal.source.container = "memory";
+  signal.source.encoding = "32-bit float";
+  signal.source.sample_rate = static_cast<int>(std::lround(sample_rate));
+  signal.source.channels = channels;
+  signal.source.frames = static_cast<int64_t>(signal.samples.size());
+  return signal;
 }
 
 Result<Signal> Resample(const Signal& signal, double target_rate_hz) {

@@ -170,6 +170,56 @@ TEST(DecodeTest, StreamReportsAShortFileWhenItEnds) {
   EXPECT_NE(more.error().ToString().find("cut.wav"), std::string::npos);
 }
 
+// A program's own samples (the C API, the Python module) mix and check as a file does.
+TEST(SignalFromSamplesTest, GivesTheSignalOfTheDecodedFile) {
+  auto dir = TempDir();
+  std::vector<float> interleaved;
+  const std::vector<float> left = Tone(210, 11025, 0.6, 0.3), right = Tone(330, 11025, 0.6, 0.7);
+  for (size_t i = 0; i < left.size(); ++i) {
+    interleaved.push_back(left[i]);
+    interleaved.push_back(right[i]);
+    interleaved.push_back(0.1f * left[i] - right[i]);
+  }
+  const std::string path = (dir / "three.wav").string();
+  ASSERT_TRUE(WriteAudio(path, interleaved, 11025, 3, SF_FORMAT_WAV | SF_FORMAT_FLOAT));
+  Result<Signal> decoded = DecodeMono(path);
+  Result<Signal> held = SignalFromSamples(interleaved, 3, 11025.0, "held");
+  ASSERT_TRUE(decoded.ok() && held.ok()) << held.error().ToString();
+  EXPECT_EQ(held->samples, decoded->samples);  // Bit for bit.
+  EXPECT_EQ(held->sample_rate, 11025.0);
+  EXPECT_EQ(held->source.channels, 3);
+  EXPECT_EQ(held->source.frames, static_cast<int64_t>(left.size()));
+  EXPECT_EQ(held->source.path, "held");
+  Result<Signal> mono = SignalFromSamples(left, 1, 11025.0);
+  ASSERT_TRUE(mono.ok());
+  EXPECT_EQ(mono->samples, left);
+}
+
+TEST(SignalFromSamplesTest, RefusesWhatADecodedFileCannotHold) {
+  const std::vector<float> tone = Tone(200, 16000, 0.1);
+  auto fails = [](Result<Signal> r, ErrorCode code, const std::string& words) {
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().code, code);
+    EXPECT_NE(r.error().ToString().find(words), std::string::npos) << r.error().ToString();
+  };
+  fails(SignalFromSamples({}, 1, 16000.0), ErrorCode::kData, "no audio samples");
+  fails(SignalFromSamples(tone, 0, 16000.0), ErrorCode::kInvalidArgument, "channel count 0");
+  fails(SignalFromSamples(tone, 257, 16000.0), ErrorCode::kInvalidArgument, "channel count 257");
+  fails(SignalFromSamples(std::span(tone).first(5), 2, 16000.0), ErrorCode::kInvalidArgument,
+        "5 samples are not a whole number of 2-channel frames");
+  for (double rate : {0.0, -8000.0, 2e6, std::numeric_limits<double>::quiet_NaN(),
+                      std::numeric_limits<double>::infinity()}) {
+    fails(SignalFromSamples(tone, 1, rate), ErrorCode::kInvalidArgument, "implausible sample rate");
+  }
+  for (float bad :
+       {std::numeric_limits<float>::quiet_NaN(), -std::numeric_limits<float>::infinity()}) {
+    std::vector<float> x = tone;
+    x[801] = bad;  // Frame 400 of two channels.
+    fails(SignalFromSamples(x, 2, 16000.0, "buffer"), ErrorCode::kData,
+          "buffer: sample 400 (at 0.025000 s) is not a finite number");
+  }
+}
+
 TEST(DecodeTest, ResamplingKeepsDurationAndFrequency) {
   auto path = (TempDir() / "tone44.wav").string();
   ASSERT_TRUE(WriteAudio(path, Tone(440, 44100, 2.0), 44100, 1, SF_FORMAT_WAV | SF_FORMAT_PCM_16));

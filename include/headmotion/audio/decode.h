@@ -95,4 +95,19 @@ Result<Signal> DecodeMonoFromMemory(std::span<const uint8_t> bytes, const std::s
 // Resamples with libsoxr (high quality, linear phase).
 Result<Signal> Resample(const Signal& signal, double target_rate_hz);
 
+// Mixes interleaved frames of `channels` channels to mono exactly as decoding a file does: per
+// frame, the channels summed in order and scaled by 1 / channels (one channel is copied).
+// `mono` receives interleaved.size() / channels samples. Requires channels >= 1 and a whole
+// number of frames.
+void MixToMono(std::span<const float> interleaved, int channels, std::span<float> mono);
+
+// A signal from samples a program holds (an embedding application's buffer, a NumPy array),
+// checked as a decoded file is: 1 to 256 channels, a sample rate above 0 and at most 1 MHz,
+// at least one frame, a whole number of frames, and every mixed sample finite (the error
+// names the first that is not, with its time). The frames are mixed to mono by MixToMono, so
+// a file's decoded samples give the signal DecodeMono gives for it. `name` labels errors and
+// becomes source.path (may be empty).
+Result<Signal> SignalFromSamples(std::span<const float> interleaved, int channels,
+                                 double sample_rate, const std::string& name = "");
+
 }  // namespace headmotion::audio
