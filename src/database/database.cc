@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -459,23 +460,27 @@ Status Database::Save(const std::string& path) const {
       /*binary=*/true);
 }
 
-Result<std::string> FindDefaultDatabase() {
-  std::vector<std::string> tried;
+Result<std::string> FindDefaultDatabase() { return FindDefaultDatabase({}); }
+
+Result<std::string> FindDefaultDatabase(const std::vector<std::string>& binaries) {
   if (const char* env = std::getenv("HEADMOTION_DB"); env != nullptr && *env != '\0') {
     if (std::filesystem::is_regular_file(env)) return std::string(env);
     return MakeError(ErrorCode::kNotFound, env, "",
                      "HEADMOTION_DB names a database that does not exist");
   }
+  std::vector<std::filesystem::path> anchors(binaries.begin(), binaries.end());
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const std::filesystem::path dir = exe.parent_path();
+  if (!ec) anchors.push_back(exe);
+  std::vector<std::string> tried;
+  for (const std::filesystem::path& binary : anchors) {
+    const std::filesystem::path dir = binary.parent_path();
     for (const std::filesystem::path& candidate :
          {dir / "default.hmdb", dir / ".." / "share" / "headmotion" / "default.hmdb"}) {
-      if (std::filesystem::is_regular_file(candidate, ec)) {
-        return candidate.lexically_normal().string();
-      }
-      tried.push_back(candidate.lexically_normal().string());
+      const std::string name = candidate.lexically_normal().string();
+      if (std::find(tried.begin(), tried.end(), name) != tried.end()) continue;
+      if (std::filesystem::is_regular_file(candidate, ec)) return name;
+      tried.push_back(name);
     }
   }
   std::string list;

@@ -410,6 +410,36 @@ TEST(Database, DefaultDatabaseFromTheEnvironment) {
   EXPECT_NE(missing.error().ToString().find("HEADMOTION_DB"), std::string::npos);
 }
 
+TEST(Database, DefaultDatabaseBesideALibrary) {
+  const std::filesystem::path root = headmotion::testing::TempDir();
+  const std::filesystem::path lib = root / "lib" / "libheadmotion_c.so.1";
+  const std::filesystem::path module = root / "site" / "headmotion" / "_headmotion.so";
+  std::filesystem::create_directories(lib.parent_path());
+  std::filesystem::create_directories(root / "share" / "headmotion");
+  std::filesystem::create_directories(module.parent_path());
+  ::unsetenv("HEADMOTION_DB");
+  Result<std::string> none = FindDefaultDatabase({lib.string(), module.string()});
+  ASSERT_FALSE(none.ok());
+  // Every place is listed, the library's before the executable's.
+  const std::string message = none.error().ToString();
+  const size_t beside_lib = message.find((root / "lib" / "default.hmdb").string());
+  const size_t share = message.find((root / "share" / "headmotion" / "default.hmdb").string());
+  const size_t beside_module = message.find((module.parent_path() / "default.hmdb").string());
+  EXPECT_NE(beside_lib, std::string::npos) << message;
+  EXPECT_LT(beside_lib, share);
+  EXPECT_LT(share, beside_module);
+
+  ASSERT_TRUE(
+      SyntheticDatabase(false).Save((root / "share/headmotion/default.hmdb").string()).ok());
+  Result<std::string> shared = FindDefaultDatabase({lib.string(), module.string()});
+  ASSERT_TRUE(shared.ok()) << shared.error().ToString();
+  EXPECT_EQ(*shared, (root / "share" / "headmotion" / "default.hmdb").string());
+  ASSERT_TRUE(SyntheticDatabase(false).Save((module.parent_path() / "default.hmdb").string()).ok());
+  Result<std::string> beside = FindDefaultDatabase({module.string(), lib.string()});
+  ASSERT_TRUE(beside.ok());
+  EXPECT_EQ(*beside, (module.parent_path() / "default.hmdb").string());
+}
+
 // --- The shared corpus ------------------------------------------------------------------
 
 class CorpusDatabase : public ::testing::Test {

@@ -243,4 +243,10 @@ inline constexpr size_t kBoundaryFloats = 13;
 // Fails with a message that lists the places tried and how to build or select a database.
 Result<std::string> FindDefaultDatabase();
 
+// The same for a program whose headmotion code is not in the executable (a shared library
+// loaded by an engine, a Python extension module): after HEADMOTION_DB, the two places above
+// are tried beside each of `binaries` in order (default.hmdb in its folder, then
+// ../share/headmotion/default.hmdb from it), then beside the running executable.
+Result<std::string> FindDefaultDatabase(const std::vector<std::string>& binaries);
+
 }  // namespace headmotion::database
