@@ -21,6 +21,7 @@ include(HeadmotionDependencies)
 
 add_subdirectory(src)
 add_subdirectory(apps/headmotion)
+add_subdirectory(bindings)
 if(HEADMOTION_TESTS)
   enable_testing()
   add_subdirectory(tests)
