@@ -12,6 +12,7 @@ option(HEADMOTION_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSan
 option(HEADMOTION_TESTS "Build the test suite" ON)
 option(HEADMOTION_BENCHMARKS "Build the benchmarks" ON)
 option(HEADMOTION_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+option(HEADMOTION_C_API "Build the C API, the shared library libheadmotion_c" ON)
 set(HEADMOTION_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
     "Reference data folder (corpus, pitch references, C3D captures)")
 

@@ -9,3 +9,7 @@ target_include_directories(headmotion_bindings PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_compile_options(headmotion_bindings PRIVATE ${HEADMOTION_WARNINGS})
 target_link_libraries(headmotion_bindings PUBLIC headmotion::synthesis headmotion::motion
                       headmotion::pitch headmotion::corpus PRIVATE ${CMAKE_DL_LIBS})
+
+if(HEADMOTION_C_API)
+  add_subdirectory(c)
+endif()

@@ -3,7 +3,9 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-install(DIRECTORY include/headmotion DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The C API's header is installed with its library (bindings/c, component c_api).
+install(DIRECTORY include/headmotion DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        PATTERN "c" EXCLUDE)
 install(TARGETS ${HEADMOTION_ALL_MODULES} headmotion EXPORT headmotionTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS headmotion_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

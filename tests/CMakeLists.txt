@@ -69,3 +69,30 @@ set_tests_properties(viewer_live_e2e PROPERTIES LABELS viewer SKIP_RETURN_CODE 7
                      RESOURCE_LOCK viewer_browser)
 set_tests_properties(viewer_e2e PROPERTIES LABELS viewer SKIP_RETURN_CODE 77 TIMEOUT 300
                      RESOURCE_LOCK viewer_browser)
+
+# The C API as a C11 program uses it (tests/c_api): compiled as strict C11, linked against the
+# shared library, run in the release and the sanitizer builds (a leak or a use after free
+# through the handles fails it there).
+if(TARGET headmotion_c)
+  add_executable(c_api_test c_api/c_api_test.c)
+  set_target_properties(c_api_test PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON
+                        C_EXTENSIONS OFF)
+  target_compile_options(c_api_test PRIVATE -Wall -Wextra -pedantic -Werror)
+  target_compile_definitions(c_api_test PRIVATE
+      HM_TEST_SHARED_DIR="${HEADMOTION_SHARED_DIR}"
+      HM_TEST_CLI="$<TARGET_FILE:headmotion_cli>")
+  target_link_libraries(c_api_test PRIVATE headmotion::headmotion_c PkgConfig::SNDFILE
+                        Threads::Threads m)
+  add_dependencies(c_api_test headmotion_cli)
+  add_test(NAME c_api_test COMMAND c_api_test)
+  # HEADMOTION_DB empty: the built-in database is found beside the library, as installed.
+  set_tests_properties(c_api_test PROPERTIES LABELS c_api ENVIRONMENT "HEADMOTION_DB=")
+  # Only hm_* symbols exported, the SONAME with the ABI version, the pkg-config file.
+  add_test(NAME c_api_library_test
+           COMMAND ${CMAKE_COMMAND} -DLIBRARY=$<TARGET_FILE:headmotion_c>
+                   -DSONAME=$<TARGET_SONAME_FILE_NAME:headmotion_c> -DNM=${CMAKE_NM}
+                   -DREADELF=${CMAKE_READELF}
+                   -DPC_FILE=${PROJECT_BINARY_DIR}/bindings/c/headmotion-c.pc
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/c_api/check_library.cmake)
+  set_tests_properties(c_api_library_test PROPERTIES LABELS c_api)
+endif()

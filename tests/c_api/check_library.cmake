@@ -1,0 +1,77 @@
+# Checks the C API's shared library as a linker and a packager see it (run by CTest as
+# c_api_library_test, cmake -P):
+#   - its dynamic symbol table exports exactly the functions the header declares (hm_*), so
+#     that no C++ symbol of the library or of libstdc++ can clash with a host program's;
+#   - its SONAME is the one CMake gave it (libheadmotion_c.so.<HM_ABI_VERSION>);
+#   - the pkg-config file names the library.
+# Variables: LIBRARY, SONAME, NM, READELF, PC_FILE.
+cmake_minimum_required(VERSION 3.25)
+get_filename_component(source_dir ${CMAKE_SCRIPT_MODE_FILE} DIRECTORY)
+set(header ${source_dir}/../../include/headmotion/c/headmotion.h)
+set(failed FALSE)
+
+execute_process(COMMAND ${NM} -D --defined-only ${LIBRARY} OUTPUT_VARIABLE symbols
+                RESULT_VARIABLE nm_result)
+if(NOT nm_result EQUAL 0)
+  message(FATAL_ERROR "${NM} failed on ${LIBRARY}")
+endif()
+string(REPLACE "\n" ";" lines "${symbols}")
+set(exported)
+foreach(line ${lines})
+  if(line MATCHES "^[0-9a-f]+ ([A-Za-z]) ([^@ ]+)")
+    set(type ${CMAKE_MATCH_1})
+    set(name ${CMAKE_MATCH_2})
+    if(type STREQUAL "A")  # The symbol version node itself.
+      continue()
+    endif()
+    if(NOT name MATCHES "^hm_")
+      message(SEND_ERROR "exported symbol outside the C API: ${name} (${type})")
+      set(failed TRUE)
+    endif()
+    list(APPEND exported ${name})
+  endif()
+endforeach()
+
+file(READ ${header} text)
+string(REGEX MATCHALL "HM_API [^;(]*[ *](hm_[a-z0-9_]+)\\(" declarations "${text}")
+set(declared)
+foreach(d ${declarations})
+  string(REGEX REPLACE ".*[ *](hm_[a-z0-9_]+)\\($" "\\1" name "${d}")
+  list(APPEND declared ${name})
+  if(NOT name IN_LIST exported)
+    message(SEND_ERROR "declared in headmotion.h but not exported: ${name}")
+    set(failed TRUE)
+  endif()
+endforeach()
+foreach(name ${exported})
+  if(NOT name IN_LIST declared)
+    message(SEND_ERROR "exported but not declared in headmotion.h: ${name}")
+    set(failed TRUE)
+  endif()
+endforeach()
+list(LENGTH declared count)
+if(count LESS 40)
+  message(SEND_ERROR "only ${count} functions found in ${header}: the pattern is stale")
+  set(failed TRUE)
+endif()
+
+execute_process(COMMAND ${READELF} -d ${LIBRARY} OUTPUT_VARIABLE dynamic)
+if(NOT dynamic MATCHES "\\(SONAME\\)[^\n]*\\[${SONAME}\\]")
+  message(SEND_ERROR "SONAME of ${LIBRARY} is not ${SONAME}")
+  set(failed TRUE)
+endif()
+if(NOT SONAME MATCHES "^libheadmotion_c\\.so\\.[0-9]+$")
+  message(SEND_ERROR "SONAME ${SONAME} does not carry the ABI version")
+  set(failed TRUE)
+endif()
+
+file(READ ${PC_FILE} pc)
+if(NOT pc MATCHES "Libs: -L\\$\\{libdir\\} -lheadmotion_c" OR NOT pc MATCHES "Cflags: -I")
+  message(SEND_ERROR "${PC_FILE} does not name the library and its headers")
+  set(failed TRUE)
+endif()
+
+if(failed)
+  message(FATAL_ERROR "c_api_library_test failed")
+endif()
+message(STATUS "${LIBRARY}: ${count} functions exported, all hm_*, SONAME ${SONAME}")
