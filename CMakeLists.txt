@@ -13,6 +13,9 @@ option(HEADMOTION_TESTS "Build the test suite" ON)
 option(HEADMOTION_BENCHMARKS "Build the benchmarks" ON)
 option(HEADMOTION_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 option(HEADMOTION_C_API "Build the C API, the shared library libheadmotion_c" ON)
+set(HEADMOTION_PYTHON "AUTO" CACHE STRING
+    "Build the Python module: ON (pybind11 and the Python headers required), AUTO (when found), OFF")
+set_property(CACHE HEADMOTION_PYTHON PROPERTY STRINGS ON AUTO OFF)
 set(HEADMOTION_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
     "Reference data folder (corpus, pitch references, C3D captures)")
 

@@ -11,7 +11,7 @@ WERROR    := $(if $(filter true 1 yes,$(CI)),ON,OFF)
 DEMO_WAV  ?= /usr/share/pocketsphinx/test/data/librivox/sense_and_sensibility_01_austen_64kb-0870.wav
 DEMO_OUT  := build/demo
 
-.PHONY: all deps viewer-deps configure build demo test test-release test-asan test-fuzz bench clean
+.PHONY: all deps viewer-deps configure build demo python test test-release test-asan test-fuzz bench clean
 
 all: build
 
@@ -42,6 +42,16 @@ demo: configure
 	@echo "  $(DEMO_OUT)/librivox.png (yaw, pitch and roll over the segmented pitch contour),"
 	@echo "  $(DEMO_OUT)/librivox.explain.json (the database segment and every cost behind each segment)"
 	@echo "  play them with the audio in the browser: make viewer-deps && node viewer/serve.mjs (docs/viewer.md)"
+
+# The Python module for the system python3 (docs/embedding.md): built in the release tree and
+# installed with its built-in database into that interpreter's site-packages (sysconfig's
+# platlib; /usr/local/lib/python3.11/dist-packages on Debian 12, through sudo unless root).
+# Needs no network apart from the Debian packages.
+SUDO := $(if $(filter 0,$(shell id -u)),,sudo)
+python: configure
+	cmake --build --preset release -j $(JOBS) --target headmotion_python
+	$(SUDO) cmake --install build/release --component python
+	cd / && /usr/bin/python3 -c "import headmotion; print('python3: headmotion', headmotion.__version__, 'from', headmotion.__file__)"
 
 test-release: build viewer-deps
 	ctest --preset release -j $(JOBS)

@@ -13,3 +13,6 @@ target_link_libraries(headmotion_bindings PUBLIC headmotion::synthesis headmotio
 if(HEADMOTION_C_API)
   add_subdirectory(c)
 endif()
+if(HEADMOTION_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -96,3 +96,18 @@ if(TARGET headmotion_c)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/c_api/check_library.cmake)
   set_tests_properties(c_api_library_test PROPERTIES LABELS c_api)
 endif()
+
+# The Python package (tests/python, pytest): one CTest test per test file, on the package in
+# the build tree (no install needed). Not in the sanitizer run: an ASan-built extension needs
+# the sanitizer runtime preloaded into an uninstrumented python.
+if(HEADMOTION_BUILD_PYTHON)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test_file ${python_tests})
+    get_filename_component(stem ${test_file} NAME_WE)
+    string(REGEX REPLACE "^test_" "" stem ${stem})
+    add_test(NAME python_${stem}_test
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file})
+    set_tests_properties(python_${stem}_test PROPERTIES LABELS python ENVIRONMENT
+        "PYTHONPATH=${HEADMOTION_PYTHON_PACKAGE_PARENT};PYTHONDONTWRITEBYTECODE=1;HEADMOTION_DB=;HEADMOTION_CLI=$<TARGET_FILE:headmotion_cli>;HEADMOTION_SHARED_DIR=${HEADMOTION_SHARED_DIR};HEADMOTION_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()
