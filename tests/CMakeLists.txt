@@ -95,6 +95,19 @@ if(TARGET headmotion_c)
                    -DPC_FILE=${PROJECT_BINARY_DIR}/bindings/c/headmotion-c.pc
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/c_api/check_library.cmake)
   set_tests_properties(c_api_library_test PROPERTIES LABELS c_api)
+  # Installed into an empty prefix, the C example of docs/embedding.md built with pkg-config and
+  # run (not in the sanitizer build: the example is compiled without the sanitizers).
+  if(NOT HEADMOTION_SANITIZE)
+    add_test(NAME c_api_install_test
+             COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                     -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/c_api_install
+                     -DC_COMPILER=${CMAKE_C_COMPILER}
+                     -DAUDIO=${HEADMOTION_SHARED_DIR}/corpus/styletalk/feifeili_clip1.wav
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/c_api/install_test.cmake)
+    set_tests_properties(c_api_install_test PROPERTIES LABELS c_api SKIP_REGULAR_EXPRESSION
+                         "SKIP: ")
+  endif()
 endif()
 
 # The Python package (tests/python, pytest): one CTest test per test file, on the package in
