@@ -18,3 +18,4 @@ echo "== synth end to end, 8-minute recording, one core"; "$root/bench/synth_spe
 echo "== synth memory on hours-long audio"; "$root/bench/long_audio.sh"
 echo "== synthesis against 1x - 1000x the corpus"; "$b/synthesis_scale"
 echo "== default database load time"; "$b/database_bench"
+echo "== the Python module against the CLI, one core"; "$root/bench/python_overhead.sh"
