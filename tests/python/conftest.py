@@ -6,6 +6,7 @@ absent. Run one file by hand with the same environment, e.g.
     ctest --preset release -R python_synthesize_test --output-on-failure
 """
 
+import json
 import os
 import subprocess
 import wave
@@ -74,3 +75,16 @@ def run_cli(*args):
     result = subprocess.run([CLI, *map(str, args)], capture_output=True, text=True)
     assert result.returncode == 0, f"headmotion {' '.join(map(str, args))}: {result.stderr}"
     return result.stdout
+
+
+def one_take_manifest(path):
+    """A manifest of one real take (15 s of speech with its 3DMM head motion)."""
+    audio = shared_path("corpus/styletalk/feifeili_clip2_short.wav")
+    motion = shared_path("corpus/styletalk/feifeili_clip2_short.mat")
+    path.write_text(json.dumps({
+        "format": "headmotion-corpus", "version": 1,
+        "takes": [{"id": "feifeili", "speaker": "feifeili", "audio": audio, "motion": motion,
+                   "motion_format": "3dmm-mat",
+                   "options": {"fps": 30, "variable": "coeff", "angle_columns": [224, 227],
+                               "translation_columns": [254, 257]}}]}))
+    return path

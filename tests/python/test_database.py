@@ -9,20 +9,7 @@ import numpy as np
 import pytest
 
 import headmotion
-from conftest import run_cli, shared_path
-
-
-def one_take_manifest(path):
-    """A manifest of one real take (15 s of speech with its 3DMM head motion)."""
-    audio = shared_path("corpus/styletalk/feifeili_clip2_short.wav")
-    motion = shared_path("corpus/styletalk/feifeili_clip2_short.mat")
-    path.write_text(json.dumps({
-        "format": "headmotion-corpus", "version": 1,
-        "takes": [{"id": "feifeili", "speaker": "feifeili", "audio": audio, "motion": motion,
-                   "motion_format": "3dmm-mat",
-                   "options": {"fps": 30, "variable": "coeff", "angle_columns": [224, 227],
-                               "translation_columns": [254, 257]}}]}))
-    return path
+from conftest import one_take_manifest, run_cli
 
 
 def test_the_built_in_database_is_beside_the_module(db):

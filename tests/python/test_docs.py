@@ -11,16 +11,16 @@ import numpy as np
 import pytest
 
 import headmotion
+from conftest import one_take_manifest, shared_path
 
 SOURCE = os.environ.get("HEADMOTION_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 
 
-def first_python_block():
+def python_blocks():
     with open(os.path.join(SOURCE, "docs", "embedding.md")) as f:
-        text = f.read()
-    match = re.search(r"```python\n(.*?)```", text, re.S)
-    assert match, "docs/embedding.md has no python block"
-    return match.group(1)
+        blocks = re.findall(r"```python\n(.*?)```", f.read(), re.S)
+    assert len(blocks) == 2, "docs/embedding.md should hold two python blocks"
+    return blocks
 
 
 class Recorder:
@@ -62,7 +62,7 @@ def pyplot(monkeypatch):
 
 def test_the_python_example_runs(speech, tmp_path, monkeypatch, pyplot):
     _, recorder = pyplot
-    code = first_python_block().replace('"speech.wav"', repr(speech))
+    code = python_blocks()[0].replace('"speech.wav"', repr(speech))
     monkeypatch.chdir(tmp_path)
     namespace = {}
     exec(compile(code, "docs/embedding.md", "exec"), namespace)
@@ -74,3 +74,18 @@ def test_the_python_example_runs(speech, tmp_path, monkeypatch, pyplot):
         assert [label for _, _, label in recorder.lines] == ["yaw", "pitch", "roll"]
         for x, y, _ in recorder.lines:
             assert x.shape == y.shape == (300,)
+
+
+def test_the_second_python_example_runs(speech, tmp_path, monkeypatch):
+    manifest = one_take_manifest(tmp_path / "manifest.json")
+    take = shared_path("corpus/zeggs/067_Speech_2_x_1_0.bvh")
+    code = (python_blocks()[1].replace('"speech.wav"', repr(speech))
+            .replace('"my_corpus/manifest.json"', repr(str(manifest)))
+            .replace('"take.bvh"', repr(take)))
+    monkeypatch.chdir(tmp_path)
+    namespace = {"headmotion": headmotion}
+    exec(compile(code, "docs/embedding.md", "exec"), namespace)
+    assert namespace["motion"].translation_m is None
+    for name in ("my.hmdb", "speech-3.glb", "speech.PitchTier", "live.json"):
+        assert (tmp_path / name).stat().st_size > 0, name
+    assert len(headmotion.import_motion(tmp_path / "live.json")) == 300
