@@ -410,7 +410,7 @@ static void TestExportFormats(const hm_motion* motion) {
   hm_export_options o = hm_export_options_default();
   hm_motion* back = NULL;
   unsigned char* bytes = NULL;
-  size_t size = 0, n = hm_motion_frame_count(motion), i = 0, k = 0;
+  size_t size = 0, n = hm_motion_frame_count(motion), i = 0;
   int f = 0;
   for (f = 0; f < 5; ++f) {
     const char* path = Path(g_tmp, names[f]);
@@ -423,12 +423,9 @@ static void TestExportFormats(const hm_motion* motion) {
     if (back == NULL) continue;
     CHECK(hm_motion_frame_count(back) == n);
     for (i = 0; i < 4 * n && hm_motion_frame_count(back) == n; ++i) {
-      /* q and -q are one rotation. */
       double d = fabs(hm_motion_quaternions(back)[i] - hm_motion_quaternions(motion)[i]);
       worst = d > worst ? d : worst;
-      k = i;
     }
-    (void)k;
     if (worst > tolerance[f]) fprintf(stderr, "  %s: quaternions differ by %g\n", names[f], worst);
     CHECK(worst <= tolerance[f]);
     hm_motion_free(back);
@@ -665,11 +662,10 @@ static void TestPitch(const char* audio) {
   CHECK(hm_pitch_search_ceiling_hz(file) <= 600.0);
   CHECK_OK(hm_pitch_write(file, Path(g_tmp, "pitch.csv"), HM_PITCH_FORMAT_AUTO));
   {
-    size_t a = 0, b = 0;
+    size_t a = 0;
     char* mine = ReadAll(Path(g_tmp, "pitch.csv"), &a);
     CHECK(mine != NULL && SameAsFile(Path(g_tmp, "cli_pitch.csv"), (unsigned char*)mine, a));
     free(mine);
-    (void)b;
   }
   CHECK(mono != NULL);
   if (mono != NULL) {
