@@ -50,13 +50,15 @@ if(NOT platlib_result EQUAL 0 OR platlib STREQUAL "")
 endif()
 set(HEADMOTION_PYTHON_INSTALL_DIR "${platlib}" CACHE PATH
     "Where the python install component puts the headmotion package (default: the platlib of Python3_EXECUTABLE)")
+# Only `cmake --install ... --component python` installs it: the interpreter's folder lies
+# outside the install prefix, which a plain `cmake --install --prefix DIR` must not leave.
 install(TARGETS headmotion_python LIBRARY DESTINATION ${HEADMOTION_PYTHON_INSTALL_DIR}/headmotion
-        COMPONENT python)
+        COMPONENT python EXCLUDE_FROM_ALL)
 foreach(f ${package_files})
   install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/headmotion/${f}
-          DESTINATION ${HEADMOTION_PYTHON_INSTALL_DIR}/headmotion COMPONENT python)
+          DESTINATION ${HEADMOTION_PYTHON_INSTALL_DIR}/headmotion COMPONENT python EXCLUDE_FROM_ALL)
 endforeach()
 if(TARGET headmotion_default_db)
   install(FILES "${HEADMOTION_DEFAULT_DB_FILE}"
-          DESTINATION ${HEADMOTION_PYTHON_INSTALL_DIR}/headmotion COMPONENT python)
+          DESTINATION ${HEADMOTION_PYTHON_INSTALL_DIR}/headmotion COMPONENT python EXCLUDE_FROM_ALL)
 endif()
