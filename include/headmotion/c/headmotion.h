@@ -68,13 +68,21 @@
 #define HM_API
 #endif
 
+/* The enums are int-sized in C; compiled as C++ they get int as their fixed underlying type,
+ * so that any int a caller passes is a value of the type (the library checks it). */
+#ifdef __cplusplus
+#define HM_ENUM_BASE : int
+#else
+#define HM_ENUM_BASE
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
 
 /* ---- Status, errors, versions ------------------------------------------------------------ */
 
-typedef enum hm_status {
+typedef enum hm_status HM_ENUM_BASE {
   HM_OK = 0,
   HM_ERROR_INVALID_ARGUMENT = 1, /* A parameter out of its range, a NULL pointer, a bad name. */
   HM_ERROR_NOT_FOUND = 2,        /* A file, take, joint, marker or column that does not exist. */
@@ -179,7 +187,7 @@ HM_API hm_status hm_motion_create(size_t frames, double fps, double start_time_s
 HM_API void hm_motion_free(hm_motion* motion);
 
 /* File formats the motion writers support (docs/formats/export.md). */
-typedef enum hm_format {
+typedef enum hm_format HM_ENUM_BASE {
   HM_FORMAT_AUTO = 0, /* By the path's extension: .csv, .bvh, .json, .gltf, .glb. */
   HM_FORMAT_CSV = 1,  /* time_s,qw,qx,qy,qz,yaw_deg,pitch_deg,roll_deg[,tx_m,ty_m,tz_m] */
   HM_FORMAT_BVH = 2,  /* ROOT neck -> JOINT head */
@@ -188,7 +196,7 @@ typedef enum hm_format {
   HM_FORMAT_GLB = 5   /* glTF 2.0 binary */
 } hm_format;
 
-typedef enum hm_rotation_order {
+typedef enum hm_rotation_order HM_ENUM_BASE {
   HM_ROTATION_YXZ = 0, /* yaw, pitch, roll: the canonical order (default) */
   HM_ROTATION_XYZ = 1,
   HM_ROTATION_XZY = 2,
@@ -350,7 +358,7 @@ HM_API const double* hm_pitch_intensity_db(const hm_pitch* pitch); /* full scale
 HM_API double hm_pitch_search_floor_hz(const hm_pitch* pitch);
 HM_API double hm_pitch_search_ceiling_hz(const hm_pitch* pitch);
 
-typedef enum hm_pitch_format {
+typedef enum hm_pitch_format HM_ENUM_BASE {
   HM_PITCH_FORMAT_AUTO = 0, /* By extension: .csv, .json, .PitchTier */
   HM_PITCH_FORMAT_CSV = 1,  /* time_s,f0_hz,strength,intensity_db */
   HM_PITCH_FORMAT_JSON = 2,
