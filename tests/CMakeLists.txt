@@ -86,6 +86,11 @@ if(TARGET headmotion_c)
   target_link_libraries(c_api_test PRIVATE headmotion::headmotion_c PkgConfig::SNDFILE
                         Threads::Threads m)
   add_dependencies(c_api_test headmotion_cli)
+  if(HEADMOTION_SANITIZE)
+    # The library's C++ code carries UBSan's C++ checks (vptr, function types), whose runtime
+    # the C driver does not link; the release build links the program as C.
+    set_target_properties(c_api_test PROPERTIES LINKER_LANGUAGE CXX)
+  endif()
   add_test(NAME c_api_test COMMAND c_api_test)
   # HEADMOTION_DB empty: the built-in database is found beside the library, as installed.
   set_tests_properties(c_api_test PROPERTIES LABELS c_api ENVIRONMENT "HEADMOTION_DB=")

@@ -116,6 +116,11 @@ inline std::string OrDefault(const char* text, const std::string& fallback) {
   return text != nullptr ? std::string(text) : fallback;
 }
 
+// An array's first element for an accessor, NULL for an empty array.
+inline const double* DataOrNull(const std::vector<double>& v) {
+  return v.empty() ? nullptr : v.data();
+}
+
 // The parameter structs' defaults and their conversion to the library's parameters.
 hm_synthesis_params DefaultSynthesisParams();
 hm_status ToSynthesisParams(const hm_synthesis_params* user, synthesis::SynthesisParams& out);

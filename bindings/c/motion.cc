@@ -113,8 +113,6 @@ hm_status ToOutputFormat(hm_format format, const std::string& path, motion::Outp
   return HM_OK;
 }
 
-const double* DataOrNull(const std::vector<double>& v) { return v.empty() ? nullptr : v.data(); }
-
 }  // namespace
 }  // namespace headmotion::capi
 

@@ -65,8 +65,6 @@ hm_status Wrap(Result<pitch::PitchTrack> track, std::string source, hm_pitch** o
   return HM_OK;
 }
 
-const double* DataOrNull(const std::vector<double>& v) { return v.empty() ? nullptr : v.data(); }
-
 }  // namespace
 }  // namespace headmotion::capi
 
