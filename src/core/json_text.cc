@@ -118,7 +118,7 @@ Result<json> ParseJson(std::string_view text, const std::string& file,
   // (so "1\0garbage" would read as 1).
   if (const size_t nul = text.find('\0'); nul != std::string_view::npos) {
     return MakeError(ErrorCode::kFormat, file, where(nul),
-                     options.label + " holds a NUL byte, which JSON does not allow");
+                     options.label + " text holds a NUL byte, which JSON does not allow");
   }
   json doc;
   try {
