@@ -52,6 +52,26 @@ option(HEADMOTION_PCH "Precompile the heavy headers shared by a target's files" 
 set(HEADMOTION_PCH_STD <algorithm> <cmath> <cstdint> <cstring> <filesystem> <functional> <map>
     <memory> <optional> <string> <string_view> <vector>)
 
+# Unity builds: each stage (and the CLI) is compiled as a few large translation units instead
+# of one per file, so that the template code its files share (nlohmann/json, Eigen, CLI11, the
+# standard library) is instantiated and optimised once per unit rather than once per file.
+# Names private to a file (anonymous namespaces) must therefore be unique within its stage.
+# Off: one unit per file, the faster choice when editing one file at a time.
+option(HEADMOTION_UNITY "Compile each stage and the CLI as a few merged translation units" ON)
+set(HEADMOTION_UNITY_BATCH 16 CACHE STRING "Source files per merged translation unit")
+
+function(headmotion_unity target)
+  if(HEADMOTION_UNITY)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON
+                          UNITY_BUILD_BATCH_SIZE ${HEADMOTION_UNITY_BATCH})
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      # GCC's check for a header's class holding a type of the including file's anonymous
+      # namespace fires on every such class of a .cc file merged into a unit.
+      target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
+    endif()
+  endif()
+endfunction()
+
 set(HEADMOTION_ALL_MODULES "" CACHE INTERNAL "")
 
 function(headmotion_module)
@@ -66,6 +86,7 @@ function(headmotion_module)
   target_compile_options(${target} PRIVATE ${HEADMOTION_WARNINGS} ${HEADMOTION_FUZZ_COVERAGE})
   target_link_libraries(${target} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${M_NAME})
+  headmotion_unity(${target})
   if(HEADMOTION_PCH AND M_PRECOMPILE)
     target_precompile_headers(${target} PRIVATE ${HEADMOTION_PCH_STD} ${M_PRECOMPILE})
   endif()

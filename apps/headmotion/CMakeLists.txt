@@ -4,6 +4,7 @@ add_executable(headmotion_cli ${HEADMOTION_CLI_SOURCES})
 set_target_properties(headmotion_cli PROPERTIES OUTPUT_NAME headmotion)
 target_compile_options(headmotion_cli PRIVATE ${HEADMOTION_WARNINGS})
 target_compile_definitions(headmotion_cli PRIVATE HEADMOTION_VERSION="${PROJECT_VERSION}")
+headmotion_unity(headmotion_cli)
 target_link_libraries(headmotion_cli PRIVATE headmotion::headmotion CLI11::CLI11 Threads::Threads
                       PkgConfig::PORTAUDIO)
 # Every command file includes CLI11 (header-only, about half of each file's compile time) and

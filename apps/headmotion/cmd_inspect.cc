@@ -7,6 +7,7 @@
 #include "command.h"
 #include "headmotion/core/text.h"
 #include "headmotion/motion/import.h"
+#include "headmotion/motion/rotation.h"
 #include "motion_options.h"
 
 namespace headmotion::cli {
@@ -56,7 +57,7 @@ int Run(const MotionArgs& args) {
   PrintItems(r);
   if (r.has_angles) {
     std::cout << "gaps:     " << r.gap_frames << " frames\n";
-    constexpr double k = 180.0 / 3.14159265358979323846;
+    constexpr double k = motion::kDegreesPerRadian;
     std::cout << "head rotation (degrees):      min       max       std\n";
     auto row = [&](const char* name, double lo, double hi, double sd) {
       char buffer[128];

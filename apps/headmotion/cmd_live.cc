@@ -20,6 +20,7 @@
 #include "headmotion/synthesis/stream.h"
 #include "headmotion/synthesis/synthesize.h"
 #include "live_input.h"
+#include "stop_request.h"
 
 namespace headmotion::cli {
 namespace {

@@ -1,8 +1,6 @@
 // `headmotion play MOTION [--audio AUDIO] [--loop] [--speed X] --send URL...`: streams a head
 // track to live receivers (VMC, OSC, opentrack, Live Link, WebSocket, JSON lines) in real time.
 // Counts and errors go to stderr, so that `--send jsonl:-` (the default) owns stdout.
-#include <atomic>
-#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -14,6 +12,7 @@
 #include "headmotion/live/sender.h"
 #include "headmotion/motion/import.h"
 #include "motion_options.h"
+#include "stop_request.h"
 
 namespace headmotion::cli {
 namespace {
@@ -25,19 +24,6 @@ struct PlayArgs {
   double speed = 1.0;
   std::vector<std::string> send;
 };
-
-std::atomic<bool> g_stop{false};
-
-void OnStopSignal(int) { g_stop.store(true); }
-
-// SIGINT and SIGTERM end the playing loop, which then closes every sender and prints its
-// counts (play writes no temporary file, so the default cleanup handler has nothing to do).
-void InstallStopHandler() {
-  struct sigaction action {};
-  action.sa_handler = OnStopSignal;
-  sigemptyset(&action.sa_mask);
-  for (int s : {SIGINT, SIGTERM}) sigaction(s, &action, nullptr);
-}
 
 Status CheckAudio(const std::string& path) {
   if (path.empty()) return Status::Ok();
@@ -85,8 +71,9 @@ int Run(const PlayArgs& args) {
   live::PlayOptions play;
   play.speed = args.speed;
   play.loop = args.loop;
-  play.stop = &g_stop;
+  play.stop = StopFlag();
   Result<live::PlayReport> report = live::PlayTrack(*track, *senders, play);
+  RestoreSignalHandlers();
   const std::vector<live::SenderStats> stats = senders->Close();
   if (!report) return ReportError(report.error());
   std::cerr << "headmotion: play: " << report->poses << " poses, "
@@ -109,8 +96,9 @@ int Run(const PlayArgs& args) {
 HM_REGISTER_COMMAND(play, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   auto args = std::make_shared<headmotion::cli::PlayArgs>();
   auto* sub = app.add_subcommand(
-      "play", "Stream a head track in real time to avatar apps (VMC, OSC, opentrack, Live Link "
-              "Face, WebSocket, JSON lines)");
+      "play",
+      "Stream a head track in real time to avatar apps (VMC, OSC, opentrack, Live Link "
+      "Face, WebSocket, JSON lines)");
   headmotion::cli::AddMotionOptions(sub, &args->motion);
   sub->add_option("--audio", args->audio,
                   "The speech the track belongs to: served to WebSocket clients at /audio, "
@@ -118,12 +106,13 @@ HM_REGISTER_COMMAND(play, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   sub->add_flag("--loop", args->loop, "Repeat the track until interrupted (Ctrl-C)");
   sub->add_option("--speed", args->speed, "Playback rate (2: twice as fast)")
       ->check(headmotion::cli::Number(0.01, 100.0));
-  sub->add_option("--send", args->send,
-                  "Receiver URL, repeatable: vmc://HOST[:39539], osc://HOST[:9000][?position="
-                  "ADDR&rotation=ADDR&quaternion=ADDR], opentrack://HOST[:4242], livelink://HOST"
-                  "[:11111][?subject=NAME&device=ID&fps=N], ws://[HOST]:PORT (a server bound to "
-                  "HOST exactly, 127.0.0.1 when none is given: ws://:8765 is reachable from this "
-                  "machine only; port 0 picks a free one), jsonl:- or jsonl:FILE. Default: jsonl:- (stdout)")
+  sub->add_option(
+         "--send", args->send,
+         "Receiver URL, repeatable: vmc://HOST[:39539], osc://HOST[:9000][?position="
+         "ADDR&rotation=ADDR&quaternion=ADDR], opentrack://HOST[:4242], livelink://HOST"
+         "[:11111][?subject=NAME&device=ID&fps=N], ws://[HOST]:PORT (a server bound to "
+         "HOST exactly, 127.0.0.1 when none is given: ws://:8765 is reachable from this "
+         "machine only; port 0 picks a free one), jsonl:- or jsonl:FILE. Default: jsonl:- (stdout)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sub->footer(

@@ -3,11 +3,9 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <portaudio.h>
-#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <chrono>
@@ -19,32 +17,10 @@
 
 #include "headmotion/audio/decode.h"
 #include "headmotion/core/text.h"
+#include "stop_request.h"
 
 namespace headmotion::cli {
 namespace {
-
-// ---------------------------------------------------------------------------------------------
-// The stop request: a flag and a pipe that becomes readable, so that a thread waiting in
-// poll() wakes whichever thread the signal was delivered to.
-
-std::atomic<bool> g_stop{false};
-int g_wake[2] = {-1, -1};
-// SIGPIPE too: standard output closed by its reader (`headmotion live - | consumer` with the
-// consumer gone) ends the stream as Ctrl-C does, so that -o is still written.
-constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGPIPE};
-constexpr int kStopSignalCount = 3;
-struct sigaction g_previous[kStopSignalCount];
-bool g_replaced[kStopSignalCount] = {false, false, false};
-
-extern "C" void OnStopSignal(int) {
-  const int saved = errno;
-  g_stop.store(true);
-  if (g_wake[1] >= 0) {
-    const char byte = 1;
-    [[maybe_unused]] const ssize_t ignored = write(g_wake[1], &byte, 1);
-  }
-  errno = saved;
-}
 
 // Blocks of this many seconds: the pace of a microphone and of a paced file, and the most a
 // read of standard input waits to gather.
@@ -73,8 +49,8 @@ class PcmInput final : public LiveInput {
 
   Result<bool> Read(std::vector<float>& block) override {
     while (!ended_) {
-      if (g_stop.load()) return false;
-      pollfd waits[2] = {{fd_, POLLIN, 0}, {g_wake[0], POLLIN, 0}};
+      if (StopRequested()) return false;
+      pollfd waits[2] = {{fd_, POLLIN, 0}, {StopWakeFd(), POLLIN, 0}};
       if (poll(waits, 2, -1) < 0) {
         if (errno == EINTR) continue;
         return MakeError(ErrorCode::kIo, name_, "",
@@ -149,7 +125,7 @@ class FileInput final : public LiveInput {
   const std::string& name() const override { return name_; }
 
   Result<bool> Read(std::vector<float>& block) override {
-    if (g_stop.load()) return false;
+    if (StopRequested()) return false;
     // Decoded blocks are large; a paced file hands them out 10 ms at a time.
     while (!ended_ &&
            (pending_.size() - at_ == 0 || (realtime_ && pending_.size() - at_ < block_))) {
@@ -342,7 +318,7 @@ class MicInput final : public LiveInput {
   }
 
   Result<bool> Read(std::vector<float>& block) override {
-    if (g_stop.load()) return false;
+    if (StopRequested()) return false;
     if (!started_) {
       // Started at the first read, so that nothing overflows while the command sets up.
       if (PaError e = Pa_StartStream(stream_); e != paNoError) {
@@ -356,7 +332,7 @@ class MicInput final : public LiveInput {
     if (e == paInputOverflowed) {
       ++overflows_;
     } else if (e != paNoError) {
-      if (g_stop.load()) return false;  // The wait was interrupted by the stop signal.
+      if (StopRequested()) return false;  // The wait was interrupted by the stop signal.
       return MakeError(ErrorCode::kIo, name_, "",
                        std::string("recording failed: ") + Pa_GetErrorText(e));
     }
@@ -433,29 +409,5 @@ Result<std::vector<InputDevice>> ListInputDevices() {
   if (!session) return session.error();
   return InputDevices();
 }
-
-void InstallStopHandler() {
-  if (g_wake[0] < 0 && pipe2(g_wake, O_CLOEXEC | O_NONBLOCK) != 0) g_wake[0] = g_wake[1] = -1;
-  struct sigaction action {};
-  action.sa_handler = OnStopSignal;
-  sigemptyset(&action.sa_mask);
-  action.sa_flags = 0;  // No SA_RESTART: a blocking call returns EINTR.
-  for (int i = 0; i < kStopSignalCount; ++i) {
-    struct sigaction current {};
-    sigaction(kStopSignals[i], nullptr, &current);
-    if (current.sa_handler == SIG_IGN) continue;
-    sigaction(kStopSignals[i], &action, &g_previous[i]);
-    g_replaced[i] = true;
-  }
-}
-
-void RestoreSignalHandlers() {
-  for (int i = 0; i < kStopSignalCount; ++i) {
-    if (g_replaced[i]) sigaction(kStopSignals[i], &g_previous[i], nullptr);
-    g_replaced[i] = false;
-  }
-}
-
-bool StopRequested() { return g_stop.load(); }
 
 }  // namespace headmotion::cli

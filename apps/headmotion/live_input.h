@@ -3,7 +3,7 @@
 // or paced at its own speed), and a microphone through PortAudio. Each hands out mono float
 // blocks (full scale 1) as they arrive; none of them waits by spinning.
 //
-//   InstallStopHandler();                      // SIGINT / SIGTERM end the reading
+//   InstallStopHandler();                      // stop_request.h: Ctrl-C ends the reading
 //   Result<std::unique_ptr<LiveInput>> in = OpenPcm(STDIN_FILENO, "-", 16000,
 //   SampleFormat::kS16le); std::vector<float> block; for (;;) {
 //     Result<bool> more = (*in)->Read(block);
@@ -71,15 +71,5 @@ struct InputDevice {
 // The devices that can record (at least one input channel). Fails as OpenMicrophone does
 // where there is none.
 Result<std::vector<InputDevice>> ListInputDevices();
-
-// SIGINT and SIGTERM set the stop request instead of ending the process: a blocking Read
-// returns false at once (its wait also watches the request), the command finishes the stream
-// and writes its outputs. Installed without SA_RESTART, so that any other blocking call
-// returns EINTR. Signals ignored when the process started (nohup) stay ignored.
-void InstallStopHandler();
-// Puts back the handlers InstallStopHandler replaced (main's InstallInterruptCleanup, which
-// removes the temporaries of an output being written when the process is interrupted).
-void RestoreSignalHandlers();
-bool StopRequested();
 
 }  // namespace headmotion::cli

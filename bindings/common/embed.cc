@@ -12,13 +12,12 @@
 #include "headmotion/corpus/manifest.h"
 #include "headmotion/database/build.h"
 #include "headmotion/database/summary.h"
+#include "headmotion/motion/rotation.h"
 #include "headmotion/pitch/pitch_io.h"
 #include "headmotion/synthesis/synthesize.h"
 
 namespace headmotion::bindings {
 namespace {
-
-constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
 
 DatabasePtr Load(database::Database db, std::string file) {
   auto loaded = std::make_shared<LoadedDatabase>(LoadedDatabase{
@@ -109,9 +108,9 @@ Result<synthesis::SynthesisParams> MakeSynthesisParams(const SynthesisSettings& 
 void YawPitchRollDegrees(const Eigen::Quaterniond& rotation, double out[3]) {
   motion::YawPitchRoll a{NAN, NAN, NAN};
   if (rotation.coeffs().allFinite() && rotation.norm() > 0.0) a = motion::ToYawPitchRoll(rotation);
-  out[0] = a.yaw * kDegreesPerRadian;
-  out[1] = a.pitch * kDegreesPerRadian;
-  out[2] = a.roll * kDegreesPerRadian;
+  out[0] = a.yaw * motion::kDegreesPerRadian;
+  out[1] = a.pitch * motion::kDegreesPerRadian;
+  out[2] = a.roll * motion::kDegreesPerRadian;
 }
 
 PoseArrays ToPoseArrays(const motion::HeadTrack& track) {

@@ -14,15 +14,13 @@
 #include "headmotion/corpus/manifest.h"
 #include "headmotion/database/build.h"
 #include "headmotion/motion/formats/head_track_csv/head_track_csv.h"
+#include "headmotion/motion/rotation.h"
 #include "headmotion/synthesis/matching.h"
 #include "headmotion/synthesis/stream.h"
 #include "headmotion/synthesis/synthesize.h"
 
 namespace headmotion::evaluation {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kDeg = 180.0 / M_PI;
 
 enum System : size_t {
   kReal,
@@ -77,7 +75,7 @@ Kinematics KinematicsOf(const AngleSeries& series) {
   for (int axis = 0; axis < 3; ++axis) {
     auto& a = k.angle[static_cast<size_t>(axis)];
     a.resize(n);
-    for (size_t i = 0; i < n; ++i) a[i] = held.ypr[i](axis) * kDeg;
+    for (size_t i = 0; i < n; ++i) a[i] = held.ypr[i](axis) * motion::kDegreesPerRadian;
     k.velocity[static_cast<size_t>(axis)] = Derivative(a, series.fps);
     k.acceleration[static_cast<size_t>(axis)] =
         Derivative(k.velocity[static_cast<size_t>(axis)], series.fps);
@@ -295,7 +293,7 @@ double VariantDistance(const AngleSeries& a, const AngleSeries& b) {
     sum += (a.ypr[i] - b.ypr[i]).squaredNorm();
     ++count;
   }
-  return count > 0 ? std::sqrt(sum / static_cast<double>(count)) * kDeg : kNaN;
+  return count > 0 ? std::sqrt(sum / static_cast<double>(count)) * motion::kDegreesPerRadian : kNaN;
 }
 
 MetricValue Aggregate(const std::vector<double>& values) {
@@ -530,8 +528,12 @@ Result<TakeEvaluation> EvaluateTake(const corpus::Take& held,
   Result<database::Database> db =
       database::AssembleDatabase(training, params.build, {request.db_manifest, ""});
   if (!db) return db.error();
-  TakeContext c{.held = &held, .training = &training, .params = &params, .db = &*db,
-                .frames = n, .t0 = analysed.pitch.grid.first_time_s};
+  TakeContext c{.held = &held,
+                .training = &training,
+                .params = &params,
+                .db = &*db,
+                .frames = n,
+                .t0 = analysed.pitch.grid.first_time_s};
   // The training takes' motion on their own evaluation timelines.
   std::vector<AngleSeries> train_angles;
   for (const database::AnalyzedTake* t : training) {

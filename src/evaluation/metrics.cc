@@ -10,8 +10,6 @@
 namespace headmotion::evaluation {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 // Symmetric inverse square root of a covariance matrix (eigenvalues floored).
 Eigen::MatrixXd InverseSqrt(const Eigen::MatrixXd& c) {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(c);

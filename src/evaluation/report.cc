@@ -10,13 +10,13 @@
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 #include "headmotion/evaluation/evaluate.h"
+#include "headmotion/motion/rotation.h"
 #include "render/plot_kit.h"
 
 namespace headmotion::evaluation {
 namespace {
 
 using Json = nlohmann::ordered_json;
-constexpr double kDeg = 180.0 / M_PI;
 
 Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
@@ -104,7 +104,7 @@ void Polyline(cairo_t* cr, const render::PlotArea& area, const std::vector<doubl
 void Legend(cairo_t* cr, double right, double y) {
   for (auto it = DrawnSystems().rbegin(); it != DrawnSystems().rend(); ++it) {
     render::DrawLegendItem(cr, &right, y, SystemNames()[it->system], it->color,
-                            render::LegendSwatch::kLine);
+                           render::LegendSwatch::kLine);
   }
 }
 
@@ -120,19 +120,20 @@ Result<std::string> AngleFigure(const TakeEvaluation& take, render::ImageFormat 
       double limit = 1.0;
       for (const AngleSeries& c : take.curves) {
         for (size_t i = 0; i < c.ypr.size(); ++i) {
-          if (c.valid[i] != 0) limit = std::max(limit, std::abs(c.ypr[i](axis)) * kDeg);
+          if (c.valid[i] != 0)
+            limit = std::max(limit, std::abs(c.ypr[i](axis)) * motion::kDegreesPerRadian);
         }
       }
       render::PlotArea area{80.0, 50.0 + axis * 240.0, width - 110.0, 170.0,
-                             0.0,  take.duration_s,     -limit,        limit};
+                            0.0,  take.duration_s,     -limit,        limit};
       render::DrawPlotAxes(cr, area, axis == 0 ? take.take_id + ": head angles" : "",
-                            std::string(kAxes[axis]) + " (deg)", axis == 2);
+                           std::string(kAxes[axis]) + " (deg)", axis == 2);
       for (const Drawn& d : DrawnSystems()) {
         const AngleSeries& c = take.curves[d.system];
         std::vector<double> t(c.ypr.size()), y(c.ypr.size());
         for (size_t i = 0; i < c.ypr.size(); ++i) {
           t[i] = static_cast<double>(i) / c.fps;
-          y[i] = c.ypr[i](axis) * kDeg;
+          y[i] = c.ypr[i](axis) * motion::kDegreesPerRadian;
         }
         cairo_set_source_rgb(cr, d.color.r, d.color.g, d.color.b);
         cairo_set_line_width(cr, d.system == 0 ? 2.0 : 1.2);
@@ -158,7 +159,8 @@ Result<std::string> KinematicsFigure(const TakeEvaluation& take, render::ImageFo
         const AngleSeries& c = take.curves[s];
         for (size_t i = 1; i + 1 < c.ypr.size(); ++i) {
           if (c.valid[i - 1] == 0 || c.valid[i + 1] == 0) continue;
-          velocity[s].push_back((c.ypr[i + 1](axis) - c.ypr[i - 1](axis)) * 0.5 * c.fps * kDeg);
+          velocity[s].push_back((c.ypr[i + 1](axis) - c.ypr[i - 1](axis)) * 0.5 * c.fps *
+                                motion::kDegreesPerRadian);
         }
       }
       std::vector<double> abs_real;
@@ -179,9 +181,9 @@ Result<std::string> KinematicsFigure(const TakeEvaluation& take, render::ImageFo
       render::PlotArea area{
           70.0 + axis * (panel + 20.0), 70.0, panel - 40.0, 300.0, -limit, limit, 0.0, top * 1.05};
       render::DrawPlotAxes(cr, area, std::string(kAxes[axis]) + " angular velocity",
-                            "density (s/deg)", false);
+                           "density (s/deg)", false);
       render::DrawPlotText(cr, area.x + area.width / 2, area.y + area.height + 36.0, "deg/s", 0.5,
-                            12.0);
+                           12.0);
       for (size_t j = 0; j < DrawnSystems().size(); ++j) {
         const Drawn& d = DrawnSystems()[j];
         std::vector<double> x(bins);

@@ -1,24 +1,24 @@
 #include "headmotion/live/pose.h"
 
 #include <cmath>
-#include <numbers>
+
+#include "headmotion/motion/rotation.h"
 
 namespace headmotion::live {
-namespace {
-constexpr double kDegrees = 180.0 / std::numbers::pi;
-}
 
 Pose PoseAt(const motion::HeadTrack& track, int64_t frame, double media_offset_s) {
   Pose pose;
   pose.time_s = track.time_s(frame) + media_offset_s;
   pose.rotation = track.rotations[static_cast<size_t>(frame)].normalized();
-  if (track.has_translation()) pose.translation_m = track.translations_m[static_cast<size_t>(frame)];
+  if (track.has_translation())
+    pose.translation_m = track.translations_m[static_cast<size_t>(frame)];
   return pose;
 }
 
 EulerDegrees ToEulerDegrees(const Pose& pose) {
   const motion::YawPitchRoll ypr = motion::ToYawPitchRoll(pose.rotation);
-  return {ypr.yaw * kDegrees, ypr.pitch * kDegrees, ypr.roll * kDegrees};
+  return {ypr.yaw * motion::kDegreesPerRadian, ypr.pitch * motion::kDegreesPerRadian,
+          ypr.roll * motion::kDegreesPerRadian};
 }
 
 UnityPose ToUnity(const Pose& pose) {

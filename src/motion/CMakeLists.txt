@@ -7,4 +7,7 @@ if(HEADMOTION_MOTION_SOURCES)
     PRIVATE_DEPS PkgConfig::LIBZIP PkgConfig::MATIO PkgConfig::ZLIB nlohmann_json::nlohmann_json
     PRECOMPILE <Eigen/Geometry> <nlohmann/json.hpp>)
   target_include_directories(headmotion_motion SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR})
+  # tinygltf's implementation is configured by macros (tinygltf.h): its own unit.
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/formats/gltf/tinygltf_impl.cc
+                              PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()

@@ -9,15 +9,13 @@
 
 #include "headmotion/core/text.h"
 #include "pitch/frame_analyzer.h"
+#include "pitch/speaker_range.h"
 
 namespace headmotion::pitch {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// PitchParams::speaker_range, as in tracker.cc (De Looze & Hirst 2008).
-constexpr double kFloorPerQ1 = 0.75;
-constexpr double kCeilingPerQ3 = 1.5;
 // Resolution of the online F0 histogram: 1/48 octave (25 cents, 1.5 %), far finer than the
 // factors above, and a few hundred bins for any range.
 constexpr int kBinsPerOctave = 48;
@@ -344,8 +342,7 @@ void PitchStream::State::UpdateRange() {
     return;
   }
   PitchParams next = search;
-  next.floor_hz = std::max(params.floor_hz, kFloorPerQ1 * histogram->Quantile(0.25));
-  next.ceiling_hz = std::min(params.ceiling_hz, kCeilingPerQ3 * histogram->Quantile(0.75));
+  internal::NarrowToSpeaker(params, histogram->Quantile(0.25), histogram->Quantile(0.75), next);
   // A new range means a new analysis window: only for a change of more than kHysteresisBins
   // (or back to the given range), so that a quartile wavering at a bin edge does not rebuild
   // the analysis every update.

@@ -10,6 +10,7 @@
 
 #include "core/large_buffer.h"
 #include "headmotion/core/text.h"
+#include "pitch/speaker_range.h"
 #include "headmotion/pitch/path_finder.h"
 #include "pitch/autocorrelation.h"
 #include "pitch/frame_analyzer.h"
@@ -485,9 +486,7 @@ std::vector<int> ChoosePath(const std::vector<FrameAnalysis>& analysis, const Pi
   return Backtrack(RunForward(BuildLattice(analysis, params)));
 }
 
-// PitchParams::speaker_range, after De Looze & Hirst (2008).
-constexpr double kFloorPerQ1 = 0.75;
-constexpr double kCeilingPerQ3 = 1.5;
+// PitchParams::speaker_range (pitch/speaker_range.h).
 constexpr double kMinVoicedS = 0.25;      // Voiced time the first pass needs to narrow the range.
 constexpr double kFirstPassMostS = 60.0;  // Frames the first pass analyses at most...
 constexpr double kFirstPassPieceS = 2.0;  // ...in pieces this long, when the file is longer.
@@ -543,8 +542,7 @@ PitchParams SearchParams(const PitchParams& params, std::vector<float> voiced_f0
   };
   const double q1 = quantile(0.25), q3 = quantile(0.75);
   // Voiced F0 lies within [floor, ceiling], so the narrowed floor stays below the ceiling.
-  search.floor_hz = std::max(params.floor_hz, kFloorPerQ1 * q1);
-  search.ceiling_hz = std::min(params.ceiling_hz, kCeilingPerQ3 * q3);
+  internal::NarrowToSpeaker(params, q1, q3, search);
   return search;
 }
 

@@ -13,11 +13,10 @@
 namespace headmotion::render {
 namespace {
 
-constexpr PlotColor kInk{0.12, 0.12, 0.14};
 constexpr std::array<PlotColor, 3> kSeries = {{{0.10, 0.35, 0.75},    // yaw / x
                                                {0.85, 0.33, 0.10},    // pitch / y
                                                {0.10, 0.58, 0.30}}};  // roll / z
-constexpr PlotColor kOnset{0.55, 0.55, 0.60};
+constexpr PlotColor kOnsetLine{0.55, 0.55, 0.60};
 constexpr PlotColor kZero{0.45, 0.45, 0.50};
 
 // Three series sampled at the track's frames; NaN where the track has no sample.
@@ -96,13 +95,11 @@ void Limits(Series* s, double min_span) {
   s->hi = std::ceil(hi / step) * step;
 }
 
-void SetColor(cairo_t* cr, const PlotColor& c) { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
-
 void Onsets(cairo_t* cr, const PlotArea& area, const prosody::Segmentation* seg) {
   if (seg == nullptr) return;
   const prosody::CleanPitch& clean = seg->pitch();
   const double half_step = 0.5 * clean.grid().step_s;
-  SetColor(cr, kOnset);
+  SetPlotColor(cr, kOnsetLine);
   cairo_set_line_width(cr, 1.0);
   const double dash[] = {3.0, 3.0};
   cairo_set_dash(cr, dash, 2, 0);
@@ -127,7 +124,7 @@ void SeriesPanel(cairo_t* cr, const motion::HeadTrack& track, const Series& s, P
   cairo_clip(cr);
   Onsets(cr, area, seg);
   if (area.v0 < 0.0 && area.v1 > 0.0) {
-    SetColor(cr, kZero);
+    SetPlotColor(cr, kZero);
     cairo_set_line_width(cr, 1.0);
     cairo_move_to(cr, area.x, std::round(area.Y(0.0)) + 0.5);
     cairo_line_to(cr, area.x + area.width, std::round(area.Y(0.0)) + 0.5);
@@ -136,7 +133,7 @@ void SeriesPanel(cairo_t* cr, const motion::HeadTrack& track, const Series& s, P
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
   for (int k = 0; k < 3; ++k) {
-    SetColor(cr, kSeries[k]);
+    SetPlotColor(cr, kSeries[k]);
     cairo_set_line_width(cr, 1.8);
     const std::vector<double>& v = s.values[k];
     bool drawing = false;
@@ -161,7 +158,7 @@ void SeriesPanel(cairo_t* cr, const motion::HeadTrack& track, const Series& s, P
   cairo_restore(cr);
   double legend = area.x + area.width;
   if (seg != nullptr) {
-    DrawLegendItem(cr, &legend, area.y - 8, "segment onset", kOnset,
+    DrawLegendItem(cr, &legend, area.y - 8, "segment onset", kOnsetLine,
                             LegendSwatch::kDashedLine);
   }
   for (int k = 2; k >= 0; --k) {
@@ -203,7 +200,7 @@ Result<std::string> RenderMotionFigure(const motion::HeadTrack& track,
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_paint(cr);
     const double ph = (height - top - bottom - gap * (panels - 1)) / panels;
-    SetColor(cr, kInk);
+    SetPlotColor(cr, kPlotInk);
     DrawPlotText(cr, width / 2.0, 26,
                           options.title.empty() ? std::string("Head motion") : options.title, 0.5,
                           16, true);

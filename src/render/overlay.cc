@@ -19,12 +19,12 @@ void SelectFont(cairo_t* cr, const TextStyle& style) {
   cairo_set_font_size(cr, style.size_px);
 }
 
-cairo_status_t AppendBytes(void* closure, const unsigned char* data, unsigned int length) {
+}  // namespace
+
+cairo_status_t AppendCairoBytes(void* closure, const unsigned char* data, unsigned int length) {
   static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
   return CAIRO_STATUS_SUCCESS;
 }
-
-}  // namespace
 
 Result<std::string> EncodePng(const Image& image) {
   SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, image.width, image.height),
@@ -44,7 +44,7 @@ Result<std::string> EncodePng(const Image& image) {
   }
   cairo_surface_mark_dirty(surface.get());
   std::string bytes;
-  if (cairo_surface_write_to_png_stream(surface.get(), AppendBytes, &bytes) !=
+  if (cairo_surface_write_to_png_stream(surface.get(), AppendCairoBytes, &bytes) !=
       CAIRO_STATUS_SUCCESS) {
     return MakeError(ErrorCode::kInternal, "png: cairo could not encode the image");
   }

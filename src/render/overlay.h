@@ -14,6 +14,10 @@
 
 namespace headmotion::render {
 
+// A cairo write function (cairo_surface_write_to_png_stream, the SVG surface's stream) that
+// appends the bytes to the std::string `closure` points to.
+cairo_status_t AppendCairoBytes(void* closure, const unsigned char* data, unsigned int length);
+
 struct Rgb8 {
   uint8_t r = 0, g = 0, b = 0;
 };

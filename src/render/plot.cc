@@ -15,6 +15,7 @@
 
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
+#include "render/overlay.h"
 
 namespace headmotion::render {
 namespace {
@@ -25,7 +26,6 @@ using prosody::Segment;
 using prosody::Segmentation;
 
 using Rgb = PlotColor;
-constexpr Rgb kInk{0.12, 0.12, 0.14};
 constexpr Rgb kGrid{0.88, 0.88, 0.90};
 constexpr Rgb kRaw{0.15, 0.30, 0.65};
 constexpr Rgb kRemoved{0.90, 0.45, 0.05};
@@ -36,13 +36,6 @@ constexpr Rgb kVoicedShade[2] = {{0.86, 0.91, 0.98}, {0.78, 0.86, 0.97}};
 constexpr Rgb kTailShade{0.94, 0.94, 0.94};
 constexpr Rgb kOnset{0.45, 0.45, 0.50};
 constexpr Rgb kPhrase{0.75, 0.10, 0.15};
-
-void SetColor(cairo_t* cr, const Rgb& c) { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
-
-cairo_status_t AppendBytes(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
 
 // 1, 2 or 5 times a power of ten, near `span / target` ticks.
 double NiceStep(double span, double target) {
@@ -95,14 +88,14 @@ void Draw(cairo_t* cr, const pitch::PitchTrack& track, const Segmentation& seg, 
   auto [raw_min, raw_max] = AxisLimits(raw_lo, raw_hi, options);
   auto [low_min, low_max] = AxisLimits(clean.range().floor_hz, clean.range().ceiling_hz, options);
 
-  SetColor(cr, {1, 1, 1});
+  SetPlotColor(cr, {1, 1, 1});
   cairo_paint(cr);
   const double left = 80, right = 24, top = 58, gap = 78, bottom = 58;
   const double ph = (height - top - gap - bottom) / 2.0;
   PlotArea raw{left, top, width - left - right, ph, t0, t1, raw_min, raw_max};
   PlotArea low{left, top + ph + gap, width - left - right, ph, t0, t1, low_min, low_max};
 
-  SetColor(cr, kInk);
+  SetPlotColor(cr, kPlotInk);
   DrawPlotText(cr, width / 2.0, 26,
                options.title.empty() ? std::string("Pitch and segments") : options.title, 0.5, 16,
                true);
@@ -114,7 +107,7 @@ void Draw(cairo_t* cr, const pitch::PitchTrack& track, const Segmentation& seg, 
   cairo_save(cr);
   cairo_rectangle(cr, raw.x, raw.y, raw.width, raw.height);
   cairo_clip(cr);
-  SetColor(cr, kRemoved);
+  SetPlotColor(cr, kRemoved);
   cairo_set_line_width(cr, 1.0);
   const double dash[] = {6.0, 4.0};
   cairo_set_dash(cr, dash, 2, 0);
@@ -129,7 +122,7 @@ void Draw(cairo_t* cr, const pitch::PitchTrack& track, const Segmentation& seg, 
     if (!(f > 0.0)) continue;
     bool removed = (clean.flags(i) & (prosody::kOutOfRange | prosody::kOctaveOutlier)) != 0;
     bool dropped = (clean.flags(i) & prosody::kDropped) != 0;
-    SetColor(cr, removed ? kRemoved : dropped ? kDroppedInk : kRaw);
+    SetPlotColor(cr, removed ? kRemoved : dropped ? kDroppedInk : kRaw);
     cairo_arc(cr, raw.X(clean.time_s(i)), raw.Y(f), removed ? 2.4 : 1.8, 0, 2 * M_PI);
     cairo_fill(cr);
   }
@@ -142,6 +135,8 @@ void Draw(cairo_t* cr, const pitch::PitchTrack& track, const Segmentation& seg, 
 }
 
 }  // namespace
+
+void SetPlotColor(cairo_t* cr, const PlotColor& c) { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
 
 Result<ImageFormat> ImageFormatFromPath(const std::string& path) {
   std::string lower = ToLower(path);
@@ -167,7 +162,7 @@ void DrawPlotAxes(cairo_t* cr, const PlotArea& p, const std::string& title,
   double tstep = NiceStep(p.t1_s - p.t0_s, std::max(4.0, p.width / 90.0));
   double fstep = NiceStep(p.v1 - p.v0, std::max(3.0, p.height / 45.0));
   cairo_set_line_width(cr, 1.0);
-  SetColor(cr, kGrid);
+  SetPlotColor(cr, kGrid);
   for (double t = std::ceil(p.t0_s / tstep) * tstep; t <= p.t1_s + 1e-9; t += tstep) {
     cairo_move_to(cr, p.X(t), p.y);
     cairo_line_to(cr, p.X(t), p.y + p.height);
@@ -177,7 +172,7 @@ void DrawPlotAxes(cairo_t* cr, const PlotArea& p, const std::string& title,
     cairo_line_to(cr, p.x + p.width, p.Y(f));
   }
   cairo_stroke(cr);
-  SetColor(cr, kInk);
+  SetPlotColor(cr, kPlotInk);
   cairo_rectangle(cr, p.x, p.y, p.width, p.height);
   cairo_stroke(cr);
   for (double t = std::ceil(p.t0_s / tstep) * tstep; t <= p.t1_s + 1e-9; t += tstep) {
@@ -208,11 +203,11 @@ void DrawLegendItem(cairo_t* cr, double* right, double y, const std::string& tex
   cairo_text_extents_t e;
   cairo_text_extents(cr, text.c_str(), &e);
   double x = *right - e.x_advance;
-  SetColor(cr, kInk);
+  SetPlotColor(cr, kPlotInk);
   cairo_move_to(cr, x, y);
   cairo_show_text(cr, text.c_str());
   double sx = x - 22;
-  SetColor(cr, color);
+  SetPlotColor(cr, color);
   if (swatch == LegendSwatch::kDot) {
     cairo_arc(cr, sx + 8, y - 4, 2.5, 0, 2 * M_PI);
     cairo_fill(cr);
@@ -250,10 +245,10 @@ void DrawSegmentedPitchPanel(cairo_t* cr, const Segmentation& seg, PlotArea low,
     double xb = low.X(clean.time_s(g.begin) - half_step);
     double xv = low.X(clean.time_s(g.voiced_end) - half_step);
     double xe = low.X(clean.time_s(g.end) - half_step);
-    SetColor(cr, kVoicedShade[s % 2]);
+    SetPlotColor(cr, kVoicedShade[s % 2]);
     cairo_rectangle(cr, xb, low.y, xv - xb, low.height);
     cairo_fill(cr);
-    SetColor(cr, kTailShade);
+    SetPlotColor(cr, kTailShade);
     cairo_rectangle(cr, xv, low.y, xe - xv, low.height);
     cairo_fill(cr);
   }
@@ -263,7 +258,7 @@ void DrawSegmentedPitchPanel(cairo_t* cr, const Segmentation& seg, PlotArea low,
   char summary[96];
   std::snprintf(summary, sizeof summary, "%zu segments in %zu phrases", seg.segments().size(),
                 seg.phrases().size());
-  SetColor(cr, kInk);
+  SetPlotColor(cr, kPlotInk);
   DrawPlotText(cr, low.x + low.width, low.y + low.height + 38, summary, 1.0, 12);
 
   // Onsets, phrase boundaries, the contour.
@@ -271,7 +266,7 @@ void DrawSegmentedPitchPanel(cairo_t* cr, const Segmentation& seg, PlotArea low,
   cairo_rectangle(cr, low.x, low.y, low.width, low.height);
   cairo_clip(cr);
   cairo_set_line_width(cr, 1.0);
-  SetColor(cr, kOnset);
+  SetPlotColor(cr, kOnset);
   for (const Segment& g : seg.segments()) {
     double x = std::round(low.X(clean.time_s(g.begin) - half_step)) + 0.5;
     cairo_move_to(cr, x, low.y);
@@ -280,7 +275,7 @@ void DrawSegmentedPitchPanel(cairo_t* cr, const Segmentation& seg, PlotArea low,
   cairo_stroke(cr);
   for (int pass = 0; pass < 2; ++pass) {
     bool filled = pass == 1;
-    SetColor(cr, filled ? kFilled : kClean);
+    SetPlotColor(cr, filled ? kFilled : kClean);
     cairo_set_line_width(cr, filled ? 2.6 : 2.0);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
@@ -296,14 +291,14 @@ void DrawSegmentedPitchPanel(cairo_t* cr, const Segmentation& seg, PlotArea low,
     cairo_stroke(cr);
   }
   // Single-frame pitch segments (possible with min_voiced_s of one frame) as dots.
-  SetColor(cr, kClean);
+  SetPlotColor(cr, kClean);
   for (const Segment& g : seg.segments()) {
     if (g.voiced_length() == 1) {
       cairo_arc(cr, low.X(clean.time_s(g.begin)), low.Y(clean.f0_hz(g.begin)), 2.0, 0, 2 * M_PI);
       cairo_fill(cr);
     }
   }
-  SetColor(cr, kPhrase);
+  SetPlotColor(cr, kPhrase);
   cairo_set_line_width(cr, 2.5);
   for (const Phrase& p : seg.phrases()) {
     for (int64_t frame : {p.begin, p.end}) {
@@ -333,7 +328,7 @@ Result<std::string> RenderFigure(ImageFormat format, int width, int height,
   cairo_surface_t* surface =
       format == ImageFormat::kPng
           ? cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height)
-          : cairo_svg_surface_create_for_stream(AppendBytes, &bytes, width, height);
+          : cairo_svg_surface_create_for_stream(AppendCairoBytes, &bytes, width, height);
   std::unique_ptr<cairo_surface_t, void (*)(cairo_surface_t*)> owner(surface,
                                                                      cairo_surface_destroy);
   if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
@@ -346,7 +341,7 @@ Result<std::string> RenderFigure(ImageFormat format, int width, int height,
   cairo_status_t status = cairo_status(cr);
   cairo_destroy(cr);
   if (status == CAIRO_STATUS_SUCCESS && format == ImageFormat::kPng) {
-    status = cairo_surface_write_to_png_stream(surface, AppendBytes, &bytes);
+    status = cairo_surface_write_to_png_stream(surface, AppendCairoBytes, &bytes);
   }
   cairo_surface_finish(surface);  // Flushes the SVG stream.
   if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_status(surface);

@@ -21,6 +21,9 @@ namespace headmotion::render {
 struct PlotColor {
   double r = 0, g = 0, b = 0;  // 0 - 1
 };
+// The figures' text, frame and tick colour.
+inline constexpr PlotColor kPlotInk{0.12, 0.12, 0.14};
+void SetPlotColor(cairo_t* cr, const PlotColor& color);
 
 // A panel's plot area in device units (px; SVG points), with its time and value axes.
 struct PlotArea {

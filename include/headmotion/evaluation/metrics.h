@@ -12,9 +12,13 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 namespace headmotion::evaluation {
+
+// The value of a metric that cannot be computed (too few samples, a zero denominator).
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Hellinger distance sqrt(1 - sum_i sqrt(p_i q_i)) of two histograms, each normalised to sum
 // 1 first: 0 for identical, 1 for disjoint distributions. NaN when either is empty or all

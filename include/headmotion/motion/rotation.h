@@ -9,11 +9,14 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <numbers>
 #include <string>
 
 #include "headmotion/core/result.h"
 
 namespace headmotion::motion {
+
+inline constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
 
 // Order of the three elementary rotations of Euler angles, as BVH lists its channels: kZXY
 // means R = Rz(a) * Rx(b) * Ry(c), each later rotation about an axis already rotated. The

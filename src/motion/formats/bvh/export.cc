@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "headmotion/core/text.h"
+#include "headmotion/motion/rotation.h"
 #include "motion/export_internal.h"
 
 namespace headmotion::motion {
@@ -74,7 +75,6 @@ Result<BvhFile> HeadTrackToBvh(const HeadTrack& track, const ExportOptions& opti
   bvh.frame_time_s = 1.0 / track.fps;
   bvh.declared_frames = track.size();
 
-  constexpr double kDegrees = 180.0 / std::numbers::pi;
   bvh.values.reserve(static_cast<size_t>(track.size()) * static_cast<size_t>(bvh.channel_count));
   Eigen::Vector3d previous = Eigen::Vector3d::Zero();
   for (int64_t i = 0; i < track.size(); ++i) {
@@ -82,7 +82,8 @@ Result<BvhFile> HeadTrackToBvh(const HeadTrack& track, const ExportOptions& opti
     if (translation) {
       for (int k = 0; k < 3; ++k) bvh.values.push_back(track.translations_m[i][k] / unit);
     }
-    Eigen::Vector3d angles = ToEulerAngles(track.rotations[i], options.rotation_order) * kDegrees;
+    Eigen::Vector3d angles =
+        ToEulerAngles(track.rotations[i], options.rotation_order) * kDegreesPerRadian;
     for (int k = 0; k < 3; ++k) {
       if (i > 0) angles[k] = Unwrapped(angles[k], previous[k]);
       bvh.values.push_back(angles[k]);

@@ -145,9 +145,9 @@ std::optional<BvhChannel> ParseChannel(std::string_view text) {
   return std::nullopt;
 }
 
-class Parser {
+class BvhParser {
  public:
-  Parser(std::string_view text, std::string file_name)
+  BvhParser(std::string_view text, std::string file_name)
       : lex_(text), file_name_(std::move(file_name)) {}
 
   Result<BvhFile> Parse() {
@@ -473,7 +473,7 @@ int BvhChannelAxis(BvhChannel channel) { return static_cast<int>(channel) % 3; }
 bool IsBvhRotation(BvhChannel channel) { return static_cast<int>(channel) >= 3; }
 
 Result<BvhFile> ParseBvh(std::string_view text, const std::string& file_name) {
-  return Parser(text, file_name).Parse();
+  return BvhParser(text, file_name).Parse();
 }
 
 Result<BvhFile> ReadBvh(const std::string& path) {

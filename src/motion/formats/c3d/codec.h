@@ -12,6 +12,10 @@
 
 namespace headmotion::motion::c3d_codec {
 
+// A C3D file is made of 512-byte blocks: the header, the parameter section and the data
+// start on block boundaries.
+inline constexpr int64_t kBlockBytes = 512;
+
 inline bool BigEndian(C3dProcessor p) { return p == C3dProcessor::kMips; }
 
 inline uint16_t DecodeU16(const unsigned char* b, C3dProcessor p) {

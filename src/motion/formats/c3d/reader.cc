@@ -13,7 +13,6 @@
 namespace headmotion::motion {
 namespace {
 
-constexpr int64_t kBlockBytes = 512;
 constexpr int kMaxDimensions = 7;
 constexpr double kMaxRateHz = 1e6;  // Faster "frame rates" are corrupt words, not captures.
 
@@ -33,9 +32,9 @@ std::string Hex(unsigned value) {
   return s;
 }
 
-class Parser {
+class C3dParser {
  public:
-  Parser(std::string_view bytes, const std::string& name, const C3dReadOptions& options)
+  C3dParser(std::string_view bytes, const std::string& name, const C3dReadOptions& options)
       : bytes_(bytes), name_(name), options_(options), size_(static_cast<int64_t>(bytes.size())) {}
 
   Result<C3dFile> Run() {
@@ -90,7 +89,7 @@ class Parser {
   }
 
   Status ReadHeader() {
-    if (size_ < kBlockBytes) {
+    if (size_ < c3d_codec::kBlockBytes) {
       return Fail(size_, "truncated header: the file has " + std::to_string(size_) +
                              " bytes, a C3D header needs 512");
     }
@@ -100,7 +99,7 @@ class Parser {
     C3dHeader& h = file_.header;
     h.parameter_block = static_cast<int>(Byte(0));
     if (h.parameter_block == 0) return Fail(0, "the parameter section block number is 0");
-    param_start_ = (h.parameter_block - 1) * kBlockBytes;
+    param_start_ = (h.parameter_block - 1) * c3d_codec::kBlockBytes;
     if (param_start_ + 4 > size_) {
       return Fail(0, "the parameter section (block " + std::to_string(h.parameter_block) +
                          ", byte " + std::to_string(param_start_) +
@@ -114,7 +113,7 @@ class Parser {
     file_.processor = static_cast<C3dProcessor>(processor);
     int64_t blocks = Byte(param_start_ + 2);
     if (blocks == 0) return Fail(param_start_ + 2, "the parameter section has 0 blocks");
-    param_end_ = param_start_ + blocks * kBlockBytes;
+    param_end_ = param_start_ + blocks * c3d_codec::kBlockBytes;
     if (param_end_ > size_) {
       return Fail(param_start_ + 2, "the parameter section of " + std::to_string(blocks) +
                                         " blocks ends at byte " + std::to_string(param_end_) +
@@ -369,7 +368,7 @@ class Parser {
     }
 
     if (h.data_start_block == 0) return Fail(16, "the data section block number is 0");
-    f.data_offset = (static_cast<int64_t>(h.data_start_block) - 1) * kBlockBytes;
+    f.data_offset = (static_cast<int64_t>(h.data_start_block) - 1) * c3d_codec::kBlockBytes;
     if (f.data_offset < param_end_) {
       return Fail(16, "the data section (block " + std::to_string(h.data_start_block) +
                           ") starts inside the parameter section, which ends at byte " +
@@ -626,7 +625,7 @@ Result<int64_t> FindC3dLabel(const std::vector<std::string>& labels, std::string
 
 Result<C3dFile> ParseC3d(std::string_view bytes, const std::string& name,
                          const C3dReadOptions& options) {
-  return Parser(bytes, name, options).Run();
+  return C3dParser(bytes, name, options).Run();
 }
 
 Result<C3dFile> ReadC3d(const std::string& path, const C3dReadOptions& options) {

@@ -12,7 +12,7 @@
 namespace headmotion::motion {
 namespace {
 
-constexpr size_t kBlockBytes = 512;
+constexpr size_t kBlockSize = c3d_codec::kBlockBytes;
 
 Error Invalid(const std::string& field, const std::string& message) {
   return MakeError(ErrorCode::kInvalidArgument, "", field, message);
@@ -155,9 +155,9 @@ Result<std::string> EncodeParameters(const std::vector<GroupEntry>& groups,
     }
     HM_RETURN_IF_ERROR(EncodeParameter(p, id, i + 1 == parameters.size(), e));
   }
-  size_t blocks = (e.size() + 1 + kBlockBytes - 1) / kBlockBytes;  // +1: room for a 0 terminator.
+  size_t blocks = (e.size() + 1 + kBlockSize - 1) / kBlockSize;  // +1: room for a 0 terminator.
   if (blocks > 255) return Invalid("parameters", "the parameter section exceeds 255 blocks");
-  e.PadTo(blocks * kBlockBytes);
+  e.PadTo(blocks * kBlockSize);
   e.bytes()[2] = static_cast<char>(static_cast<unsigned char>(blocks));
   return std::move(e.bytes());
 }
@@ -256,7 +256,7 @@ Result<std::string> EncodeC3d(const C3dWriteSpec& s) {
   // The data start depends on the section's size, which does not depend on its value.
   Result<std::string> section = EncodeParameters(groups, params, s.processor);
   if (!section) return section.error();
-  size_t data_start_block = 2 + section->size() / kBlockBytes;
+  size_t data_start_block = 2 + section->size() / kBlockSize;
   if (data_start_block > 65535) return Invalid("parameters", "data start beyond block 65535");
   params[data_start_index].numbers = {static_cast<double>(data_start_block)};
   section = EncodeParameters(groups, params, s.processor);
@@ -275,7 +275,7 @@ Result<std::string> EncodeC3d(const C3dWriteSpec& s) {
   e.U16(static_cast<uint16_t>(data_start_block));
   e.U16(static_cast<uint16_t>(s.analog_samples_per_frame));
   if (!e.F32(s.point_rate)) return Invalid("point_rate", "not representable");
-  e.PadTo(kBlockBytes);
+  e.PadTo(kBlockSize);
   e.Bytes(*section);
 
   const double unit = std::fabs(s.point_scale);
@@ -322,7 +322,7 @@ Result<std::string> EncodeC3d(const C3dWriteSpec& s) {
       }
     }
   }
-  e.PadTo((e.size() + kBlockBytes - 1) / kBlockBytes * kBlockBytes);
+  e.PadTo((e.size() + kBlockSize - 1) / kBlockSize * kBlockSize);
   return std::move(e.bytes());
 }
 

@@ -10,14 +10,13 @@
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 #include "headmotion/motion/frame_rate.h"
+#include "headmotion/motion/rotation.h"
 #include "motion/quote.h"
 
 namespace headmotion::motion {
 namespace {
 
-constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
-
-void AppendNumber(std::string& out, double value) {
+void AppendCsvNumber(std::string& out, double value) {
   if (!std::isfinite(value)) {
     out += "nan";
     return;
@@ -45,26 +44,26 @@ Result<std::string> FormatHeadTrackCsv(const HeadTrack& track) {
   out.reserve(out.size() + static_cast<size_t>(track.size()) * 200);
   for (int64_t i = 0; i < track.size(); ++i) {
     const Eigen::Quaterniond& q = track.rotations[i];
-    AppendNumber(out, track.time_s(i));
+    AppendCsvNumber(out, track.time_s(i));
     for (double v : {q.w(), q.x(), q.y(), q.z()}) {
       out += ',';
-      AppendNumber(out, v);
+      AppendCsvNumber(out, v);
     }
     YawPitchRoll a{NAN, NAN, NAN};
     if (q.coeffs().allFinite() && q.norm() > 0.0) a = ToYawPitchRoll(q);
     for (double v : {a.yaw, a.pitch, a.roll}) {
       out += ',';
-      AppendNumber(out, v * kDegreesPerRadian);
+      AppendCsvNumber(out, v * kDegreesPerRadian);
     }
     if (has_t) {
       for (int k = 0; k < 3; ++k) {
         out += ',';
-        AppendNumber(out, track.translations_m[i][k]);
+        AppendCsvNumber(out, track.translations_m[i][k]);
       }
     }
     if (has_r) {
       out += ',';
-      AppendNumber(out, static_cast<double>(track.residual_mm[i]));
+      AppendCsvNumber(out, static_cast<double>(track.residual_mm[i]));
     }
     if (has_v) out += track.valid[i] ? ",1" : ",0";
     out += '\n';

@@ -10,6 +10,7 @@
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 #include "headmotion/motion/frame_rate.h"
+#include "headmotion/motion/rotation.h"
 #include "motion/export_internal.h"
 #include "motion/quote.h"
 
@@ -18,10 +19,9 @@ namespace {
 
 using Json = nlohmann::json;
 
-constexpr double kDegrees = 180.0 / std::numbers::pi;
 constexpr const char* kAxes = "right-handed, +Y up, face +Z, +X the subject's left";
 
-void AppendNumber(std::string& out, double value) {
+void AppendJsonNumber(std::string& out, double value) {
   if (!std::isfinite(value)) {
     out += "null";  // JSON has no NaN; only frames without a sample hold one.
     return;
@@ -54,7 +54,7 @@ void AppendArray(std::string& out, std::initializer_list<double> values) {
   for (double v : values) {
     if (!first) out += ", ";
     first = false;
-    AppendNumber(out, v);
+    AppendJsonNumber(out, v);
   }
   out += ']';
 }
@@ -73,11 +73,11 @@ Result<std::string> FormatMotionJson(const HeadTrack& track, const ExportOptions
   out += "  \"parent\": " + Quoted(options.parent_name) + ",\n";
   out += "  \"axes\": \"" + std::string(kAxes) + "\",\n";
   out += "  \"fps\": ";
-  AppendNumber(out, track.fps);
+  AppendJsonNumber(out, track.fps);
   out += ",\n  \"start_time_s\": ";
-  AppendNumber(out, track.start_time_s);
+  AppendJsonNumber(out, track.start_time_s);
   out += ",\n  \"frames\": " + std::to_string(n) + ",\n  \"duration_s\": ";
-  AppendNumber(out, track.duration_s());
+  AppendJsonNumber(out, track.duration_s());
   out += ",\n  \"rotation_order\": \"" + std::string(RotationOrderName(options.rotation_order)) +
          "\",\n  \"source\": {\"file\": " + Quoted(track.info.source_file) +
          ", \"format\": " + Quoted(track.info.format) +
@@ -92,7 +92,7 @@ Result<std::string> FormatMotionJson(const HeadTrack& track, const ExportOptions
     const Eigen::Quaterniond& q = track.rotations[i];
     Eigen::Vector3d a(NAN, NAN, NAN);
     if (q.coeffs().allFinite() && q.norm() > 0.0) {
-      a = ToEulerAngles(q, options.rotation_order) * kDegrees;
+      a = ToEulerAngles(q, options.rotation_order) * kDegreesPerRadian;
     }
     AppendArray(out, {a[0], a[1], a[2]});
   });
@@ -111,7 +111,7 @@ Result<std::string> FormatMotionJson(const HeadTrack& track, const ExportOptions
     out += ",\n  \"residual_mm\": [";
     for (int64_t i = 0; i < n; ++i) {
       if (i) out += ", ";
-      AppendNumber(out, static_cast<double>(track.residual_mm[i]));
+      AppendJsonNumber(out, static_cast<double>(track.residual_mm[i]));
     }
     out += ']';
   }
@@ -290,7 +290,7 @@ Result<HeadTrack> ParseDocument(const Json& root, const Reader& r,
     HM_RETURN_IF_ERROR(check_present(*rows, "euler_deg", 3));
     for (const std::array<double, 4>& v : *rows) {
       Eigen::Vector3d a(v[0], v[1], v[2]);
-      track.rotations.push_back(a.allFinite() ? FromEulerAngles(a / kDegrees, *order)
+      track.rotations.push_back(a.allFinite() ? FromEulerAngles(a / kDegreesPerRadian, *order)
                                               : Eigen::Quaterniond::Identity());
     }
   } else {
