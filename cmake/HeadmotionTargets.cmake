@@ -34,6 +34,17 @@ endif()
 if(HEADMOTION_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "headmotion: the libFuzzer targets (HEADMOTION_FUZZ) need clang")
 endif()
+# lld links the same executables as ld.bfd, several times faster (the sanitizer build's tests
+# with their line tables above all); used when the compiler driver can run it.
+option(HEADMOTION_LLD "Link with lld when it is installed" ON)
+if(HEADMOTION_LLD)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX -fuse-ld=lld HEADMOTION_HAVE_LLD)
+  if(HEADMOTION_HAVE_LLD)
+    add_link_options(-fuse-ld=lld)
+  endif()
+endif()
+
 if(HEADMOTION_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
@@ -95,8 +106,13 @@ endfunction()
 
 # The tests' shared precompiled header: every test executable is built with the same options,
 # so they all reuse one precompiled GoogleTest, Eigen, nlohmann/json and standard library.
+# Test code itself is compiled at -O1 in the optimised builds: what it tests, the library, keeps
+# the build's level (-O3 in release), and the tests' GoogleTest macros and fixtures build
+# about 40 % faster than at -O3.
+set(HEADMOTION_TEST_OPTIMIZE $<$<CONFIG:Release>:-O1>)
+
 function(headmotion_test_flags target)
-  target_compile_options(${target} PRIVATE ${HEADMOTION_TEST_WARNINGS})
+  target_compile_options(${target} PRIVATE ${HEADMOTION_TEST_WARNINGS} ${HEADMOTION_TEST_OPTIMIZE})
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${target} PRIVATE
       HEADMOTION_SHARED_DIR="${HEADMOTION_SHARED_DIR}"
