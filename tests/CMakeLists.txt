@@ -11,20 +11,19 @@ target_compile_definitions(headmotion_test_support PRIVATE
 
 headmotion_test_pch()
 
-# Every <stage>/*_test.cc becomes one test executable linked against that stage alone (and the
-# stages it depends on), so that a test reaching into a later stage fails to link.
+# The unit tests of a stage, <stage>/*_test.cc, make one test executable <stage>_test linked
+# against that stage alone (and the stages it depends on), so that a test reaching into a later
+# stage fails to link. Its files are compiled as unity units as the stages are.
 foreach(stage core archive audio pitch prosody motion corpus database synthesis render evaluation
         live)
   file(GLOB stage_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*_test.cc)
-  foreach(test_source ${stage_tests})
-    get_filename_component(test_name ${test_source} NAME_WE)
-    headmotion_test(NAME ${stage}_${test_name} SOURCES ${test_source}
-                    DEPS headmotion::${stage} PkgConfig::SNDFILE LABELS ${stage})
-  endforeach()
+  headmotion_test(NAME ${stage}_test SOURCES ${stage_tests}
+                  DEPS headmotion::${stage} PkgConfig::SNDFILE LABELS ${stage})
+  headmotion_unity(${stage}_test)
 endforeach()
 
 # The overlay test draws into cairo surfaces itself.
-target_link_libraries(render_overlay_test PRIVATE PkgConfig::CAIRO)
+target_link_libraries(render_test PRIVATE PkgConfig::CAIRO)
 
 # CLI tests run the built binary and check output files and exit codes: they need the core and
 # the test support, and the stage of the files they read back.

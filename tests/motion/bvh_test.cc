@@ -18,8 +18,8 @@ using headmotion::testing::HaveShared;
 using headmotion::testing::SharedPath;
 using headmotion::testing::TempDir;
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+using headmotion::testing::kPi;
+using headmotion::testing::kRadiansPerDegree;
 
 // Root with mixed 6-channel order, a 3-channel chain, an End Site, CRLF and tabs.
 const char* kSmall =
@@ -220,7 +220,7 @@ void Set(Rig& rig, int frame, const std::string& joint, BvhChannel c, double val
 
 YawPitchRoll Degrees(const Eigen::Quaterniond& q) {
   YawPitchRoll a = ToYawPitchRoll(q);
-  return {a.yaw / kDeg, a.pitch / kDeg, a.roll / kDeg};
+  return {a.yaw / kRadiansPerDegree, a.pitch / kRadiansPerDegree, a.roll / kRadiansPerDegree};
 }
 
 TEST(BvhHeadTest, DefaultsPickHeadAndNearestSpineAndTheStandardFacing) {
@@ -259,9 +259,9 @@ TEST(BvhHeadTest, OrientationIsRelativeToTheReferenceJoint) {
   options.reference = "world";
   track = BvhToHeadTrack(rig.bvh, options);
   ASSERT_TRUE(track.ok());
-  Eigen::Matrix3d expected = (Eigen::AngleAxisd(7 * kDeg, Eigen::Vector3d::UnitZ()) *
-                              Eigen::AngleAxisd(20 * kDeg, Eigen::Vector3d::UnitY()) *
-                              Eigen::AngleAxisd(10 * kDeg, Eigen::Vector3d::UnitX()))
+  Eigen::Matrix3d expected = (Eigen::AngleAxisd(7 * kRadiansPerDegree, Eigen::Vector3d::UnitZ()) *
+                              Eigen::AngleAxisd(20 * kRadiansPerDegree, Eigen::Vector3d::UnitY()) *
+                              Eigen::AngleAxisd(10 * kRadiansPerDegree, Eigen::Vector3d::UnitX()))
                                  .toRotationMatrix();
   EXPECT_TRUE(track->rotations[0].toRotationMatrix().isApprox(expected, 1e-12));
   EXPECT_EQ(track->info.reference, "world");
@@ -593,7 +593,7 @@ TEST(BvhWriteTest, CheckRejectsInconsistentFiles) {
   expect_bad([](BvhFile& b) { b.frame_time_s = -1; }, "frame time");
 }
 
-struct BadCase {
+struct BvhBadCase {
   const char* name;
   std::string text;
   const char* location;
@@ -605,7 +605,7 @@ const std::string kTail = "MOTION\nFrames: 1\nFrame Time: 0.1\n1 2 3\n";
 const std::string kGoodRoot = "OFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation\n";
 
 TEST(BvhParseTest, EveryInvalidInputGivesALocatedError) {
-  const std::vector<BadCase> cases = {
+  const std::vector<BvhBadCase> cases = {
       {"empty", "", "line 1, column 1", "file is empty"},
       {"not bvh", "ROOT Hips\n", "line 1, column 1",
        "not a BVH file (it does not start with HIERARCHY)"},
@@ -669,7 +669,7 @@ TEST(BvhParseTest, EveryInvalidInputGivesALocatedError) {
        "declares no ROOT"},
       {"nested ROOT", Header(kGoodRoot + "ROOT B\n"), "line 6, column 1", "missing '}'"},
   };
-  for (const BadCase& c : cases) {
+  for (const BvhBadCase& c : cases) {
     Result<BvhFile> bvh = ParseBvh(c.text, "bad.bvh");
     ASSERT_FALSE(bvh.ok()) << c.name;
     EXPECT_EQ(bvh.error().code, ErrorCode::kFormat) << c.name;
@@ -861,7 +861,7 @@ TEST(BvhRealTest, BeatHeaderMismatchIsReportedAndTheOverrideImports) {
   // (Only the first frame holds a small Head rotation; every later one is exactly zero.)
   int moving_frames = 0;
   for (int64_t f = 0; f < bvh->frames(); ++f) {
-    double angle = Eigen::AngleAxisd(BvhLocalRotation(*bvh, head, f)).angle() / kDeg;
+    double angle = Eigen::AngleAxisd(BvhLocalRotation(*bvh, head, f)).angle() / kRadiansPerDegree;
     moving_frames += angle > 0.1 ? 1 : 0;
   }
   EXPECT_LE(moving_frames, 1);
@@ -932,7 +932,7 @@ TEST(BvhRealTest, InspectListsJointsHeadCandidatesAndTheMismatch) {
             report->head_items.end());
   ASSERT_TRUE(report->has_angles);
   EXPECT_EQ(report->gap_frames, 0);
-  EXPECT_GT(report->std_angles.yaw, 0.5 * kDeg);
+  EXPECT_GT(report->std_angles.yaw, 0.5 * kRadiansPerDegree);
   EXPECT_LT(report->min_angles.pitch, report->max_angles.pitch);
   int mismatch_notes = 0;
   for (const std::string& note : report->notes) {

@@ -24,7 +24,7 @@ using headmotion::testing::SharedPath;
 using headmotion::testing::TempDir;
 using headmotion::testing::WriteFile;
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+using headmotion::testing::kRadiansPerDegree;
 
 // ---------------------------------------------------------------------------------------------
 // Fixtures built with the writer.
@@ -325,7 +325,7 @@ TEST(C3dFramesTest, MoreThan65535FramesUsePointFrames) {
 // ---------------------------------------------------------------------------------------------
 // Invalid input: one case each, with the location the error must name.
 
-struct BadCase {
+struct C3dBadCase {
   std::string name;
   std::string location;  // exact, or a prefix when it ends with '*'
   std::string message;   // substring
@@ -343,11 +343,11 @@ TEST(C3dInvalidTest, EveryMalformedInputHasALocatedError) {
   const int64_t data_end = parsed.data_offset + 6 * (3 * 16 + 4 * 4);
 
   struct Mutation {
-    BadCase expect;
+    C3dBadCase expect;
     std::string bytes;
   };
   std::vector<Mutation> cases;
-  auto add = [&](BadCase expect, auto mutate) {
+  auto add = [&](C3dBadCase expect, auto mutate) {
     std::string b = good;
     mutate(b);
     cases.push_back({std::move(expect), std::move(b)});
@@ -581,7 +581,7 @@ TEST(C3dImportTest, RecoversKnownHeadPoseInTheCanonicalFrame) {
       EXPECT_EQ(track->info.head, "Actor:LFHD Actor:RFHD Actor:LBHD Actor:RBHD");
       EXPECT_TRUE(Validate(*track));
       // Integer storage at 0.1 mm steps: +-0.05 mm on a band ~100 mm across, ~0.03 degrees.
-      double tolerance = scale > 0 ? 0.1 * kDeg : 0.002 * kDeg;
+      double tolerance = scale > 0 ? 0.1 * kRadiansPerDegree : 0.002 * kRadiansPerDegree;
       for (int64_t k = 0; k < track->size(); ++k) {
         ASSERT_TRUE(track->is_valid(k));
         ASSERT_LT(Angle(track->rotations[k], s.truth[k]), tolerance) << "frame " << k;
@@ -601,7 +601,7 @@ TEST(C3dImportTest, DetectsAYUpLabFromTheHeadMarkers) {
   Result<HeadTrack> track = ImportC3d(WriteFixture(s.spec, "yup.c3d"), {});
   ASSERT_TRUE(track) << track.error().ToString();
   for (int64_t k = 0; k < track->size(); ++k) {
-    ASSERT_LT(Angle(track->rotations[k], s.truth[k]), 0.002 * kDeg);
+    ASSERT_LT(Angle(track->rotations[k], s.truth[k]), 0.002 * kRadiansPerDegree);
   }
   bool noted = false;
   for (const std::string& n : track->info.notes) noted = noted || n.find("lab up axis +Y") == 0;
@@ -624,7 +624,7 @@ TEST(C3dImportTest, MissingMarkersLeaveGapsOnlyBelowThreePresent) {
   EXPECT_EQ(gaps[0].frame_count, 5);
   for (int k = 10; k < 20; ++k) {
     ASSERT_TRUE(track->is_valid(k));
-    EXPECT_LT(Angle(track->rotations[k], s.truth[k]), 0.5 * kDeg);
+    EXPECT_LT(Angle(track->rotations[k], s.truth[k]), 0.5 * kRadiansPerDegree);
   }
   std::string notes;
   for (const std::string& n : track->info.notes) notes += n + "\n";
@@ -647,7 +647,7 @@ TEST(C3dImportTest, SwappedMarkersDoNotDistortTheReferenceShape) {
       continue;
     }
     ASSERT_LT(track->residual_mm[k], 0.01f) << k;
-    ASSERT_LT(Angle(track->rotations[k], s.truth[k]), 0.01 * kDeg) << k;
+    ASSERT_LT(Angle(track->rotations[k], s.truth[k]), 0.01 * kRadiansPerDegree) << k;
   }
   bool noted = false;
   for (const std::string& n : track->info.notes)
@@ -666,7 +666,7 @@ TEST(C3dImportTest, NamedMarkersWithoutRolesAreRelativeToTheFirstFrame) {
   for (int64_t k = 0; k < track->size(); ++k) {
     // Relative to frame 0 in world axes: truth_k * truth_0^-1.
     Eigen::Quaterniond expected = s.truth[k] * s.truth[0].conjugate();
-    ASSERT_LT(Angle(track->rotations[k], expected), 0.002 * kDeg) << k;
+    ASSERT_LT(Angle(track->rotations[k], expected), 0.002 * kRadiansPerDegree) << k;
   }
 }
 
@@ -826,7 +826,8 @@ TEST(C3dRealFilesTest, ReadAndFitWithinTheResidualBudget) {
     EXPECT_TRUE(z_up);
     // Upright subjects: the head's vertical stays within 45 degrees of the world's.
     for (int64_t k = 0; k < track->size(); ++k) {
-      ASSERT_GT((track->rotations[k] * Vector3d::UnitY()).y(), std::cos(45 * kDeg)) << k;
+      ASSERT_GT((track->rotations[k] * Vector3d::UnitY()).y(), std::cos(45 * kRadiansPerDegree))
+          << k;
     }
     std::printf("%s: %lld frames at %g Hz, residual median %.3f mm, p95 %.3f mm, %zu gaps\n",
                 rf.name, static_cast<long long>(track->size()), track->fps, median, p95,
@@ -857,9 +858,9 @@ TEST(C3dRealFilesTest, PiGMotionMissingLfhdFramesAreFittedFromThreeMarkers) {
 // side's output negates y and z.
 Matrix3d ViconHead(const C3dPoint& p, bool right) {
   double s = right ? -1.0 : 1.0;
-  return (Eigen::AngleAxisd(p.x * kDeg, Vector3d::UnitY()) *
-          Eigen::AngleAxisd(s * p.y * kDeg, Vector3d::UnitX()) *
-          Eigen::AngleAxisd(s * p.z * kDeg, Vector3d::UnitZ()))
+  return (Eigen::AngleAxisd(p.x * kRadiansPerDegree, Vector3d::UnitY()) *
+          Eigen::AngleAxisd(s * p.y * kRadiansPerDegree, Vector3d::UnitX()) *
+          Eigen::AngleAxisd(s * p.z * kRadiansPerDegree, Vector3d::UnitZ()))
       .toRotationMatrix();
 }
 
@@ -880,7 +881,9 @@ Matrix3d PlugInGaitAxes(const C3dFile& f, int64_t k, const int64_t idx[4]) {
   return a;
 }
 
-double RotationAngleDeg(const Matrix3d& m) { return Eigen::AngleAxisd(m).angle() / kDeg; }
+double RotationAngleDeg(const Matrix3d& m) {
+  return Eigen::AngleAxisd(m).angle() / kRadiansPerDegree;
+}
 
 TEST(C3dRealFilesTest, OrientationAgreesWithViconHeadAngles) {
   if (!HaveShared()) GTEST_SKIP() << "no shared data";

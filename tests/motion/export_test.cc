@@ -25,7 +25,7 @@ using headmotion::testing::ReadFile;
 using headmotion::testing::SharedPath;
 using headmotion::testing::TempDir;
 
-constexpr double kPi = std::numbers::pi;
+using headmotion::testing::kPi;
 
 // Smooth head motion: yaw up to +-60 degrees, pitch +-30, roll +-20, a few centimetres of
 // translation above the neck.

@@ -17,7 +17,7 @@ using headmotion::testing::ReadFile;
 using headmotion::testing::TempDir;
 using headmotion::testing::WriteFile;
 
-constexpr double kPi = 3.14159265358979323846;
+using headmotion::testing::kPi;
 
 HeadTrack RandomTrack(int n, bool translation, bool residual, bool mask) {
   std::mt19937 rng(3);

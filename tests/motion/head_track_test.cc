@@ -5,10 +5,12 @@
 #include <cmath>
 #include <random>
 
+#include "support/test_support.h"
+
 namespace headmotion::motion {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using headmotion::testing::kPi;
 
 TEST(YawPitchRollTest, AxesFollowTheCanonicalFrame) {
   // Positive pitch nods the face (+Z) down (toward -Y).

@@ -19,7 +19,7 @@ using headmotion::testing::SharedPath;
 using headmotion::testing::TempDir;
 using headmotion::testing::WriteFile;
 
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
+using headmotion::testing::kDegreesPerRadian;
 
 // Writes `rows` x `cols` float32 coefficients (row-major input) as a MAT v5 variable.
 void WriteCoefficients(const fs::path& path, const std::string& name,
@@ -243,7 +243,8 @@ TEST(Mat3dmmTest, ImportsTheStyleTalkClips) {
     double sum[3] = {0, 0, 0}, sq[3] = {0, 0, 0};
     for (const Eigen::Quaterniond& q : t->rotations) {
       YawPitchRoll a = ToYawPitchRoll(q);
-      double v[3] = {a.yaw * kDeg, a.pitch * kDeg, a.roll * kDeg};
+      double v[3] = {a.yaw * kDegreesPerRadian, a.pitch * kDegreesPerRadian,
+                     a.roll * kDegreesPerRadian};
       for (int k = 0; k < 3; ++k) {
         sum[k] += v[k];
         sq[k] += v[k] * v[k];

@@ -18,7 +18,7 @@ using headmotion::testing::SharedPath;
 using headmotion::testing::TempDir;
 using headmotion::testing::WriteFile;
 
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
+using headmotion::testing::kDegreesPerRadian;
 
 // Axis-angle vectors per joint for every frame (unlisted joints stay at rest).
 using FramePose = std::map<int, Eigen::Vector3d>;
@@ -296,14 +296,15 @@ struct AxisStats {
   double std[3] = {0, 0, 0};
 };
 
-AxisStats Stats(const HeadTrack& t) {
+AxisStats SmplxAxisStats(const HeadTrack& t) {
   AxisStats s;
   double sum[3] = {0, 0, 0}, sq[3] = {0, 0, 0};
   int n = 0;
   for (int64_t i = 0; i < t.size(); ++i) {
     if (!t.is_valid(i)) continue;
     YawPitchRoll a = ToYawPitchRoll(t.rotations[static_cast<size_t>(i)]);
-    double v[3] = {a.yaw * kDeg, a.pitch * kDeg, a.roll * kDeg};
+    double v[3] = {a.yaw * kDegreesPerRadian, a.pitch * kDegreesPerRadian,
+                   a.roll * kDegreesPerRadian};
     for (int k = 0; k < 3; ++k) {
       sum[k] += v[k];
       sq[k] += v[k] * v[k];
@@ -327,7 +328,7 @@ TEST(SmplxTest, ImportsTheBeat2Take) {
   EXPECT_NEAR(t->duration_s(), 63.53, 0.01);
   EXPECT_TRUE(t->valid.empty());
   EXPECT_TRUE(Validate(*t).ok());
-  AxisStats s = Stats(*t);
+  AxisStats s = SmplxAxisStats(*t);
   for (int k = 0; k < 3; ++k) {
     EXPECT_GT(s.std[k], 0.5) << k;
     EXPECT_LT(s.std[k], 20.0) << k;
@@ -339,7 +340,7 @@ TEST(SmplxTest, ImportsTheBeat2Take) {
   Result<HeadTrack> w = ImportSmplxNpz(path, world);
   ASSERT_TRUE(w);
   ASSERT_TRUE(w->has_translation());
-  AxisStats ws = Stats(*w);
+  AxisStats ws = SmplxAxisStats(*w);
   EXPECT_LT(std::abs(ws.mean[1]), 30.0);
   EXPECT_LT(std::abs(ws.mean[2]), 15.0);
   for (const Eigen::Vector3d& p : w->translations_m) {

@@ -25,7 +25,7 @@ audio::Signal MakeSignal(std::vector<float> samples, double fs) {
   return s;
 }
 
-struct Agreement {
+struct TrackAgreement {
   double voiced_share = 0;    // Share of truly voiced frames tracked as voiced.
   double unvoiced_share = 0;  // Share of truly silent frames tracked as unvoiced.
   double gross_share = 0;     // Share of voiced-in-both frames more than 20 % off.
@@ -33,8 +33,8 @@ struct Agreement {
 };
 
 // Scores frames away from voicing edges (the window straddles them) against f0(t).
-Agreement Score(const PitchTrack& track, const std::function<double(double)>& f0, double margin) {
-  Agreement a;
+TrackAgreement Score(const PitchTrack& track, const std::function<double(double)>& f0, double margin) {
+  TrackAgreement a;
   int voiced = 0, hit = 0, silent = 0, quiet = 0, both = 0, gross = 0;
   std::vector<double> errors;
   for (const PitchFrame& f : track.frames) {
@@ -75,7 +75,7 @@ TEST(TrackerTest, ConstantPitchMaleAndFemale) {
   for (double hz : {90.0, 140.0, 220.0, 320.0}) {
     auto f0 = [hz](double t) { return (t > 0.2 && t < 1.3) ? hz : 0.0; };
     PitchTrack track = Track(f0, 16000, 1.5, 1e9);
-    Agreement a = Score(track, f0, 0.03);
+    TrackAgreement a = Score(track, f0, 0.03);
     EXPECT_GT(a.voiced_share, 0.98) << hz;
     EXPECT_GT(a.unvoiced_share, 0.98) << hz;
     EXPECT_EQ(a.gross_share, 0.0) << hz;
@@ -88,7 +88,7 @@ TEST(TrackerTest, GlideIsFollowed) {
     return (t > 0.1 && t < 1.9) ? 110.0 * std::pow(2.0, (t - 0.1) / 1.8) : 0.0;
   };
   PitchTrack track = Track(f0, 22050, 2.0, 1e9);
-  Agreement a = Score(track, f0, 0.03);
+  TrackAgreement a = Score(track, f0, 0.03);
   EXPECT_GT(a.voiced_share, 0.98);
   EXPECT_EQ(a.gross_share, 0.0);
   EXPECT_LT(a.median_error, 0.01);
@@ -112,7 +112,7 @@ TEST(TrackerTest, OctaveJumpIsTrackedAfterAShortTransition) {
 TEST(TrackerTest, RobustToNoise) {
   auto f0 = [](double t) { return (t > 0.2 && t < 1.6) ? 130.0 + 30.0 * std::sin(4.0 * t) : 0.0; };
   PitchTrack track = Track(f0, 16000, 1.8, 15.0);
-  Agreement a = Score(track, f0, 0.03);
+  TrackAgreement a = Score(track, f0, 0.03);
   EXPECT_GT(a.voiced_share, 0.95);
   EXPECT_LT(a.gross_share, 0.01);
   EXPECT_LT(a.median_error, 0.01);
@@ -175,7 +175,7 @@ TEST(TrackerTest, SpeakerRangeNarrowsTheSearchToTheVoice) {
   // Frames stay on the grid of the floor the caller gave, and the voice is tracked as well.
   ASSERT_EQ(track.frames.size(), praat.frames.size());
   EXPECT_EQ(track.grid.first_time_s, praat.grid.first_time_s);
-  Agreement a = Score(track, f0, 0.03);
+  TrackAgreement a = Score(track, f0, 0.03);
   EXPECT_GT(a.voiced_share, 0.98);
   EXPECT_GT(a.unvoiced_share, 0.98);
   EXPECT_EQ(a.gross_share, 0.0);

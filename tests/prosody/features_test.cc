@@ -13,17 +13,17 @@ namespace {
 using testing::Add;
 using testing::MakeTrack;
 
-constexpr double kFrame = 1.0 / 120.0;
+constexpr double kFrameStep = 1.0 / 120.0;
 
 SegmentationParams Params() {
   SegmentationParams p;
   p.floor_hz = 50;
   p.ceiling_hz = 400;
-  p.max_gap_s = 4 * kFrame;
-  p.min_voiced_s = 6 * kFrame;
-  p.min_pause_s = 36 * kFrame;
-  p.max_tail_s = 60 * kFrame;
-  p.outlier_window_s = 6 * kFrame;
+  p.max_gap_s = 4 * kFrameStep;
+  p.min_voiced_s = 6 * kFrameStep;
+  p.min_pause_s = 36 * kFrameStep;
+  p.max_tail_s = 60 * kFrameStep;
+  p.outlier_window_s = 6 * kFrameStep;
   return p;
 }
 
@@ -55,16 +55,16 @@ TEST(FeaturesTest, PhraseFeaturesByHand) {
   // Phrase 0: [12, 120): A = {12, 24, 36}, B = {36, 60, 120} (tail capped at 60).
   EXPECT_EQ(seg->phrases()[0], (Phrase{0, 2, 12, 120}));
   PhraseFeatures f = PhraseFeaturesOf(*seg, 0);
-  EXPECT_NEAR(f[kSpeakingRate], 2 / (108 * kFrame), 1e-12);
-  EXPECT_NEAR(f[kMeanVoiced], (12 + 24) / 2.0 * kFrame, 1e-12);
-  EXPECT_NEAR(f[kMeanUnvoiced], 12 * kFrame, 1e-12);  // Only the gap between A and B.
+  EXPECT_NEAR(f[kSpeakingRate], 2 / (108 * kFrameStep), 1e-12);
+  EXPECT_NEAR(f[kMeanVoiced], (12 + 24) / 2.0 * kFrameStep, 1e-12);
+  EXPECT_NEAR(f[kMeanUnvoiced], 12 * kFrameStep, 1e-12);  // Only the gap between A and B.
   EXPECT_NEAR(f[kF0Min], 0, 1e-12);
   EXPECT_NEAR(f[kF0Max], 12, 1e-12);
   EXPECT_NEAR(f[kF0Mean], 24.0 * 12 / 36, 1e-12);
   EXPECT_NEAR(f[kF0Std], std::sqrt(24.0 * 144 / 36 - 64), 1e-9);
   // Phrase 1: one segment {160, 170, 190}.
   PhraseFeatures g = PhraseFeaturesOf(*seg, 1);
-  EXPECT_NEAR(g[kSpeakingRate], 1 / (30 * kFrame), 1e-12);
+  EXPECT_NEAR(g[kSpeakingRate], 1 / (30 * kFrameStep), 1e-12);
   EXPECT_EQ(g[kMeanUnvoiced], 0);
   EXPECT_NEAR(g[kF0Mean], SemitonesOf(150), 1e-12);
   EXPECT_NEAR(g[kF0Std], 0, 1e-6);
@@ -88,7 +88,7 @@ TEST(FeaturesTest, InterpolatedFramesLeftOutOfF0Statistics) {
   PhraseFeatures f = PhraseFeaturesOf(*seg, 0);
   EXPECT_NEAR(f[kF0Mean], 12, 1e-12);  // Mean of 0 and 24 semitones, ten frames each.
   EXPECT_NEAR(f[kF0Std], 12, 1e-9);
-  EXPECT_NEAR(f[kMeanVoiced], 24 * kFrame, 1e-12);
+  EXPECT_NEAR(f[kMeanVoiced], 24 * kFrameStep, 1e-12);
 }
 
 TEST(FeaturesTest, NormalizerZScoresAndCentresConstants) {
@@ -155,7 +155,7 @@ TEST(FeaturesTest, SegmentContourRelativeToPhraseMean) {
   for (size_t j = 0; j < 5; ++j) EXPECT_NEAR(s.contour[j], -6 + 3.0 * j, 1e-9) << j;
   EXPECT_EQ(s.voiced_frames, 13);
   EXPECT_EQ(s.tail_frames, 30);
-  EXPECT_NEAR(s.voiced_s, 13 * kFrame, 1e-12);
+  EXPECT_NEAR(s.voiced_s, 13 * kFrameStep, 1e-12);
   EXPECT_NEAR(s.tail_s, 0.25, 1e-12);
 
   auto two = SegmentPitch(MakeTrack(TwoPhrases()), Params());

@@ -10,11 +10,12 @@
 
 #include "headmotion/motion/head_track.h"
 #include "support/lsan_fontconfig.h"
+#include "support/test_support.h"
 
 namespace headmotion::render {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+using headmotion::testing::kRadiansPerDegree;
 
 struct Blob {
   double x = 0, y = 0;
@@ -67,7 +68,8 @@ double GreenToRed(const Frame& f, BallHeadPart part) {
 
 HeadPose Angles(double yaw_deg, double pitch_deg, double roll_deg) {
   HeadPose pose;
-  pose.rotation = motion::FromYawPitchRoll({yaw_deg * kDeg, pitch_deg * kDeg, roll_deg * kDeg});
+  pose.rotation = motion::FromYawPitchRoll(
+      {yaw_deg * kRadiansPerDegree, pitch_deg * kRadiansPerDegree, roll_deg * kRadiansPerDegree});
   return pose;
 }
 

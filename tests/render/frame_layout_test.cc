@@ -7,15 +7,16 @@
 #include <cstring>
 
 #include "support/lsan_fontconfig.h"
+#include "support/test_support.h"
 
 namespace headmotion::render {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+using headmotion::testing::kRadiansPerDegree;
 
 HeadPose Yawed(double degrees) {
   HeadPose pose;
-  pose.rotation = motion::FromYawPitchRoll({degrees * kDeg, 0, 0});
+  pose.rotation = motion::FromYawPitchRoll({degrees * kRadiansPerDegree, 0, 0});
   return pose;
 }
 
@@ -123,7 +124,8 @@ TEST(FrameLayoutTest, RejectsBadLayouts) {
 }
 
 TEST(FrameLayoutTest, FormatsAngles) {
-  EXPECT_EQ(FormatAngles(motion::FromYawPitchRoll({10 * kDeg, -5 * kDeg, 2.5 * kDeg})),
+  EXPECT_EQ(FormatAngles(motion::FromYawPitchRoll(
+                {10 * kRadiansPerDegree, -5 * kRadiansPerDegree, 2.5 * kRadiansPerDegree})),
             "yaw +10.0\u00b0  pitch -5.0\u00b0  roll +2.5\u00b0");
 }
 
@@ -132,7 +134,7 @@ motion::HeadTrack Track(double fps, int frames, double start_s, double yaw_step_
   t.fps = fps;
   t.start_time_s = start_s;
   for (int i = 0; i < frames; ++i) {
-    t.rotations.push_back(motion::FromYawPitchRoll({i * yaw_step_deg * kDeg, 0, 0}));
+    t.rotations.push_back(motion::FromYawPitchRoll({i * yaw_step_deg * kRadiansPerDegree, 0, 0}));
   }
   return t;
 }
@@ -147,12 +149,14 @@ TEST(TrackPosesTest, OneTimelineAtTheFirstTracksRate) {
   EXPECT_EQ(poses->frame_count(), 135);  // 4.5 s at 30 fps.
   EXPECT_NEAR(poses->duration_s(), 4.5, 1e-12);
   // a: frame 30 is 30 degrees; gone after its end.
-  EXPECT_NEAR(motion::ToYawPitchRoll(poses->Pose(0, 30).rotation).yaw / kDeg, 30.0, 1e-6);
+  EXPECT_NEAR(motion::ToYawPitchRoll(poses->Pose(0, 30).rotation).yaw / kRadiansPerDegree, 30.0,
+              1e-6);
   EXPECT_FALSE(poses->Pose(0, 60).valid);
   // b, resampled to 30 fps: at 1.5 s it is 1 s into the track, 60 of its frames = 30 degrees.
   EXPECT_FALSE(poses->Pose(1, 10).valid);  // 0.33 s: before b starts.
   ASSERT_TRUE(poses->Pose(1, 45).valid);
-  EXPECT_NEAR(motion::ToYawPitchRoll(poses->Pose(1, 45).rotation).yaw / kDeg, 30.0, 1e-6);
+  EXPECT_NEAR(motion::ToYawPitchRoll(poses->Pose(1, 45).rotation).yaw / kRadiansPerDegree, 30.0,
+              1e-6);
   // An explicit rate.
   auto at60 = TrackPoses::Create({a, b}, 60);
   ASSERT_TRUE(at60.ok());

@@ -21,10 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool NoChildren() {
-  int status;
-  return waitpid(-1, &status, WNOHANG) == -1 && errno == ECHILD;
-}
+using headmotion::testing::NoChildProcesses;
 
 // Starts `sh -c script`.
 Status StartShell(Subprocess& child, const std::string& script) {
@@ -67,9 +64,10 @@ TEST(FindExecutable, FollowsPathInOrder) {
   fs::permissions(dir / "second" / "tool", fs::perms::owner_all);  // "first/tool" is not +x.
   const char* old = std::getenv("PATH");
   const std::string saved = old ? old : "";
-  ::setenv("PATH", ((dir / "missing").string() + ":" + (dir / "first").string() + ":" +
-                    (dir / "second").string())
-                       .c_str(),
+  ::setenv("PATH",
+           ((dir / "missing").string() + ":" + (dir / "first").string() + ":" +
+            (dir / "second").string())
+               .c_str(),
            1);
   Result<std::string> found = FindExecutable("tool");
   ::setenv("PATH", saved.c_str(), 1);
@@ -99,7 +97,7 @@ TEST(Subprocess, FeedsStandardInputAndCollectsStandardError) {
   EXPECT_EQ(*code, 0);
   EXPECT_EQ(std::stoll(child.error_output()), static_cast<long long>(data.size() + 4));
   EXPECT_EQ(child.error_output().find("ignored"), std::string::npos);
-  EXPECT_TRUE(NoChildren());
+  EXPECT_TRUE(NoChildProcesses());
   // Input is closed once finished.
   Status late = child.Write("x", 1, 1.0);
   ASSERT_FALSE(late.ok());
@@ -120,20 +118,19 @@ TEST(Subprocess, ExitCodesAndSignalsAreReported) {
     ASSERT_TRUE(code.ok()) << code.error().ToString();
     EXPECT_EQ(*code, c.code);
   }
-  EXPECT_TRUE(NoChildren());
+  EXPECT_TRUE(NoChildProcesses());
 }
 
 TEST(Subprocess, AChildThatExitsEarlyFailsTheWriteWithoutSigpipe) {
   Subprocess child;
   // And this process is still alive afterwards: no SIGPIPE.
-  const std::string message =
-      FailedWriteMessage(child, "echo 'Unknown encoder' >&2; exit 1", 30.0);
+  const std::string message = FailedWriteMessage(child, "echo 'Unknown encoder' >&2; exit 1", 30.0);
   EXPECT_NE(message.find("stopped reading"), std::string::npos) << message;
   Result<int> code = child.Finish(30.0);
   ASSERT_TRUE(code.ok());
   EXPECT_EQ(*code, 1);
   EXPECT_EQ(child.LastErrorLine(), "Unknown encoder");
-  EXPECT_TRUE(NoChildren());
+  EXPECT_TRUE(NoChildProcesses());
 }
 
 TEST(Subprocess, AChildThatStopsReadingIsAStall) {
@@ -141,7 +138,7 @@ TEST(Subprocess, AChildThatStopsReadingIsAStall) {
   const std::string message = FailedWriteMessage(child, "sleep 30", 0.2);
   EXPECT_NE(message.find("read nothing for 0.2 s (stalled)"), std::string::npos) << message;
   child.Kill();
-  EXPECT_TRUE(NoChildren());
+  EXPECT_TRUE(NoChildProcesses());
 }
 
 TEST(Subprocess, AChildThatNeverExitsIsKilledWithWhatItStarted) {
@@ -152,7 +149,7 @@ TEST(Subprocess, AChildThatNeverExitsIsKilledWithWhatItStarted) {
   ASSERT_FALSE(code.ok());
   EXPECT_EQ(code.error().code, ErrorCode::kIo);
   EXPECT_NE(code.error().message.find("did not finish within 0.2 s"), std::string::npos);
-  EXPECT_TRUE(NoChildren());
+  EXPECT_TRUE(NoChildProcesses());
 }
 
 TEST(Subprocess, TheDestructorKillsAndReapsARunningChild) {
@@ -160,11 +157,9 @@ TEST(Subprocess, TheDestructorKillsAndReapsARunningChild) {
     Subprocess child;
     ASSERT_TRUE(StartShell(child, "sleep 30").ok());
   }
-  EXPECT_TRUE(NoChildren());
-  {
-    Subprocess never_started;
-  }
-  EXPECT_TRUE(NoChildren());
+  EXPECT_TRUE(NoChildProcesses());
+  { Subprocess never_started; }
+  EXPECT_TRUE(NoChildProcesses());
 }
 
 TEST(Subprocess, AProgramThatCannotStartIsAnError) {
@@ -175,7 +170,7 @@ TEST(Subprocess, AProgramThatCannotStartIsAnError) {
   EXPECT_EQ(started.error().code, ErrorCode::kIo);
   EXPECT_EQ(started.error().file, missing.string());
   EXPECT_NE(started.error().message.find("cannot start"), std::string::npos);
-  EXPECT_TRUE(NoChildren());
+  EXPECT_TRUE(NoChildProcesses());
 }
 
 TEST(Subprocess, LastErrorLineSkipsBlankLines) {

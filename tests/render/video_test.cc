@@ -48,10 +48,7 @@ int FilesIn(const fs::path& dir) {
   return n;
 }
 
-bool NoChildren() {
-  int status;
-  return waitpid(-1, &status, WNOHANG) == -1 && errno == ECHILD;
-}
+using headmotion::testing::NoChildProcesses;
 
 // A stand-in for ffmpeg: a shell script.
 std::string Script(const fs::path& dir, const std::string& name, const std::string& body) {
@@ -81,7 +78,7 @@ TEST(VideoTest, EncodesEveryFrameAtTheTracksRate) {
   EXPECT_NEAR(std::stod(p["format.duration"]), 2.0, 1.0 / 25);
   EXPECT_EQ(p.count("stream.1.codec_type"), 0u);  // Video only.
   EXPECT_EQ(FilesIn(dir), 1);
-  EXPECT_TRUE(NoChildren());
+  EXPECT_TRUE(NoChildProcesses());
 }
 
 TEST(VideoTest, AudioIsCutOrPaddedToTheMotion) {
@@ -103,7 +100,7 @@ TEST(VideoTest, AudioIsCutOrPaddedToTheMotion) {
     EXPECT_NEAR(std::stod(p["stream.1.duration"]), 1.5, 1.0 / 30) << audio_s;
     EXPECT_NEAR(std::stod(p["format.duration"]), 1.5, 1.0 / 30) << audio_s;
   }
-  EXPECT_TRUE(NoChildren());
+  EXPECT_TRUE(NoChildProcesses());
 }
 
 TEST(VideoTest, SendsEveryFrameAndRenamesTheOutputIntoPlace) {
@@ -119,7 +116,7 @@ TEST(VideoTest, SendsEveryFrameAndRenamesTheOutputIntoPlace) {
   ASSERT_TRUE(report.ok()) << report.error().ToString();
   EXPECT_EQ(std::stoll(testing::ReadFile(out)), 7LL * 64 * 48 * 3);
   EXPECT_EQ(FilesIn(dir), 2);  // The script and the output.
-  EXPECT_TRUE(NoChildren());
+  EXPECT_TRUE(NoChildProcesses());
 }
 
 TEST(VideoTest, EncoderFailuresLeaveNothingBehind) {
@@ -155,7 +152,7 @@ TEST(VideoTest, EncoderFailuresLeaveNothingBehind) {
     EXPECT_EQ(report.error().ToString().find('\n'), std::string::npos);
     EXPECT_FALSE(fs::exists(out));
     EXPECT_EQ(FilesIn(dir), 1);  // The script only: no temporary left.
-    EXPECT_TRUE(NoChildren());
+    EXPECT_TRUE(NoChildProcesses());
   }
 }
 
@@ -201,7 +198,7 @@ TEST(VideoTest, RejectsBadArgumentsBeforeStartingTheEncoder) {
   fails(preset, out, "preset");
   EXPECT_FALSE(WriteVideo({}, out, {}).ok());
   EXPECT_FALSE(fs::exists(out));
-  EXPECT_TRUE(NoChildren());
+  EXPECT_TRUE(NoChildProcesses());
 }
 
 TEST(VideoTest, StillIsTheFrameNearestToTheTime) {

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cerrno>
 #include <fstream>
 #include <sstream>
 
@@ -50,6 +51,11 @@ void WriteFile(const fs::path& path, const std::string& bytes) {
 }
 
 std::string CliPath() { return HEADMOTION_CLI_PATH; }
+
+bool NoChildProcesses() {
+  int status;
+  return waitpid(-1, &status, WNOHANG) == -1 && errno == ECHILD;
+}
 
 CommandResult RunCli(const std::vector<std::string>& args) { return RunCliWithInput(args, ""); }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,14 @@ bool HaveShared();
 // tests skip when the package is not installed.
 inline constexpr const char* kLibriVoxClip =
     "/usr/share/pocketsphinx/test/data/librivox/sense_and_sensibility_01_austen_64kb-0870.wav";
+inline constexpr double kPi = std::numbers::pi;
+inline constexpr double kRadiansPerDegree = kPi / 180.0;
+inline constexpr double kDegreesPerRadian = 180.0 / kPi;
+
+// True when the process has no child left, running or unreaped: what a test of code that runs
+// child processes (ffmpeg, a shell) checks after each run.
+bool NoChildProcesses();
+
 // A fresh, empty folder unique to the calling test; removed when the process exits cleanly.
 std::filesystem::path TempDir();
 
