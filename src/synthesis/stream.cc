@@ -176,34 +176,45 @@ struct HeardSegment {
   int64_t phrase = 0;
 };
 
+// How much longer than the pose offset the velocity offset of a join takes to fade (see
+// Blend): measured on the leave-one-out evaluation, docs/streaming.md, "Quality".
+constexpr double kVelocityFadeFactor = 2.5;
+
 // An offset added to a motion from `start` on so that it continues the previous frames in
-// position, velocity and acceleration, and is gone after `frames` with zero velocity and
-// acceleration: the quintic Hermite from (d0, d1, d2) (value and per-frame derivatives) to
-// zero, so that a join is smooth to the second derivative at both ends.
+// position and velocity: the pose difference fades to zero over `frames`, the velocity
+// difference over `velocity_frames`, each by a quintic Hermite term (h0: from value 1, h1:
+// from slope 1, both with zero value, slope and curvature at their end), so that the offset
+// starts with the differences and ends with zero velocity and acceleration. The acceleration
+// is not continued: the measured accelerations are noisy (the captures are interpolated),
+// and forcing their difference to zero within the fade put most of the jerk into the joins.
 struct Blend {
   int64_t start = 0;
-  double frames = 1.0;
-  Vector3d d0 = Vector3d::Zero(), d1 = Vector3d::Zero(), d2 = Vector3d::Zero();
+  double frames = 1.0, velocity_frames = 1.0;
+  Vector3d d0 = Vector3d::Zero(), d1 = Vector3d::Zero();
 
   Vector3d At(int64_t frame) const {
-    const double u = static_cast<double>(frame - start) / frames;
-    if (u >= 1.0) return Vector3d::Zero();
-    const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
-    const double h0 = 1.0 - 10.0 * u3 + 15.0 * u4 - 6.0 * u5;
-    const double h1 = u - 6.0 * u3 + 8.0 * u4 - 3.0 * u5;
-    const double h2 = 0.5 * u2 - 1.5 * u3 + 1.5 * u4 - 0.5 * u5;
-    return h0 * d0 + (h1 * frames) * d1 + (h2 * frames * frames) * d2;
+    const auto t = static_cast<double>(frame - start);
+    Vector3d out = Vector3d::Zero();
+    if (const double u = t / frames; u < 1.0) {
+      const double u3 = u * u * u;
+      out += (1.0 - u3 * (10.0 - 15.0 * u + 6.0 * u * u)) * d0;
+    }
+    if (const double u = t / velocity_frames; u < 1.0) {
+      const double u3 = u * u * u;
+      out += ((u - u3 * (6.0 - 8.0 * u + 3.0 * u * u)) * velocity_frames) * d1;
+    }
+    return out;
   }
 };
 
-// Velocity and acceleration of motion are measured over kSlopeFrames frames: the captures
-// are often sampled more coarsely than the 120 Hz timeline and interpolated linearly, so that
-// differences of neighbouring frames are steps, not slopes.
+// Velocity of motion is measured over kSlopeFrames frames: the captures are often sampled
+// more coarsely than the 120 Hz timeline and interpolated linearly, so that differences of
+// neighbouring frames are steps, not slopes.
 constexpr int kSlopeFrames = 4;
 
 // The recent values of a motion channel, newest first.
 struct History {
-  std::array<Vector3d, 2 * kSlopeFrames + 1> v{};
+  std::array<Vector3d, kSlopeFrames + 1> v{};
   int count = 0;
   void Push(const Vector3d& x) {
     for (size_t i = v.size() - 1; i > 0; --i) v[i] = v[i - 1];
@@ -215,28 +226,20 @@ struct History {
     return count > kSlopeFrames ? Vector3d((v[0] - v[kSlopeFrames]) / kSlopeFrames)
                                 : Vector3d::Zero();
   }
-  Vector3d acceleration() const {
-    return count > 2 * kSlopeFrames
-               ? Vector3d((v[0] - 2.0 * v[kSlopeFrames] + v[2 * kSlopeFrames]) /
-                          (kSlopeFrames * kSlopeFrames))
-               : Vector3d::Zero();
-  }
 };
 
-// The blend that continues `h` into a motion whose values at 0, kSlopeFrames and
-// 2 kSlopeFrames frames are m0, m1, m2.
-Blend ContinueInto(const History& h, const Vector3d& m0, const Vector3d& m1, const Vector3d& m2,
-                   int64_t start, double frames) {
+// The blend that continues `h` into a motion whose values at 0 and kSlopeFrames frames are
+// m0 and m1, the pose difference fading over `frames`.
+Blend ContinueInto(const History& h, const Vector3d& m0, const Vector3d& m1, int64_t start,
+                   double frames) {
   Blend b;
   b.start = start;
   b.frames = std::max(1.0, frames);
+  b.velocity_frames = kVelocityFadeFactor * b.frames;
   if (h.count == 0) return b;
-  const Vector3d vel = h.velocity(), acc = h.acceleration();
-  const Vector3d m_vel = (m1 - m0) / kSlopeFrames;
-  const Vector3d m_acc = (m2 - 2.0 * m1 + m0) / (kSlopeFrames * kSlopeFrames);
+  const Vector3d vel = h.velocity();
   b.d0 = h.v[0] + vel - m0;
-  b.d1 = vel - m_vel;
-  b.d2 = acc - m_acc;
+  b.d1 = vel - (m1 - m0) / kSlopeFrames;
   return b;
 }
 
@@ -616,16 +619,14 @@ void StreamSynthesizer::State::FinalizeFrame(int64_t j) {
 }
 
 void StreamSynthesizer::State::StartRecording(int64_t t, int64_t s, int64_t j) {
-  Vector3d phi[3], pos[3];
+  Vector3d phi[2], pos[2];
   if (!RecordedAt(*db, t, static_cast<double>(s), phi[0], pos[0])) return;  // Keep what plays.
-  for (int k = 1; k < 3; ++k) {
-    if (!RecordedAt(*db, t, static_cast<double>(s + k * kSlopeFrames), phi[k], pos[k])) {
-      phi[k] = phi[k - 1];
-      pos[k] = pos[k - 1];
-    }
+  if (!RecordedAt(*db, t, static_cast<double>(s + kSlopeFrames), phi[1], pos[1])) {
+    phi[1] = phi[0];
+    pos[1] = pos[0];
   }
-  blend_phi = ContinueInto(hist_phi, phi[0], phi[1], phi[2], j, drift_frames);
-  blend_pos = ContinueInto(hist_pos, pos[0], pos[1], pos[2], j, drift_frames);
+  blend_phi = ContinueInto(hist_phi, phi[0], phi[1], j, drift_frames);
+  blend_pos = ContinueInto(hist_pos, pos[0], pos[1], j, drift_frames);
   playing = true;
   take = t;
   source = static_cast<double>(s);
@@ -679,13 +680,11 @@ void StreamSynthesizer::State::MotionFrame(int64_t j) {
       idle_after = -1;
       phi = idle_phi;
       pos = idle_pos;
-      Vector3d phi1, phi2, pos1, pos2;
+      Vector3d phi1, pos1;
       IdleSway ahead = sway;
-      for (int k = 0; k < 2 * kSlopeFrames; ++k) {
-        ahead.Next(k < kSlopeFrames ? phi1 : phi2, k < kSlopeFrames ? pos1 : pos2);
-      }
-      blend_phi = ContinueInto(hist_phi, idle_phi, phi1, phi2, j, blend_frames);
-      blend_pos = ContinueInto(hist_pos, idle_pos, pos1, pos2, j, blend_frames);
+      for (int k = 0; k < kSlopeFrames; ++k) ahead.Next(phi1, pos1);
+      blend_phi = ContinueInto(hist_phi, idle_phi, phi1, j, blend_frames);
+      blend_pos = ContinueInto(hist_pos, idle_pos, pos1, j, blend_frames);
     } else {
       rate += rate_alpha * (TargetRate(j) - rate);
       source += rate;

@@ -16,8 +16,9 @@
 //      path decided with lag 0).
 //   4. Joining, causal: the chosen recording plays at its own rate from the onset and goes on
 //      past the segment's end into what followed it in the take (a lead-out) until the next
-//      onset; each start is offset to continue the motion's pose, velocity and acceleration,
-//      the offset fading over JoinParams::drift_time_s; long pauses fade into idle sway.
+//      onset; each start is offset to continue the motion's pose and velocity, the pose
+//      offset fading over JoinParams::drift_time_s, the velocity offset over 2.5 times that;
+//      long pauses fade into idle sway.
 //
 // A pose once pulled never changes, and the poses do not depend on how the audio was cut into
 // chunks (only on the samples, the parameters and the seed). docs/live.md gives the latency
