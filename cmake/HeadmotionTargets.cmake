@@ -6,6 +6,8 @@
 #        with the standard headers of HEADMOTION_PCH_STD (worth it from about four files on)
 #   headmotion_test(NAME <name> SOURCES ... [DEPS ...] [LABELS ...])
 #     -> GoogleTest executable registered with CTest as one test (docs/testing.md)
+#   headmotion_unity(<target>)
+#     -> compiles the target as unity units when HEADMOTION_UNITY is on
 
 set(HEADMOTION_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
     -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference)
@@ -63,8 +65,8 @@ option(HEADMOTION_PCH "Precompile the heavy headers shared by a target's files" 
 set(HEADMOTION_PCH_STD <algorithm> <cmath> <cstdint> <cstring> <filesystem> <functional> <map>
     <memory> <optional> <string> <string_view> <vector>)
 
-# Unity builds: each stage (and the CLI) is compiled as a few large translation units instead
-# of one per file, so that the template code its files share (nlohmann/json, Eigen, CLI11, the
+# Unity builds: each stage, the CLI and each stage's test executable are compiled as a few
+# large translation units instead of one per file, so that the template code its files share (nlohmann/json, Eigen, CLI11, the
 # standard library) is instantiated and optimised once per unit rather than once per file.
 # Names private to a file (anonymous namespaces) must therefore be unique within its stage.
 # Off: one unit per file, the faster choice when editing one file at a time.
