@@ -43,7 +43,7 @@ foreach(test_source ${cli_tests})
 endforeach()
 # Blender's own importers read the exported files: label blender too, so that the sanitizer
 # run can leave out this check of file compatibility (the exporters run under the sanitizers in
-# motion_export_test), which spends its minute and a half in Blender, not in headmotion.
+# motion_test, export_test.cc), which spends its minute and a half in Blender, not in headmotion.
 set_tests_properties(cli_blender_test PROPERTIES LABELS "cli;blender")
 set_tests_properties(cli_live_cli_test PROPERTIES LABELS "cli;live")
 
