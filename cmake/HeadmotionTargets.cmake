@@ -108,9 +108,9 @@ endfunction()
 
 # The tests' shared precompiled header: every test executable is built with the same options,
 # so they all reuse one precompiled GoogleTest, Eigen, nlohmann/json and standard library.
-# Test code itself is compiled at -O1 in the optimised builds: what it tests, the library, keeps
-# the build's level (-O3 in release), and the tests' GoogleTest macros and fixtures build
-# about 40 % faster than at -O3.
+# Test code itself is compiled at -O1 in the release build (the sanitizer build is -O1 for
+# everything): the library under test keeps -O3, and the tests' GoogleTest macros and fixtures
+# build about 40 % faster than at -O3.
 set(HEADMOTION_TEST_OPTIMIZE $<$<CONFIG:Release>:-O1>)
 
 function(headmotion_test_flags target)

@@ -10,10 +10,10 @@
 
 #include "core/large_buffer.h"
 #include "headmotion/core/text.h"
-#include "pitch/speaker_range.h"
 #include "headmotion/pitch/path_finder.h"
 #include "pitch/autocorrelation.h"
 #include "pitch/frame_analyzer.h"
+#include "pitch/speaker_range.h"
 
 namespace headmotion::pitch {
 namespace {
