@@ -1,9 +1,11 @@
 # Helpers that give every stage the same shape:
 #   headmotion_module(NAME <stage> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...]
-#                     [PRECOMPILE <header> ...])
+#                     [PRECOMPILE <header> ...] [FUZZED])
 #     -> static library headmotion_<stage>, alias headmotion::<stage>; PRECOMPILE names the
 #        heavy third-party headers most of its files include, precompiled once for the stage
-#        with the standard headers of HEADMOTION_PCH_STD (worth it from about four files on)
+#        with the standard headers of HEADMOTION_PCH_STD (worth it from about four files on);
+#        FUZZED marks a stage that a libFuzzer target of tests/fuzz reaches (a parser or what
+#        a parser calls), which then carries the fuzzers' coverage instrumentation
 #   headmotion_test(NAME <name> SOURCES ... [DEPS ...] [LABELS ...])
 #     -> GoogleTest executable registered with CTest as one test (docs/testing.md)
 #   headmotion_unity(<target>)
@@ -51,9 +53,11 @@ if(HEADMOTION_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
-# With the fuzzers in the same build, the stages carry libFuzzer's coverage instrumentation
-# (headmotion_module below), so that one sanitizer build serves the tests and the fuzzers;
-# test and CLI code is left uninstrumented.
+# With the fuzzers in the same build, the stages the fuzzers reach (FUZZED in
+# headmotion_module below) carry libFuzzer's coverage instrumentation, so that one sanitizer
+# build serves the tests and the fuzzers. The later stages (synthesis, evaluation, render,
+# live), the test and the CLI code are left uninstrumented: the instrumentation's callbacks on
+# every branch and comparison would slow their tests for coverage no fuzzer steers by.
 set(HEADMOTION_FUZZ_COVERAGE $<$<BOOL:${HEADMOTION_FUZZ}>:-fsanitize=fuzzer-no-link>)
 
 # Precompiled headers: Eigen, nlohmann/json, GoogleTest and CLI11 take 1-3 s to parse in every
@@ -88,7 +92,7 @@ endfunction()
 set(HEADMOTION_ALL_MODULES "" CACHE INTERNAL "")
 
 function(headmotion_module)
-  cmake_parse_arguments(M "" "NAME" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS;PRECOMPILE" ${ARGN})
+  cmake_parse_arguments(M "FUZZED" "NAME" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS;PRECOMPILE" ${ARGN})
   set(target headmotion_${M_NAME})
   add_library(${target} STATIC ${M_SOURCES})
   add_library(headmotion::${M_NAME} ALIAS ${target})
@@ -96,7 +100,10 @@ function(headmotion_module)
       $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
       $<INSTALL_INTERFACE:include>
       PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_compile_options(${target} PRIVATE ${HEADMOTION_WARNINGS} ${HEADMOTION_FUZZ_COVERAGE})
+  target_compile_options(${target} PRIVATE ${HEADMOTION_WARNINGS})
+  if(M_FUZZED)
+    target_compile_options(${target} PRIVATE ${HEADMOTION_FUZZ_COVERAGE})
+  endif()
   target_link_libraries(${target} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${M_NAME})
   headmotion_unity(${target})
@@ -108,10 +115,20 @@ endfunction()
 
 # The tests' shared precompiled header: every test executable is built with the same options,
 # so they all reuse one precompiled GoogleTest, Eigen, nlohmann/json and standard library.
-# Test code itself is compiled at -O1 in the release build (the sanitizer build is -O1 for
-# everything): the library under test keeps -O3, and the tests' GoogleTest macros and fixtures
-# build about 40 % faster than at -O3.
-set(HEADMOTION_TEST_OPTIMIZE $<$<CONFIG:Release>:-O1>)
+# Test code itself is compiled at -O1 in the release build: the library under test keeps -O3,
+# and the tests' GoogleTest macros and fixtures build about 40 % faster than at -O3. In the
+# sanitizer build the stages keep -O1 and the code that only drives them (tests, the CLI, the
+# C API's wrappers; HEADMOTION_DRIVER_OPTIMIZE) is compiled at -O0, still instrumented: clang
+# spends most of its time on such code optimising the instrumented GoogleTest macros and CLI11
+# templates (a stage's test unit: 49 s of CPU at -O1, 19 s at -O0), while the tests' running
+# time is spent in the stages.
+if(HEADMOTION_SANITIZE)
+  set(HEADMOTION_DRIVER_OPTIMIZE -O0)
+  set(HEADMOTION_TEST_OPTIMIZE -O0)
+else()
+  set(HEADMOTION_DRIVER_OPTIMIZE "")
+  set(HEADMOTION_TEST_OPTIMIZE $<$<CONFIG:Release>:-O1>)
+endif()
 
 function(headmotion_test_flags target)
   target_compile_options(${target} PRIVATE ${HEADMOTION_TEST_WARNINGS} ${HEADMOTION_TEST_OPTIMIZE})

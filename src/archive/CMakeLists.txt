@@ -1,4 +1,4 @@
-headmotion_module(NAME archive
+headmotion_module(NAME archive FUZZED
   SOURCES layout.cc archive_writer.cc archive_reader.cc
   PUBLIC_DEPS headmotion::core
   PRIVATE_DEPS PkgConfig::ZLIB)

@@ -1,4 +1,4 @@
-headmotion_module(NAME audio
+headmotion_module(NAME audio FUZZED
   SOURCES decode.cc
   PUBLIC_DEPS headmotion::core
   PRIVATE_DEPS PkgConfig::SNDFILE PkgConfig::SOXR)

@@ -1,6 +1,6 @@
 file(GLOB HEADMOTION_CORPUS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 if(HEADMOTION_CORPUS_SOURCES)
-  headmotion_module(NAME corpus
+  headmotion_module(NAME corpus FUZZED
     SOURCES ${HEADMOTION_CORPUS_SOURCES}
     PUBLIC_DEPS headmotion::motion
     PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -1,4 +1,4 @@
-headmotion_module(NAME database
+headmotion_module(NAME database FUZZED
   SOURCES database.cc sections.cc build.cc summary.cc
   PUBLIC_DEPS headmotion::archive headmotion::prosody headmotion::corpus headmotion::audio
   PRIVATE_DEPS nlohmann_json::nlohmann_json

@@ -1,7 +1,7 @@
 # Sources are globbed so that each importer lives in its own files.
 file(GLOB_RECURSE HEADMOTION_MOTION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 if(HEADMOTION_MOTION_SOURCES)
-  headmotion_module(NAME motion
+  headmotion_module(NAME motion FUZZED
     SOURCES ${HEADMOTION_MOTION_SOURCES}
     PUBLIC_DEPS headmotion::core Eigen3::Eigen
     PRIVATE_DEPS PkgConfig::LIBZIP PkgConfig::MATIO PkgConfig::ZLIB nlohmann_json::nlohmann_json

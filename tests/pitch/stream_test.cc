@@ -361,8 +361,10 @@ TEST(PitchStreamTest, FinishOnEmptyAndShortInput) {
 }
 
 TEST(PitchStreamTest, MemoryStaysFlatAndPushingAllocatesNothing) {
-  // Ten minutes of a voice with pauses, pushed in 10 ms chunks: the buffers reach their size
-  // within the first seconds and stay there.
+  // Four minutes of a voice with pauses, pushed in 10 ms chunks: the buffers reach their size
+  // within the first seconds and stay there for the three minutes after the first (the
+  // 3-hour figure is bench/live_latency's).
+  constexpr int kMinutes = 4;
   const double fs = 16000.0;
   const std::vector<float> voice = GlidingVoice(fs, 10.0);
   for (bool speaker_range : {false, true}) {
@@ -376,7 +378,7 @@ TEST(PitchStreamTest, MemoryStaysFlatAndPushingAllocatesNothing) {
     std::vector<PitchFrame> frames;
     frames.reserve(16);
     int64_t returned = 0, allocations_late = 0;
-    for (int minute = 0; minute < 10; ++minute) {
+    for (int minute = 0; minute < kMinutes; ++minute) {
       for (int piece = 0; piece < 6; ++piece) {
         const int64_t before = g_allocations.load();
         for (size_t i = 0; i < voice.size(); i += 160) {
@@ -388,7 +390,7 @@ TEST(PitchStreamTest, MemoryStaysFlatAndPushingAllocatesNothing) {
       }
       EXPECT_EQ(stream.memory_bytes(), baseline) << "minute " << minute;
     }
-    EXPECT_GT(returned, 10 * 60 * 119);
+    EXPECT_GT(returned, kMinutes * 60 * 119);
     // Without the online range nothing is allocated; with it, only when the range changes (a new
     // analysis window), which for a steady voice stops early.
     if (!speaker_range) {
