@@ -104,7 +104,10 @@ HM_REGISTER_COMMAND(db, [](CLI::App& app) -> headmotion::cli::CommandRunner {
       ->capture_default_str();
   args->build->add_option("--exclude", args->exclude, "Leave out these take ids");
   args->build->add_flag("--no-mirror", args->no_mirror, "Do not add mirrored copies of the takes");
-  args->build->add_option("-j,--jobs", args->jobs, "Analysis threads (0 = one per core)")
+  args->build
+      ->add_option("-j,--jobs", args->jobs,
+                   "Analysis threads (0 = one per core): takes in parallel, and a "
+                   "single take's pitch analysis across them")
       ->check(headmotion::cli::WholeNumber(0, 4096));
   args->build->add_flag("-q,--quiet", args->quiet, "No progress and no summary line");
   args->info = db->add_subcommand("info", "Describe a motion database");

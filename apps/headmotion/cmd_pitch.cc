@@ -1,13 +1,13 @@
 // `headmotion pitch AUDIO [-o OUT] [--floor HZ] [--ceiling HZ] [--time-step S]
-//                   [--format csv|json|pitchtier] [--single-pass]`
+//                   [--format csv|json|pitchtier] [--single-pass] [--jobs N]`
 // Extracts the pitch contour (Boersma 1993 autocorrelation, Praat's defaults, 120 frames/s),
 // searching the speaker's own range within floor-ceiling unless --single-pass.
 #include <memory>
 
 #include "cli_args.h"
 #include "command.h"
-#include "headmotion/core/atomic_file.h"
 #include "headmotion/audio/decode.h"
+#include "headmotion/core/atomic_file.h"
 #include "headmotion/pitch/pitch_io.h"
 #include "headmotion/pitch/tracker.h"
 
@@ -19,6 +19,7 @@ struct PitchArgs {
   std::string format = "csv";
   headmotion::pitch::PitchParams params;
   bool single_pass = false;
+  int jobs = 0;
 };
 
 int Run(const PitchArgs& args) {
@@ -27,14 +28,16 @@ int Run(const PitchArgs& args) {
   if (!format) return cli::ReportError(format.error());
   pitch::PitchParams params = args.params;
   params.speaker_range = !args.single_pass;
-  if (int refused = cli::CheckFiles({{args.audio, "the audio input", false},
-                                     {args.output, "the pitch output (-o)", true}})) {
+  if (int refused = cli::CheckFiles(
+          {{args.audio, "the audio input", false}, {args.output, "the pitch output (-o)", true}})) {
     return refused;
   }
   if (Status ok = CheckWritable(args.output); !ok) return cli::ReportError(ok.error());
   Result<ReadableInput> audio = cli::OpenAudioArgument(args.audio);
   if (!audio) return cli::ReportError(audio.error());
-  auto track = pitch::TrackPitchFile(audio->path(), params);
+  pitch::FileTrackOptions options;
+  options.jobs = args.jobs;
+  auto track = pitch::TrackPitchFile(audio->path(), params, options);
   if (!track) return cli::ReportError(audio->Attribute(track.error().InFile(audio->path())));
   if (track->voiced_count() == 0) {
     cli::ReportWarning(args.audio + ": no voiced speech found; every frame is unvoiced");
@@ -74,5 +77,9 @@ HM_REGISTER_COMMAND(pitch, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   sub->add_flag("--single-pass", args->single_pass,
                 "Search the whole floor-ceiling range in one pass, as Praat does, instead of "
                 "first finding the speaker's own range within it");
+  sub->add_option("-j,--jobs", args->jobs,
+                  "Threads analysing the frames (0 = one per core); the output is the same for "
+                  "every value")
+      ->check(headmotion::cli::WholeNumber(0, 4096));
   return [args] { return Run(*args); };
 });

@@ -273,8 +273,7 @@ HM_REGISTER_COMMAND(synth, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   sub->add_option("--variants", args->variants, "Write this many variants (seeds S, S+1, ...)")
       ->check(headmotion::cli::WholeNumber(1, 1000))
       ->capture_default_str();
-  sub->add_option("--intensity", args->params.intensity,
-                  "Scale the motion around the neutral pose")
+  sub->add_option("--intensity", args->params.intensity, "Scale the motion around the neutral pose")
       ->check(headmotion::cli::Number(0, 10))
       ->capture_default_str();
   sub->add_flag("--still", args->params.still, "Write a still head");
@@ -284,7 +283,9 @@ HM_REGISTER_COMMAND(synth, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   sub->add_option("--format", args->format,
                   "Output format in batch mode: bvh, csv, json, gltf, glb")
       ->capture_default_str();
-  sub->add_option("-j,--jobs", args->jobs, "Parallel files (0 = one per core)")
+  sub->add_option("-j,--jobs", args->jobs,
+                  "Threads (0 = one per core): inputs in parallel, and a single input's pitch "
+                  "analysis across them; the output is the same for every value")
       ->check(headmotion::cli::WholeNumber(0, 4096));
   sub->add_flag("-q,--quiet", args->quiet, "No progress and no summary line");
   return [args] { return Run(*args); };

@@ -9,19 +9,44 @@
 #include <vector>
 
 namespace headmotion {
+namespace {
+
+// The threads that jobs = 0 means on this thread: 0 outside any ParallelFor item, else the
+// share of the innermost loop's threads that the running item may use.
+thread_local int t_share = 0;
+
+// Sets t_share for the duration of one item.
+class ShareScope {
+ public:
+  explicit ShareScope(int share) : saved_(t_share) { t_share = share; }
+  ~ShareScope() { t_share = saved_; }
+  ShareScope(const ShareScope&) = delete;
+  ShareScope& operator=(const ShareScope&) = delete;
+
+ private:
+  int saved_;
+};
+
+}  // namespace
 
 int ResolveJobs(int jobs) {
   if (jobs > 0) return jobs;
+  if (t_share > 0) return t_share;
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 void ParallelFor(size_t count, int jobs, const std::function<void(size_t)>& work,
                  const std::function<void(size_t)>& done) {
   if (count == 0) return;
-  const size_t threads = std::min(count, static_cast<size_t>(ResolveJobs(jobs)));
+  const auto allowed = static_cast<size_t>(ResolveJobs(jobs));
+  const size_t threads = std::min(count, allowed);
+  const int share = static_cast<int>(std::max<size_t>(1, allowed / threads));
   if (threads == 1) {
     for (size_t i = 0; i < count; ++i) {
-      work(i);
+      {
+        ShareScope scope(share);
+        work(i);
+      }
       if (done) done(i);
     }
     return;
@@ -34,6 +59,7 @@ void ParallelFor(size_t count, int jobs, const std::function<void(size_t)>& work
   pool.reserve(threads);
   for (size_t t = 0; t < threads; ++t) {
     pool.emplace_back([&] {
+      ShareScope scope(share);
       for (size_t i = next++; i < count; i = next++) {
         work(i);
         std::lock_guard<std::mutex> lock(mutex);

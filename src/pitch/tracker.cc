@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <numbers>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "core/large_buffer.h"
+#include "headmotion/core/parallel.h"
 #include "headmotion/core/text.h"
 #include "headmotion/pitch/path_finder.h"
 #include "pitch/autocorrelation.h"
@@ -343,7 +345,8 @@ Status CheckFrameCount(double duration_s, const PitchParams& params) {
                    "a time step of " + FormatDouble(params.time_step_s, 6) + " s gives " +
                        FormatDouble(frames, 3) + " frames for " + FormatDouble(duration_s, 6) +
                        " s of audio, more than the limit of 20 million (use a time step of at "
-                       "least " + FormatDouble(duration_s / kMaxFrames, 3) + " s)");
+                       "least " +
+                       FormatDouble(duration_s / kMaxFrames, 3) + " s)");
 }
 
 Error TooShort(double duration_s, const PitchParams& params) {
@@ -367,14 +370,14 @@ class RangeAnalyzer {
     return {std::clamp<int64_t>(first, 0, total), std::clamp<int64_t>(last, 0, total)};
   }
 
+  // Frames [k0, k1) into out[0, k1 - k0), which hold no candidates yet.
   void Analyze(const SampleSpan& x, double global_peak, const FrameGrid& grid, int64_t k0,
-               int64_t k1, std::vector<FrameAnalysis>& frames) {
+               int64_t k1, FrameAnalysis* out) {
     const WindowShape& ls = levels_.shape();
-    headmotion::internal::AssignLarge(frames, static_cast<size_t>(k1 - k0), FrameAnalysis{});
     for (int64_t k = k0; k < k1; ++k) {
       const double t = grid.time_s(k);
       const float* xs = FrameSamples(x, WindowStart(t, fs_, ls.half), ls.n, ls.extra(), scratch_);
-      AnalyzeFrame(xs, t, global_peak, frames[static_cast<size_t>(k - k0)]);
+      AnalyzeFrame(xs, t, global_peak, out[k - k0]);
     }
   }
 
@@ -407,6 +410,76 @@ class RangeAnalyzer {
   FrameLevels levels_;
   FrameCorrelator correlator_;
   std::vector<float> scratch_;
+};
+
+// RangeAnalyzer's frames on up to `jobs` threads (ResolveJobs, at each call): consecutive
+// blocks of frames, each analysed by one of a pool of analyzers, made when a thread first
+// needs one and reused after. A frame's analysis depends on its samples, the global peak and
+// the parameters only (the analyzer's buffers are overwritten before they are read), so the
+// frames are bit for bit those of one RangeAnalyzer, whatever the threads and blocks.
+class ParallelRangeAnalyzer {
+ public:
+  // `params` must outlive the analyzer.
+  ParallelRangeAnalyzer(const PitchParams& params, double fs, int jobs)
+      : params_(params), fs_(fs), jobs_(jobs) {
+    idle_.push_back(std::make_unique<RangeAnalyzer>(params_, fs_));
+    first_ = idle_.front().get();
+  }
+
+  std::pair<int64_t, int64_t> Needs(const FrameGrid& grid, int64_t k0, int64_t k1,
+                                    int64_t total) const {
+    return first_->Needs(grid, k0, k1, total);
+  }
+
+  // Frames [k0, k1) of `grid` into `frames` (resized to k1 - k0).
+  void Analyze(const SampleSpan& x, double global_peak, const FrameGrid& grid, int64_t k0,
+               int64_t k1, std::vector<FrameAnalysis>& frames) {
+    const int64_t count = k1 - k0;
+    headmotion::internal::AssignLarge(frames, static_cast<size_t>(count), FrameAnalysis{});
+    const int threads = ResolveJobs(jobs_);
+    // Several blocks per thread, so that a thread slowed by other work on its core does not
+    // hold up the others at the end; large enough that handing them out costs nothing.
+    const int64_t block =
+        threads == 1 ? count
+                     : std::clamp<int64_t>((count + 8 * threads - 1) / (8 * threads), 32, 1024);
+    const auto blocks = static_cast<size_t>((count + block - 1) / block);
+    ForEach(blocks, [&](size_t b, RangeAnalyzer& analyzer) {
+      const int64_t from = k0 + static_cast<int64_t>(b) * block;
+      const int64_t to = std::min(k1, from + block);
+      analyzer.Analyze(x, global_peak, grid, from, to, frames.data() + (from - k0));
+    });
+  }
+
+  // work(i, analyzer) for every i in [0, count), on up to `jobs` threads.
+  template <typename Work>
+  void ForEach(size_t count, Work&& work) {
+    ParallelFor(count, jobs_, [&](size_t i) {
+      std::unique_ptr<RangeAnalyzer> analyzer = Take();
+      work(i, *analyzer);
+      std::lock_guard<std::mutex> lock(mutex_);
+      idle_.push_back(std::move(analyzer));
+    });
+  }
+
+ private:
+  std::unique_ptr<RangeAnalyzer> Take() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!idle_.empty()) {
+        std::unique_ptr<RangeAnalyzer> analyzer = std::move(idle_.back());
+        idle_.pop_back();
+        return analyzer;
+      }
+    }
+    return std::make_unique<RangeAnalyzer>(params_, fs_);
+  }
+
+  const PitchParams& params_;
+  double fs_;
+  int jobs_;
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<RangeAnalyzer>> idle_;
+  const RangeAnalyzer* first_ = nullptr;  // For Needs (every analyzer's shape is the same).
 };
 
 // Sum and extremes of samples, for the global mean and peak.
@@ -506,25 +579,55 @@ std::vector<std::pair<int64_t, int64_t>> FirstPassPieces(const FrameGrid& grid) 
   return pieces;
 }
 
-// The voiced F0 of the first pass over [floor_hz, ceiling_hz]; `hold(from, to)` gives a span
-// holding samples [from, to) of the signal.
+// Appends the voiced F0 of the best path through `frames` to `f0`.
+void AppendVoicedF0(const std::vector<FrameAnalysis>& frames, const PitchParams& params,
+                    std::vector<float>& f0) {
+  const std::vector<int> chosen = ChoosePath(frames, params);
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const float hz = frames[k].candidates[static_cast<size_t>(chosen[k])].frequency_hz;
+    if (hz > 0.0f) f0.push_back(hz);
+  }
+}
+
+// The voiced F0 of the first pass over [floor_hz, ceiling_hz], piece after piece, each
+// analysed and searched on its own; `hold(from, to)` gives a span holding samples [from, to)
+// of the signal, going forward through it. Each piece's frames go to the threads.
 template <typename Hold>
 Result<std::vector<float>> FirstPassF0(const PitchParams& params, double fs, double global_peak,
-                                       const FrameGrid& grid, int64_t total, Hold&& hold) {
-  RangeAnalyzer analyzer(params, fs);
+                                       const FrameGrid& grid, int64_t total, int jobs,
+                                       Hold&& hold) {
+  ParallelRangeAnalyzer analyzers(params, fs, jobs);
   std::vector<FrameAnalysis> frames;
   std::vector<float> f0;
   for (const auto& [k0, k1] : FirstPassPieces(grid)) {
-    const auto [from, to] = analyzer.Needs(grid, k0, k1, total);
+    const auto [from, to] = analyzers.Needs(grid, k0, k1, total);
     Result<SampleSpan> x = hold(from, to);
     if (!x) return x.error();
-    analyzer.Analyze(*x, global_peak, grid, k0, k1, frames);
-    const std::vector<int> chosen = ChoosePath(frames, params);
-    for (size_t k = 0; k < frames.size(); ++k) {
-      const float hz = frames[k].candidates[static_cast<size_t>(chosen[k])].frequency_hz;
-      if (hz > 0.0f) f0.push_back(hz);
-    }
+    analyzers.Analyze(*x, global_peak, grid, k0, k1, frames);
+    AppendVoicedF0(frames, params, f0);
   }
+  return f0;
+}
+
+// The same for a signal held whole. When there are pieces enough to keep the threads busy,
+// whole pieces go to the threads (fewer, larger tasks than blocks of each piece's frames).
+std::vector<float> FirstPassF0(const PitchParams& params, double fs, double global_peak,
+                               const FrameGrid& grid, const SampleSpan& all, int jobs) {
+  const std::vector<std::pair<int64_t, int64_t>> pieces = FirstPassPieces(grid);
+  if (pieces.size() < 4 * static_cast<size_t>(ResolveJobs(jobs))) {
+    return *FirstPassF0(params, fs, global_peak, grid, all.total, jobs,
+                        [&](int64_t, int64_t) -> Result<SampleSpan> { return all; });
+  }
+  std::vector<std::vector<float>> piece_f0(pieces.size());
+  ParallelRangeAnalyzer analyzers(params, fs, jobs);
+  analyzers.ForEach(pieces.size(), [&](size_t i, RangeAnalyzer& analyzer) {
+    const auto [k0, k1] = pieces[i];
+    std::vector<FrameAnalysis> frames(static_cast<size_t>(k1 - k0));
+    analyzer.Analyze(all, global_peak, grid, k0, k1, frames.data());
+    AppendVoicedF0(frames, params, piece_f0[i]);
+  });
+  std::vector<float> f0;
+  for (const std::vector<float>& p : piece_f0) f0.insert(f0.end(), p.begin(), p.end());
   return f0;
 }
 
@@ -613,12 +716,13 @@ Result<WholeSignal> Prepare(const audio::Signal& signal, const PitchParams& para
 }  // namespace
 
 Result<std::vector<FrameAnalysis>> AnalyzeFrames(const audio::Signal& signal,
-                                                 const PitchParams& params, FrameGrid* grid_out) {
+                                                 const PitchParams& params, FrameGrid* grid_out,
+                                                 int jobs) {
   Result<WholeSignal> whole = Prepare(signal, params);
   if (!whole) return whole.error();
-  RangeAnalyzer analyzer(params, signal.sample_rate);
+  ParallelRangeAnalyzer analyzers(params, signal.sample_rate, jobs);
   std::vector<FrameAnalysis> frames;
-  analyzer.Analyze(whole->all, whole->global_peak, whole->grid, 0, whole->grid.count, frames);
+  analyzers.Analyze(whole->all, whole->global_peak, whole->grid, 0, whole->grid.count, frames);
   if (grid_out) *grid_out = whole->grid;
   return frames;
 }
@@ -635,17 +739,14 @@ Result<PitchTrack> TrackPitch(const audio::Signal& signal, const PitchParams& pa
   track.grid = whole->grid;
   PitchParams search = params;
   if (params.speaker_range) {
-    Result<std::vector<float>> f0 =
-        FirstPassF0(params, fs, whole->global_peak, track.grid, whole->all.total,
-                    [&](int64_t, int64_t) -> Result<SampleSpan> { return whole->all; });
-    if (!f0) return f0.error();
-    search = SearchParams(params, std::move(*f0));
+    search = SearchParams(
+        params, FirstPassF0(params, fs, whole->global_peak, track.grid, whole->all, options.jobs));
   }
   track.search_floor_hz = search.floor_hz;
   track.search_ceiling_hz = search.ceiling_hz;
-  RangeAnalyzer analyzer(search, fs);
+  ParallelRangeAnalyzer analyzers(search, fs, options.jobs);
   std::vector<FrameAnalysis> analysis;
-  analyzer.Analyze(whole->all, whole->global_peak, track.grid, 0, track.grid.count, analysis);
+  analyzers.Analyze(whole->all, whole->global_peak, track.grid, 0, track.grid.count, analysis);
   const std::vector<int> chosen = ChoosePath(analysis, search);
   headmotion::internal::ReserveLarge(track.frames, analysis.size());
   AppendChosen(analysis, chosen, 0, analysis.size(), track.frames);
@@ -660,13 +761,13 @@ struct PitchFileStream::State {
         search(search_params),
         options(o),
         sample_rate(fs),
-        analyzer(search, fs),
+        analyzers(search, fs, o.jobs),
         window(std::move(w)) {}
   PitchParams params;
   PitchParams search;  // The final pass's parameters.
   FileTrackOptions options;
   double sample_rate;
-  RangeAnalyzer analyzer;  // Refers to `search`: State stays where it was allocated.
+  ParallelRangeAnalyzer analyzers;  // Refers to `search`: State stays where it was allocated.
   StreamWindow window;
   FrameGrid grid;
   double duration_s = 0.0;
@@ -721,7 +822,7 @@ Result<PitchFileStream> PitchFileStream::Open(const std::string& path, const Pit
     Result<StreamWindow> window = OpenWindow(path, options.decode, total);
     if (!window) return window.error();
     Result<std::vector<float>> f0 =
-        FirstPassF0(params, fs, global_peak, grid, total,
+        FirstPassF0(params, fs, global_peak, grid, total, options.jobs,
                     [&](int64_t from, int64_t to) { return window->Hold(from, to); });
     if (!f0) return f0.error();
     search = SearchParams(params, std::move(*f0));
@@ -749,10 +850,10 @@ Result<bool> PitchFileStream::Next(std::vector<PitchFrame>& out) {
   const int64_t k1 = std::min(grid.count, k0 + piece);
   const int64_t a = std::max<int64_t>(0, k0 - overlap);
   const int64_t b = std::min(grid.count, k1 + overlap);
-  const auto [need_from, need_to] = s.analyzer.Needs(grid, a, b, s.window.total);
+  const auto [need_from, need_to] = s.analyzers.Needs(grid, a, b, s.window.total);
   Result<SampleSpan> x = s.window.Hold(need_from, need_to);
   if (!x) return x.error();
-  s.analyzer.Analyze(*x, s.global_peak, grid, a, b, s.analysis);
+  s.analyzers.Analyze(*x, s.global_peak, grid, a, b, s.analysis);
   const std::vector<int> chosen = ChoosePath(s.analysis, s.search);
   AppendChosen(s.analysis, chosen, static_cast<size_t>(k0 - a), static_cast<size_t>(k1 - a), out);
   s.next = k1;
@@ -766,7 +867,9 @@ Result<PitchTrack> TrackPitchFile(const std::string& path, const PitchParams& pa
   if (info->duration_s() <= options.whole_below_s) {
     Result<audio::Signal> signal = audio::DecodeMono(path, options.decode);
     if (!signal) return signal.error();
-    return TrackPitch(*signal, params);
+    TrackOptions track_options;
+    track_options.jobs = options.jobs;
+    return TrackPitch(*signal, params, track_options);
   }
   Result<PitchFileStream> stream = PitchFileStream::Open(path, params, options);
   if (!stream) return stream.error();

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <thread>
 #include <vector>
@@ -28,6 +29,27 @@ TEST(ParallelFor, RunsEveryItemOnceAndReportsEachOnTheCallingThread) {
   ParallelFor(0, 2, [](size_t) { FAIL(); });
   EXPECT_EQ(ResolveJobs(3), 3);
   EXPECT_GE(ResolveJobs(0), 1);
+}
+
+TEST(ParallelFor, AnItemGetsItsShareOfTheLoopsThreads) {
+  // One item of a loop of 6 threads may use all 6; items of a loop that keeps its 6 threads
+  // busy get one each; of 3 busy threads, 2 each. An explicit count is kept.
+  std::vector<int> inner(12, -1);
+  ParallelFor(1, 6, [&](size_t) { inner[0] = ResolveJobs(0); });
+  EXPECT_EQ(inner[0], 6);
+  ParallelFor(inner.size(), 6, [&](size_t i) { inner[i] = ResolveJobs(0); });
+  for (int share : inner) EXPECT_EQ(share, 1);
+  ParallelFor(3, 6, [&](size_t i) { inner[i] = ResolveJobs(0); });
+  for (size_t i = 0; i < 3; ++i) EXPECT_EQ(inner[i], 2);
+  ParallelFor(2, 6, [&](size_t i) { inner[i] = ResolveJobs(5); });
+  EXPECT_EQ(inner[0], 5);
+  // Nested loops: the inner one's items share the outer item's threads; outside any loop
+  // jobs = 0 is one per core again.
+  ParallelFor(1, 4,
+              [&](size_t) { ParallelFor(2, 0, [&](size_t i) { inner[i] = ResolveJobs(0); }); });
+  EXPECT_EQ(inner[0], 2);
+  EXPECT_EQ(inner[1], 2);
+  EXPECT_EQ(ResolveJobs(0), std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
 }
 
 }  // namespace

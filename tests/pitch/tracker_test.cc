@@ -33,7 +33,8 @@ struct TrackAgreement {
 };
 
 // Scores frames away from voicing edges (the window straddles them) against f0(t).
-TrackAgreement Score(const PitchTrack& track, const std::function<double(double)>& f0, double margin) {
+TrackAgreement Score(const PitchTrack& track, const std::function<double(double)>& f0,
+                     double margin) {
   TrackAgreement a;
   int voiced = 0, hit = 0, silent = 0, quiet = 0, both = 0, gross = 0;
   std::vector<double> errors;
@@ -408,6 +409,102 @@ TEST(TrackerRealDataTest, FileTrackedInPiecesAgreesWithTheWholeFile) {
     }
     EXPECT_GT(bare_differ, 0) << name;
   }
+}
+
+// The frames and, with keep_candidates, every candidate, compared bit for bit.
+void ExpectSameTrack(const PitchTrack& a, const PitchTrack& b, const std::string& what) {
+  EXPECT_EQ(a.search_floor_hz, b.search_floor_hz) << what;
+  EXPECT_EQ(a.search_ceiling_hz, b.search_ceiling_hz) << what;
+  ASSERT_EQ(a.frames.size(), b.frames.size()) << what;
+  for (size_t k = 0; k < a.frames.size(); ++k) {
+    const PitchFrame& x = a.frames[k];
+    const PitchFrame& y = b.frames[k];
+    ASSERT_TRUE(x.time_s == y.time_s && x.f0_hz == y.f0_hz && x.strength == y.strength &&
+                x.intensity_db == y.intensity_db)
+        << what << ", frame " << k;
+  }
+  ASSERT_EQ(a.analysis.size(), b.analysis.size()) << what;
+  for (size_t k = 0; k < a.analysis.size(); ++k) {
+    const FrameAnalysis& x = a.analysis[k];
+    const FrameAnalysis& y = b.analysis[k];
+    ASSERT_EQ(x.candidates.size(), y.candidates.size()) << what << ", frame " << k;
+    ASSERT_TRUE(x.local_peak == y.local_peak && x.periodicity == y.periodicity);
+    for (size_t j = 0; j < x.candidates.size(); ++j) {
+      ASSERT_TRUE(x.candidates[j].frequency_hz == y.candidates[j].frequency_hz &&
+                  x.candidates[j].strength == y.candidates[j].strength)
+          << what << ", frame " << k << ", candidate " << j;
+    }
+  }
+}
+
+// Threads analyse blocks of frames (and, for recordings over a minute, the first pass's
+// pieces); the track must be the single thread's bit for bit, whatever their number. The
+// corpus recordings are over a minute long: with up to 7 threads their first pass gives whole
+// pieces to the threads, with 8 it gives each piece's frames.
+TEST(TrackerRealDataTest, TracksAlikeOnAnyNumberOfThreads) {
+  if (!testing::HaveShared()) GTEST_SKIP() << "shared data not present";
+  std::vector<std::string> paths = {testing::SharedPath("corpus/beat2/2_scott_0_1_1.wav"),
+                                    testing::SharedPath("corpus/zeggs/067_Speech_2_x_1_0.wav"),
+                                    testing::SharedPath("corpus/styletalk/Obama_clip1.wav")};
+  paths.push_back(testing::kLibriVoxClip);
+  int tracked = 0;
+  for (const std::string& path : paths) {
+    if (!std::filesystem::exists(path)) continue;
+    Result<audio::Signal> signal = audio::DecodeMono(path);
+    ASSERT_TRUE(signal.ok()) << signal.error().ToString();
+    for (bool speaker_range : {true, false}) {
+      PitchParams params;
+      params.speaker_range = speaker_range;
+      TrackOptions options;
+      options.keep_candidates = true;
+      options.jobs = 1;
+      Result<PitchTrack> reference = TrackPitch(*signal, params, options);
+      ASSERT_TRUE(reference.ok());
+      for (int jobs : {2, 3, 8}) {
+        options.jobs = jobs;
+        Result<PitchTrack> parallel = TrackPitch(*signal, params, options);
+        ASSERT_TRUE(parallel.ok());
+        ExpectSameTrack(*reference, *parallel,
+                        path + (speaker_range ? "" : " single pass") + ", " + std::to_string(jobs) +
+                            " threads");
+      }
+      ++tracked;
+    }
+    FrameGrid grid1, grid2;
+    Result<std::vector<FrameAnalysis>> one = AnalyzeFrames(*signal, PitchParams{}, &grid1, 1);
+    Result<std::vector<FrameAnalysis>> two = AnalyzeFrames(*signal, PitchParams{}, &grid2, 2);
+    ASSERT_TRUE(one.ok() && two.ok());
+    EXPECT_EQ(grid1.count, grid2.count);
+    PitchTrack a, b;  // Compared through ExpectSameTrack's candidate loop.
+    a.analysis = std::move(*one);
+    b.analysis = std::move(*two);
+    ExpectSameTrack(a, b, path + ", AnalyzeFrames");
+  }
+  EXPECT_GT(tracked, 0);
+}
+
+// A streamed file's pieces (and its first pass's) are analysed by the threads too.
+TEST(TrackerRealDataTest, StreamedFileTracksAlikeOnAnyNumberOfThreads) {
+  if (!testing::HaveShared()) GTEST_SKIP() << "shared data not present";
+  const std::string path = testing::SharedPath("corpus/beat2/2_scott_0_1_1.wav");
+  FileTrackOptions options;
+  options.whole_below_s = 0.0;
+  options.piece_s = 5.0;
+  options.jobs = 1;
+  Result<PitchTrack> reference = TrackPitchFile(path, PitchParams{}, options);
+  ASSERT_TRUE(reference.ok()) << reference.error().ToString();
+  for (int jobs : {2, 5}) {
+    options.jobs = jobs;
+    Result<PitchTrack> parallel = TrackPitchFile(path, PitchParams{}, options);
+    ASSERT_TRUE(parallel.ok());
+    ExpectSameTrack(*reference, *parallel, "streamed, " + std::to_string(jobs) + " threads");
+  }
+  // And the whole file's reading with one thread is the streamed one's.
+  FileTrackOptions whole;
+  whole.jobs = 2;
+  Result<PitchTrack> read_whole = TrackPitchFile(path, PitchParams{}, whole);
+  ASSERT_TRUE(read_whole.ok());
+  ExpectSameTrack(*reference, *read_whole, "read whole, 2 threads");
 }
 
 TEST(TrackerRealDataTest, FileTrackingNamesTheFileOnErrors) {

@@ -115,12 +115,17 @@ struct PitchTrack {
 
 struct TrackOptions {
   bool keep_candidates = false;
+  // Threads analysing the frames (core/parallel.h: 0 = one per core, or within a ParallelFor
+  // item that item's share). The track is the same, bit for bit, for every value.
+  int jobs = 0;
 };
 
-// Step 1 for every frame, over params' range as given (one pass, whatever speaker_range says).
-// Fails if the signal is shorter than one window or the parameters do not fit the sample rate.
+// Step 1 for every frame, over params' range as given (one pass, whatever speaker_range says),
+// on `jobs` threads as TrackOptions::jobs. Fails if the signal is shorter than one window or
+// the parameters do not fit the sample rate.
 Result<std::vector<FrameAnalysis>> AnalyzeFrames(const audio::Signal& signal,
-                                                 const PitchParams& params, FrameGrid* grid);
+                                                 const PitchParams& params, FrameGrid* grid,
+                                                 int jobs = 0);
 
 // Both steps. An all-silent signal gives an all-unvoiced track (not an error).
 Result<PitchTrack> TrackPitch(const audio::Signal& signal, const PitchParams& params,
@@ -141,6 +146,8 @@ struct FileTrackOptions {
   double piece_s = 60.0;
   double overlap_s = 2.0;
   audio::DecodeOptions decode;
+  // Threads analysing the frames, as TrackOptions::jobs (PitchFileStream: at each Next).
+  int jobs = 0;
 };
 
 // Both steps on a file of any length; errors name the file.
