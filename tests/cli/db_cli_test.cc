@@ -54,6 +54,26 @@ TEST(DbCliTest, BuildsAndDescribesADatabase) {
   EXPECT_LT(doc["angle_range_deg"]["yaw"][0].get<double>(), 0.0);
 }
 
+TEST(DbCliTest, OneTakeBuildsTheSameBytesOnAnyNumberOfThreads) {
+  // With one take (and its mirror) left, the take's pitch analysis gets the threads.
+  if (!testing::HaveShared()) GTEST_SKIP() << "shared corpus not available";
+  std::string reference;
+  for (const char* jobs : {"1", "2"}) {
+    const std::string db = (TempDir() / (std::string("one-") + jobs + ".hmdb")).string();
+    std::vector<std::string> args = SmallBuild(db);
+    args.insert(args.end(), {"--exclude", "styletalk-feifeili-clip1", "--jobs", jobs});
+    testing::CommandResult built = RunCli(args);
+    ASSERT_EQ(built.exit_code, 0) << built.err;
+    EXPECT_NE(built.out.find("2 takes"), std::string::npos) << built.out;
+    if (reference.empty()) {
+      reference = ReadFile(db);
+      EXPECT_FALSE(reference.empty());
+    } else {
+      EXPECT_EQ(ReadFile(db), reference) << "--jobs " << jobs;
+    }
+  }
+}
+
 TEST(DbCliTest, BadInputGivesOneLineAndNoFile) {
   const fs::path dir = TempDir();
   const std::string out = (dir / "out.hmdb").string();

@@ -280,6 +280,12 @@ TEST_F(FileSafetyCliTest, NumbersAreStrictAndLimitsReadable) {
   }
   ExpectOneErrorLine(RunCli({"synth", wav_, "-o", out, "--jobs", "-1"}),
                      "'-1' is not a whole number from 0 to 4096");
+  const std::string csv = (dir_ / "p.csv").string();
+  for (const char* jobs : {"-1", "4097", "1.5", "x"}) {
+    ExpectOneErrorLine(RunCli({"pitch", wav_, "-o", csv, "--jobs", jobs}),
+                       std::string("'") + jobs + "' is not a whole number from 0 to 4096");
+    EXPECT_FALSE(fs::exists(csv)) << jobs;
+  }
   CommandResult fps = RunCli({"synth", wav_, "-o", out, "--fps", "1e300"});
   ExpectOneErrorLine(fps, "'1e300' is not a number from 1 to 1000");
   EXPECT_LT(fps.err.size(), 200u);

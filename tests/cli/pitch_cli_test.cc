@@ -110,6 +110,30 @@ TEST(PitchCliTest, RealLibrivoxRecording) {
   EXPECT_LT(mean, 140);
 }
 
+// The frames are analysed on several threads; the file must not depend on how many. The
+// corpus recording is over a minute long, so the speaker's range comes from pieces spread
+// over it, which the threads share too.
+TEST(PitchCliTest, SameBytesOnAnyNumberOfThreads) {
+  if (!testing::HaveShared()) GTEST_SKIP() << "shared data not present";
+  const std::string audio = testing::SharedPath("corpus/zeggs/067_Speech_2_x_1_0.wav");
+  for (const char* pass : {"", "--single-pass"}) {
+    std::string reference;
+    for (const char* jobs : {"1", "2", "3", "0"}) {
+      auto out = (TempDir() / (std::string("pitch-") + jobs + ".csv")).string();
+      std::vector<std::string> args = {"pitch", audio, "-o", out, "--jobs", jobs};
+      if (*pass) args.push_back(pass);
+      auto r = RunCli(args);
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      if (reference.empty()) {
+        reference = ReadFile(out);
+        EXPECT_GT(std::count(reference.begin(), reference.end(), '\n'), 8000);
+      } else {
+        EXPECT_EQ(ReadFile(out), reference) << "--jobs " << jobs << " " << pass;
+      }
+    }
+  }
+}
+
 struct BadCase {
   std::string name;
   std::function<std::string(const fs::path&)> make;  // Returns the input path.

@@ -212,6 +212,28 @@ TEST_F(SynthCliTest, SeveralInputsInParallelGiveTheBytesOfEachAlone) {
   }
 }
 
+TEST_F(SynthCliTest, OneInputGivesTheSameBytesOnAnyNumberOfThreads) {
+  // A single input's pitch analysis runs on every thread --jobs allows; the motion and the
+  // explanation must not depend on how many.
+  if (!testing::HaveShared()) GTEST_SKIP() << "shared data not present";
+  const std::string audio = testing::SharedPath("corpus/beat2/2_scott_0_1_1.wav");
+  std::string motion, explain;
+  for (const char* jobs : {"1", "2", "3"}) {
+    const std::string out = (dir_ / (std::string("threads-") + jobs + ".bvh")).string();
+    const std::string why = (dir_ / (std::string("threads-") + jobs + ".json")).string();
+    testing::CommandResult r = RunCli({"synth", audio, "-o", out, "--explain", why, "-j", jobs});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    if (motion.empty()) {
+      motion = ReadFile(out);
+      explain = ReadFile(why);
+      EXPECT_FALSE(motion.empty());
+    } else {
+      EXPECT_EQ(ReadFile(out), motion) << "-j " << jobs;
+      EXPECT_EQ(ReadFile(why), explain) << "-j " << jobs;
+    }
+  }
+}
+
 TEST_F(SynthCliTest, SilenceAndShortAudio) {
   // Silence: idle motion of the right length, with a warning.
   const std::string silence = (dir_ / "silence.wav").string();
