@@ -13,6 +13,7 @@ echo "== streaming synthesiser: latency and CPU at real-time pace, memory over t
 "$b/live_latency" --fast --lookahead 0.1 --hours 3
 echo "== frame autocorrelation by route and kernel"; "$b/autocorrelation_bench"
 echo "== speed against Praat"; "$root/bench/pitch_speed.sh"
+echo "== speed against Praat and synth speed, every core"; "$root/bench/cores_speed.sh"
 echo "== ball-head renderer, one core"; taskset -c 0 "$b/render_bench"
 echo "== synth end to end, 8-minute recording, one core"; "$root/bench/synth_speed.sh"
 echo "== synth memory on hours-long audio"; "$root/bench/long_audio.sh"

@@ -147,8 +147,9 @@ class FrameCorrelator {
   }
 
   // Appends the voiced candidates of the frame starting at x (local mean `mean`) to
-  // out.candidates.
-  void Correlate(const float* x, double mean, FrameAnalysis& out) {
+  // `candidates` (which holds the unvoiced one) and raises `periodicity` to the strongest.
+  void Correlate(const float* x, double mean, float& periodicity,
+                 std::vector<Candidate>& candidates) {
     const int n = shape_.n;
     float* frame = autocorrelator_.frame();
     for (int i = 0; i < n; ++i) frame[i] = static_cast<float>(x[i] - mean) * shape_.window[i];
@@ -171,22 +172,22 @@ class FrameCorrelator {
       double f = fs_ / place;
       if (!(f < p_.ceiling_hz) || !std::isfinite(f)) continue;
       Candidate c{static_cast<float>(f), static_cast<float>(strength)};
-      out.periodicity = std::max(out.periodicity, c.strength);
-      if (static_cast<int>(out.candidates.size()) - 1 < keep) {
-        out.candidates.push_back(c);
+      periodicity = std::max(periodicity, c.strength);
+      if (static_cast<int>(candidates.size()) - 1 < keep) {
+        candidates.push_back(c);
         continue;
       }
       // Full: replace the weakest if this one ranks higher (octave cost included).
       size_t weakest = 1;
-      double weakest_rank = Rank(out.candidates[1]);
-      for (size_t i = 2; i < out.candidates.size(); ++i) {
-        double rank = Rank(out.candidates[i]);
+      double weakest_rank = Rank(candidates[1]);
+      for (size_t i = 2; i < candidates.size(); ++i) {
+        double rank = Rank(candidates[i]);
         if (rank < weakest_rank) {
           weakest_rank = rank;
           weakest = i;
         }
       }
-      if (Rank(c) > weakest_rank) out.candidates[weakest] = c;
+      if (Rank(c) > weakest_rank) candidates[weakest] = c;
     }
   }
 
@@ -359,7 +360,9 @@ Error TooShort(double duration_s, const PitchParams& params) {
 class RangeAnalyzer {
  public:
   RangeAnalyzer(const PitchParams& params, double fs)
-      : params_(params), fs_(fs), levels_(params, fs), correlator_(params, fs, levels_.shape()) {}
+      : params_(params), fs_(fs), levels_(params, fs), correlator_(params, fs, levels_.shape()) {
+    candidates_.reserve(static_cast<size_t>(params.max_candidates));
+  }
 
   // The samples frames [k0, k1) read: [first, last) clipped to the signal.
   std::pair<int64_t, int64_t> Needs(const FrameGrid& grid, int64_t k0, int64_t k1,
@@ -398,10 +401,12 @@ class RangeAnalyzer {
                           : 0.0;
     unvoiced = vt + std::max(0.0, unvoiced);
     const bool correlate = out.local_peak > 0.0f && unvoiced <= sure_unvoiced;
-    out.candidates.reserve(correlate ? static_cast<size_t>(params_.max_candidates) : 1);
-    out.candidates.push_back({0.0f, static_cast<float>(unvoiced)});
-    if (!correlate) return;
-    correlator_.Correlate(xs, local_mean, out);
+    // The candidates are gathered in the analyzer's buffer and copied to a vector of their
+    // own size: a frame keeps 8 bytes per candidate it has, not per candidate it might have.
+    candidates_.clear();
+    candidates_.push_back({0.0f, static_cast<float>(unvoiced)});
+    if (correlate) correlator_.Correlate(xs, local_mean, out.periodicity, candidates_);
+    out.candidates.assign(candidates_.begin(), candidates_.end());
   }
 
  private:
@@ -410,6 +415,7 @@ class RangeAnalyzer {
   FrameLevels levels_;
   FrameCorrelator correlator_;
   std::vector<float> scratch_;
+  std::vector<Candidate> candidates_;  // The frame's, while it is analysed.
 };
 
 // RangeAnalyzer's frames on up to `jobs` threads (ResolveJobs, at each call): consecutive
