@@ -6,8 +6,8 @@
 
 #include "cli_args.h"
 #include "command.h"
-#include "headmotion/audio/decode.h"
 #include "headmotion/core/atomic_file.h"
+#include "headmotion/audio/decode.h"
 #include "headmotion/pitch/pitch_io.h"
 #include "headmotion/pitch/tracker.h"
 
@@ -28,8 +28,8 @@ int Run(const PitchArgs& args) {
   if (!format) return cli::ReportError(format.error());
   pitch::PitchParams params = args.params;
   params.speaker_range = !args.single_pass;
-  if (int refused = cli::CheckFiles(
-          {{args.audio, "the audio input", false}, {args.output, "the pitch output (-o)", true}})) {
+  if (int refused = cli::CheckFiles({{args.audio, "the audio input", false},
+                                     {args.output, "the pitch output (-o)", true}})) {
     return refused;
   }
   if (Status ok = CheckWritable(args.output); !ok) return cli::ReportError(ok.error());

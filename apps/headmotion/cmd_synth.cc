@@ -273,7 +273,8 @@ HM_REGISTER_COMMAND(synth, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   sub->add_option("--variants", args->variants, "Write this many variants (seeds S, S+1, ...)")
       ->check(headmotion::cli::WholeNumber(1, 1000))
       ->capture_default_str();
-  sub->add_option("--intensity", args->params.intensity, "Scale the motion around the neutral pose")
+  sub->add_option("--intensity", args->params.intensity,
+                  "Scale the motion around the neutral pose")
       ->check(headmotion::cli::Number(0, 10))
       ->capture_default_str();
   sub->add_flag("--still", args->params.still, "Write a still head");

@@ -346,8 +346,7 @@ Status CheckFrameCount(double duration_s, const PitchParams& params) {
                    "a time step of " + FormatDouble(params.time_step_s, 6) + " s gives " +
                        FormatDouble(frames, 3) + " frames for " + FormatDouble(duration_s, 6) +
                        " s of audio, more than the limit of 20 million (use a time step of at "
-                       "least " +
-                       FormatDouble(duration_s / kMaxFrames, 3) + " s)");
+                       "least " + FormatDouble(duration_s / kMaxFrames, 3) + " s)");
 }
 
 Error TooShort(double duration_s, const PitchParams& params) {
