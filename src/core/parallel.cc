@@ -1,5 +1,9 @@
 #include "headmotion/core/parallel.h"
 
+#if defined(__linux__)
+#include <sched.h>
+#endif
+
 #include <algorithm>
 #include <atomic>
 #include <condition_variable>
@@ -32,6 +36,16 @@ class ShareScope {
 int ResolveJobs(int jobs) {
   if (jobs > 0) return jobs;
   if (t_share > 0) return t_share;
+  return UsableCores();
+}
+
+int UsableCores() {
+#if defined(__linux__)
+  // The cores this thread may run on (taskset, a container's cpuset), not all the machine's.
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
+#endif
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 

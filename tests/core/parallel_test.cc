@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#if defined(__linux__)
+#include <sched.h>
+#endif
+
 #include <algorithm>
 #include <atomic>
 #include <thread>
@@ -49,8 +53,27 @@ TEST(ParallelFor, AnItemGetsItsShareOfTheLoopsThreads) {
               [&](size_t) { ParallelFor(2, 0, [&](size_t i) { inner[i] = ResolveJobs(0); }); });
   EXPECT_EQ(inner[0], 2);
   EXPECT_EQ(inner[1], 2);
-  EXPECT_EQ(ResolveJobs(0), std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+  EXPECT_EQ(ResolveJobs(0), UsableCores());
 }
+
+#if defined(__linux__)
+TEST(ParallelFor, OnePerCoreMeansTheCoresTheThreadMayUse) {
+  EXPECT_GE(UsableCores(), 1);
+  EXPECT_LE(UsableCores(), std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+  // Pinned to one core (as by taskset -c), the default is one thread.
+  cpu_set_t saved;
+  ASSERT_EQ(sched_getaffinity(0, sizeof(saved), &saved), 0);
+  int first = 0;
+  while (!CPU_ISSET(first, &saved)) ++first;
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(first, &one);
+  ASSERT_EQ(sched_setaffinity(0, sizeof(one), &one), 0);
+  const int pinned = ResolveJobs(0);
+  ASSERT_EQ(sched_setaffinity(0, sizeof(saved), &saved), 0);
+  EXPECT_EQ(pinned, 1);
+}
+#endif
 
 }  // namespace
 }  // namespace headmotion

@@ -18,8 +18,13 @@ namespace headmotion {
 
 // Threads ParallelFor uses for `jobs`: jobs itself when > 0; else, inside an item of a
 // ParallelFor, the item's share of that loop's threads (ResolveJobs(loop jobs) / threads
-// running, at least 1); else one per core (at least 1).
+// running, at least 1); else UsableCores().
 int ResolveJobs(int jobs);
+
+// The cores the calling thread may run on: on Linux its CPU affinity (so that a process
+// started with taskset or in a container limited to some cores uses those), elsewhere the
+// machine's; at least 1.
+int UsableCores();
 
 // Runs work(i) exactly once for every i in [0, count) on up to ResolveJobs(jobs) threads and
 // done(i) on the calling thread as each item completes (in completion order). Items are
