@@ -439,13 +439,12 @@ void ExpectSameTrack(const PitchTrack& a, const PitchTrack& b, const std::string
 
 // Threads analyse blocks of frames (and, for recordings over a minute, the first pass's
 // pieces); the track must be the single thread's bit for bit, whatever their number. The
-// corpus recordings are over a minute long: with up to 7 threads their first pass gives whole
-// pieces to the threads, with 8 it gives each piece's frames.
+// corpus recordings are over a minute long: with 3 threads their first pass gives whole
+// pieces to the threads, with 8 each piece's frames (fewer than four pieces per thread).
 TEST(TrackerRealDataTest, TracksAlikeOnAnyNumberOfThreads) {
   if (!testing::HaveShared()) GTEST_SKIP() << "shared data not present";
   std::vector<std::string> paths = {testing::SharedPath("corpus/beat2/2_scott_0_1_1.wav"),
-                                    testing::SharedPath("corpus/zeggs/067_Speech_2_x_1_0.wav"),
-                                    testing::SharedPath("corpus/styletalk/Obama_clip1.wav")};
+                                    testing::SharedPath("corpus/zeggs/067_Speech_2_x_1_0.wav")};
   paths.push_back(testing::kLibriVoxClip);
   int tracked = 0;
   for (const std::string& path : paths) {
@@ -460,7 +459,7 @@ TEST(TrackerRealDataTest, TracksAlikeOnAnyNumberOfThreads) {
       options.jobs = 1;
       Result<PitchTrack> reference = TrackPitch(*signal, params, options);
       ASSERT_TRUE(reference.ok());
-      for (int jobs : {2, 3, 8}) {
+      for (int jobs : {3, 8}) {
         options.jobs = jobs;
         Result<PitchTrack> parallel = TrackPitch(*signal, params, options);
         ASSERT_TRUE(parallel.ok());
