@@ -1,5 +1,5 @@
 // `headmotion pitch AUDIO [-o OUT] [--floor HZ] [--ceiling HZ] [--time-step S]
-//                   [--format csv|json|pitchtier] [--single-pass]`
+//                   [--format csv|json|pitchtier] [--single-pass] [--jobs N]`
 // Extracts the pitch contour (Boersma 1993 autocorrelation, Praat's defaults, 120 frames/s),
 // searching the speaker's own range within floor-ceiling unless --single-pass.
 #include <memory>
@@ -19,6 +19,7 @@ struct PitchArgs {
   std::string format = "csv";
   headmotion::pitch::PitchParams params;
   bool single_pass = false;
+  int jobs = 0;
 };
 
 int Run(const PitchArgs& args) {
@@ -34,7 +35,9 @@ int Run(const PitchArgs& args) {
   if (Status ok = CheckWritable(args.output); !ok) return cli::ReportError(ok.error());
   Result<ReadableInput> audio = cli::OpenAudioArgument(args.audio);
   if (!audio) return cli::ReportError(audio.error());
-  auto track = pitch::TrackPitchFile(audio->path(), params);
+  pitch::FileTrackOptions options;
+  options.jobs = args.jobs;
+  auto track = pitch::TrackPitchFile(audio->path(), params, options);
   if (!track) return cli::ReportError(audio->Attribute(track.error().InFile(audio->path())));
   if (track->voiced_count() == 0) {
     cli::ReportWarning(args.audio + ": no voiced speech found; every frame is unvoiced");
@@ -74,5 +77,9 @@ HM_REGISTER_COMMAND(pitch, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   sub->add_flag("--single-pass", args->single_pass,
                 "Search the whole floor-ceiling range in one pass, as Praat does, instead of "
                 "first finding the speaker's own range within it");
+  sub->add_option("-j,--jobs", args->jobs,
+                  "Threads analysing the frames (0 = one per core); the output is the same for "
+                  "every value")
+      ->check(headmotion::cli::WholeNumber(0, 4096));
   return [args] { return Run(*args); };
 });
