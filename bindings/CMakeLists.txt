@@ -6,7 +6,7 @@ include(GNUInstallDirs)
 # The layer both bindings share (internal: linked into the shared library and the module).
 add_library(headmotion_bindings STATIC common/embed.cc)
 target_include_directories(headmotion_bindings PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_compile_options(headmotion_bindings PRIVATE ${HEADMOTION_WARNINGS} ${HEADMOTION_DRIVER_OPTIMIZE})
+target_compile_options(headmotion_bindings PRIVATE ${HEADMOTION_WARNINGS})
 target_link_libraries(headmotion_bindings PUBLIC headmotion::synthesis headmotion::motion
                       headmotion::pitch headmotion::corpus PRIVATE ${CMAKE_DL_LIBS})
 

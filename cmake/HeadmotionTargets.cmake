@@ -117,16 +117,15 @@ endfunction()
 # so they all reuse one precompiled GoogleTest, Eigen, nlohmann/json and standard library.
 # Test code itself is compiled at -O1 in the release build: the library under test keeps -O3,
 # and the tests' GoogleTest macros and fixtures build about 40 % faster than at -O3. In the
-# sanitizer build the stages keep -O1 and the code that only drives them (tests, the CLI, the
-# C API's wrappers; HEADMOTION_DRIVER_OPTIMIZE) is compiled at -O0, still instrumented: clang
-# spends most of its time on such code optimising the instrumented GoogleTest macros and CLI11
-# templates (a stage's test unit: 49 s of CPU at -O1, 19 s at -O0), while the tests' running
-# time is spent in the stages.
+# sanitizer build the test code is compiled without the sanitizers' instrumentation (the
+# stages, the CLI and the C API keep it, and the sanitizers' runtime is linked, so every
+# allocation, and every access the library makes, is checked): clang spends most of its time
+# on test code optimising the instrumented GoogleTest macros (a stage's test unit: 49 s of CPU
+# instrumented, about 25 s not), and at -O0 instead the tests' own Eigen and loop code runs
+# five times slower.
 if(HEADMOTION_SANITIZE)
-  set(HEADMOTION_DRIVER_OPTIMIZE -O0)
-  set(HEADMOTION_TEST_OPTIMIZE -O0)
+  set(HEADMOTION_TEST_OPTIMIZE -fno-sanitize=address,undefined)
 else()
-  set(HEADMOTION_DRIVER_OPTIMIZE "")
   set(HEADMOTION_TEST_OPTIMIZE $<$<CONFIG:Release>:-O1>)
 endif()
 

@@ -14,7 +14,7 @@ add_library(headmotion::headmotion_c ALIAS headmotion_c)
 target_include_directories(headmotion_c PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_options(headmotion_c PRIVATE ${HEADMOTION_WARNINGS} ${HEADMOTION_DRIVER_OPTIMIZE})
+target_compile_options(headmotion_c PRIVATE ${HEADMOTION_WARNINGS})
 target_compile_definitions(headmotion_c PRIVATE
     HEADMOTION_VERSION="${PROJECT_VERSION}"
     HEADMOTION_VERSION_MAJOR=${PROJECT_VERSION_MAJOR}
