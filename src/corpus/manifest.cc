@@ -1,5 +1,6 @@
 #include "headmotion/corpus/manifest.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -142,6 +143,31 @@ Status ParseOptions(const Validator& v, const json& options, const std::string& 
   return Status::Ok();
 }
 
+// "style": one tag or an array of them (see Take::style for the rules).
+Status ParseStyle(const Validator& v, const json& value, Take& take) {
+  const std::string field = take.FieldPath("style");
+  if (!value.is_string() && !value.is_array()) {
+    return v.Fail(field, std::string("expected a string or an array of strings, found ") +
+                             Validator::TypeName(value));
+  }
+  const json list = value.is_string() ? json::array({value}) : value;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string f = value.is_string() ? field : field + "[" + std::to_string(i) + "]";
+    Result<std::string> tag = v.String(list[i], f, true);
+    if (!tag) return tag.error();
+    for (char c : *tag) {
+      const bool ok = std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ||
+                      c == '.' || c == ':';
+      if (!ok) return v.Fail(f, "style tags use letters, digits, '-', '_', '.' and ':'");
+    }
+    if (std::find(take.style.begin(), take.style.end(), *tag) != take.style.end()) {
+      return v.Fail(f, "style '" + *tag + "' is given twice");
+    }
+    take.style.push_back(*tag);
+  }
+  return Status::Ok();
+}
+
 Result<Take> ParseTake(const Validator& v, const json& t, size_t index, const std::string& folder) {
   Take take;
   take.index = index;
@@ -152,7 +178,7 @@ Result<Take> ParseTake(const Validator& v, const json& t, size_t index, const st
   static const std::set<std::string> kKnown = {
       "id",      "speaker",        "capture",      "audio",   "motion", "motion_format",
       "options", "audio_offset_s", "duplicate_of", "license", "source", "frames",
-      "audio_s"};
+      "audio_s", "style"};
   for (const auto& [key, value] : t.items()) {
     (void)value;
     if (!kKnown.count(key)) return v.Fail(base + "." + key, "unknown field");
@@ -209,6 +235,7 @@ Result<Take> ParseTake(const Validator& v, const json& t, size_t index, const st
     if (!d) return d.error();
     take.audio_s = *d;
   }
+  if (t.contains("style")) HM_RETURN_IF_ERROR(ParseStyle(v, t.at("style"), take));
   return take;
 }
 

@@ -78,6 +78,7 @@ TakeInfo InfoOf(const corpus::Take& take) {
   info.id = take.id;
   info.source_id = take.id;
   info.speaker = take.speaker;
+  info.styles = take.style;
   info.audio = take.audio_path;
   info.motion = take.motion_path;
   info.motion_format = take.motion_format_name;

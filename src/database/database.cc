@@ -198,7 +198,7 @@ Status Database::LoadBuild(const Sections& s) {
 // The take list and the array lengths it implies; keeps the views.
 Status Database::LoadTakes(const Sections& s) {
   const Checker check(archive_.path());
-  Result<std::vector<TakeInfo>> takes = ParseTakes(s.takes, archive_.path());
+  Result<std::vector<TakeInfo>> takes = ParseTakes(s.takes, archive_.path(), archive_.format_version());
   if (!takes) return takes.error();
   takes_ = std::move(*takes);
   const size_t take_count = takes_.size();
@@ -451,6 +451,27 @@ int64_t Database::FindTake(std::string_view id) const {
     if (takes_[t].id == id) return static_cast<int64_t>(t);
   }
   return -1;
+}
+
+std::vector<std::string> StylesOf(const TakeInfo& take) {
+  std::vector<std::string> out = {take.speaker};
+  for (const std::string& tag : take.styles) {
+    if (std::find(out.begin(), out.end(), tag) == out.end()) out.push_back(tag);
+  }
+  return out;
+}
+
+bool HasStyle(const TakeInfo& take, std::string_view tag) {
+  return take.speaker == tag || std::find(take.styles.begin(), take.styles.end(), tag) !=
+                                    take.styles.end();
+}
+
+std::vector<std::string> DatabaseStyles(const Database& db) {
+  std::set<std::string> all;
+  for (const TakeInfo& t : db.takes()) {
+    for (std::string& tag : StylesOf(t)) all.insert(std::move(tag));
+  }
+  return {all.begin(), all.end()};
 }
 
 Status Database::Save(const std::string& path) const {

@@ -90,6 +90,22 @@ class FieldReader {
     }
     value = f->get<bool>();
   }
+  void operator()(const char* name, std::vector<std::string>& value) {
+    const json* f = Find(name);
+    if (f == nullptr) return;
+    if (!f->is_array()) {
+      Fail(name, "must be an array of strings");
+      return;
+    }
+    value.clear();
+    for (const json& item : *f) {
+      if (!item.is_string() || item.get<std::string>().empty()) {
+        Fail(name, "must be an array of non-empty strings");
+        return;
+      }
+      value.push_back(item.get<std::string>());
+    }
+  }
   void operator()(const char* name, std::string& value) {
     const json* f = Find(name);
     if (f == nullptr) return;
@@ -220,6 +236,7 @@ std::string TakesToJson(const std::vector<TakeInfo>& takes) {
     list.push_back({{"id", t.id},
                     {"source_id", t.source_id},
                     {"speaker", t.speaker},
+                    {"styles", t.styles},
                     {"mirrored", t.mirrored},
                     {"has_translation", t.has_translation},
                     {"audio", t.audio},
@@ -232,7 +249,8 @@ std::string TakesToJson(const std::vector<TakeInfo>& takes) {
   return list.dump(2) + "\n";
 }
 
-Result<std::vector<TakeInfo>> ParseTakes(std::string_view text, const std::string& path) {
+Result<std::vector<TakeInfo>> ParseTakes(std::string_view text, const std::string& path,
+                                         uint32_t version) {
   Result<json> doc = ParseObjectOrArray(text, path, kTakesSection);
   if (!doc) return doc.error();
   if (!doc->is_array()) {
@@ -251,6 +269,7 @@ Result<std::vector<TakeInfo>> ParseTakes(std::string_view text, const std::strin
     r("id", t.id);
     r("source_id", t.source_id);
     r("speaker", t.speaker);
+    if (version >= 3) r("styles", t.styles);
     r("mirrored", t.mirrored);
     r("has_translation", t.has_translation);
     r("audio", t.audio);

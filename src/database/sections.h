@@ -45,6 +45,8 @@ Result<BuildInfo> ParseBuildInfo(std::string_view text, const std::string& path,
 
 // The string fields and flags of every take (the numbers live in the take arrays).
 std::string TakesToJson(const std::vector<TakeInfo>& takes);
-Result<std::vector<TakeInfo>> ParseTakes(std::string_view text, const std::string& path);
+// `version`: the file's format (style tags from version 3 on).
+Result<std::vector<TakeInfo>> ParseTakes(std::string_view text, const std::string& path,
+                                         uint32_t version);
 
 }  // namespace headmotion::database

@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -46,6 +47,7 @@ DatabaseSummary Summarize(const Database& db) {
   s.segments = db.segment_count();
   const double step = db.build().params.pitch.time_step_s;
   std::set<std::string> speakers;
+  std::map<std::string, StyleSummary> styles;
   std::vector<double> lengths, voiced, tails;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   for (auto& r : s.angle_deg) r = {kInf, -kInf};
@@ -56,6 +58,16 @@ DatabaseSummary Summarize(const Database& db) {
     TakeSummary ts;
     ts.id = take.id;
     ts.speaker = take.speaker;
+    ts.styles = StylesOf(take);
+    for (const std::string& tag : ts.styles) {
+      StyleSummary& st = styles[tag];
+      st.tag = tag;
+      st.motion_s += static_cast<double>(take.motion_frames) * step;
+      if (!take.mirrored) {
+        ++st.recordings;
+        st.audio_s += take.audio_duration_s;
+      }
+    }
     ts.mirrored = take.mirrored;
     ts.audio_s = take.audio_duration_s;
     ts.phrases = static_cast<size_t>(take.phrase_count);
@@ -106,6 +118,7 @@ DatabaseSummary Summarize(const Database& db) {
     for (auto& r : s.translation_m) r = {};
   }
   s.speakers.assign(speakers.begin(), speakers.end());
+  for (auto& [tag, st] : styles) s.styles.push_back(std::move(st));
   s.segment_length_s = Describe(std::move(lengths));
   s.voiced_length_s = Describe(std::move(voiced));
   s.tail_length_s = Describe(std::move(tails));
@@ -145,6 +158,13 @@ std::string FormatSummary(const Database& db, const DatabaseSummary& s) {
       << (b.params.mirror ? ", each also mirrored" : "") << ")\n";
   out << "speakers     " << s.speakers.size() << ":";
   for (const std::string& sp : s.speakers) out << " " << sp;
+  out << "\n";
+  out << "styles       " << s.styles.size() << " (synth --style TAG):";
+  for (const StyleSummary& st : s.styles) {
+    out << "\n  " << std::left << std::setw(36) << st.tag << std::right << std::setw(8)
+        << Fixed(st.audio_s, 1) << " s of audio in " << st.recordings
+        << (st.recordings == 1 ? " recording" : " recordings");
+  }
   out << "\n";
   out << "phrases      " << s.phrases << "\n";
   out << "segments     " << s.segments << " (" << s.usable_segments << " with complete motion)\n";
@@ -191,6 +211,7 @@ std::string SummaryToJson(const Database& db, const DatabaseSummary& s) {
   for (const TakeSummary& t : s.per_take) {
     takes.push_back({{"id", t.id},
                      {"speaker", t.speaker},
+                     {"styles", t.styles},
                      {"mirrored", t.mirrored},
                      {"audio_s", t.audio_s},
                      {"phrases", t.phrases},
@@ -198,6 +219,13 @@ std::string SummaryToJson(const Database& db, const DatabaseSummary& s) {
                      {"usable_segments", t.usable_segments},
                      {"motion_coverage", t.motion_coverage},
                      {"segment_length_s", DistributionJson(t.segment_length_s)}});
+  }
+  nlohmann::json styles = nlohmann::json::array();
+  for (const StyleSummary& st : s.styles) {
+    styles.push_back({{"tag", st.tag},
+                      {"recordings", st.recordings},
+                      {"audio_s", st.audio_s},
+                      {"motion_s", st.motion_s}});
   }
   auto range = [](const AxisRange& r) { return nlohmann::json::array({r.min, r.max}); };
   nlohmann::json doc = {
@@ -212,6 +240,7 @@ std::string SummaryToJson(const Database& db, const DatabaseSummary& s) {
       {"takes", s.takes},
       {"recordings", s.recordings},
       {"speakers", s.speakers},
+      {"styles", styles},
       {"phrases", s.phrases},
       {"segments", s.segments},
       {"usable_segments", s.usable_segments},

@@ -101,9 +101,11 @@ int64_t RecordedRun(const database::Database& db, int64_t take, int64_t frame, i
   return n;
 }
 
-IdleSway::IdleSway(const database::Database& db, const JoinParams& params, uint64_t seed)
+IdleSway::IdleSway(const database::Database& db, const JoinParams& params, uint64_t seed,
+                   std::vector<int64_t> takes)
     : db_(&db),
       params_(params),
+      takes_(std::move(takes)),
       rng_(seed ^ 0x1d1e5a7f00d5eedULL),
       step_(db.build().params.pitch.time_step_s),
       piece_(FramesOf(params.idle_piece_s, step_)),
@@ -117,7 +119,8 @@ bool IdleSway::NextPiece() {
   int64_t take = -1, start = 0;
   for (int64_t len = piece_; len >= 8 && take < 0; len /= 2) {
     for (int attempt = 0; attempt < 32 && take < 0; ++attempt) {
-      const auto t = static_cast<int64_t>(rng_.Below(db.take_count()));
+      const auto t = takes_.empty() ? static_cast<int64_t>(rng_.Below(db.take_count()))
+                                    : takes_[rng_.Below(takes_.size())];
       const database::TakeInfo& info = db.take(static_cast<size_t>(t));
       if (info.frame_count < len) continue;
       const auto s =
@@ -189,14 +192,15 @@ size_t IdleSway::memory_bytes() const {
 }
 
 MotionCurve IdleMotion(const database::Database& db, int64_t frames, double first_time_s,
-                       const JoinParams& params, uint64_t seed) {
+                       const JoinParams& params, uint64_t seed,
+                       const std::vector<int64_t>& takes) {
   MotionCurve curve;
   curve.step_s = db.build().params.pitch.time_step_s;
   curve.first_time_s = first_time_s;
   const auto n = static_cast<size_t>(std::max<int64_t>(frames, 0));
   curve.phi.resize(n);
   curve.position.resize(n);
-  IdleSway sway(db, params, seed);
+  IdleSway sway(db, params, seed, takes);
   for (size_t k = 0; k < n; ++k) sway.Next(curve.phi[k], curve.position[k]);
   return curve;
 }

@@ -222,15 +222,40 @@ void PassOn(const MotionCurve& curve, Continuation& carry) {
 // The method on one input: the joined motion on the input's 120 Hz timeline, and `ex` filled
 // with every choice. With `carry`, the motion continues from the previous part's last frame
 // and `carry` is updated for the next part.
+// What every part of one synthesis shares: the styled takes and stage 1's index (the
+// caller's, unless the style restricts the phrases).
+struct Prepared {
+  TakeSelection styles;
+  std::optional<PhraseIndex> own_index;
+  const PhraseIndex* caller_index = nullptr;
+  const PhraseIndex& index() const { return own_index ? *own_index : *caller_index; }
+};
+
+Result<Prepared> Prepare(const database::Database& db, const SynthesisParams& params,
+                         const SynthesisOptions& options) {
+  Result<TakeSelection> styles = SelectTakes(db, params.style);
+  if (!styles) return styles.error();
+  Prepared out;
+  out.styles = std::move(*styles);
+  if (options.index != nullptr && !out.styles.restricts()) {
+    out.caller_index = options.index;
+  } else {
+    out.own_index = PhraseIndex::Build(db, &out.styles);
+  }
+  return out;
+}
+
 MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database& db,
-                            const SynthesisParams& params, const SynthesisOptions& options,
-                            Continuation* carry, Explanation& ex) {
+                            const SynthesisParams& params, const Prepared& prepared,
+                            const SynthesisOptions& options, Continuation* carry,
+                            Explanation& ex) {
   const prosody::Segmentation& seg = input.segmentation;
   const int64_t frames = seg.pitch().size();
   const double step = seg.step_s();
   const uint64_t seed =
       carry != nullptr ? PartSeed(params.output.seed, carry->part) : params.output.seed;
-  MotionCurve curve = IdleMotion(db, frames, seg.pitch().grid().first_time_s, params.join, seed);
+  MotionCurve curve = IdleMotion(db, frames, seg.pitch().grid().first_time_s, params.join, seed,
+                                 prepared.styles.StyledTakes());
   const bool continues = carry != nullptr && carry->part > 0 && frames > 0;
   // Continue from the previous part (cut in a pause): the idle sway too, so that a lead-in
   // starts from the continued motion.
@@ -240,9 +265,7 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
   std::unordered_map<int64_t, double>& used = carry != nullptr ? carry->used : own_used;
   std::vector<int64_t> seams;
   const auto& phrases = seg.phrases();
-  std::optional<PhraseIndex> own_index;
-  if (options.index == nullptr && !phrases.empty()) own_index = PhraseIndex::Build(db);
-  const PhraseIndex& index = options.index != nullptr ? *options.index : *own_index;
+  const PhraseIndex& index = prepared.index();
   for (size_t p = 0; p < phrases.size(); ++p) {
     const prosody::Phrase& ph = phrases[p];
     PhraseChoice pc;
@@ -251,7 +274,7 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
     pc.end_s = seg.pitch().time_s(ph.end - 1) + step;
     pc.nearest = NearestPhrases(index, input.phrase_features[p], params.match);
     PhraseLattice pl;
-    pl.candidates = MatchSegments(db, input, p, pc.nearest, params);
+    pl.candidates = MatchSegments(db, input, p, pc.nearest, params, &prepared.styles);
     if (!PrepareLattice(db, seg, ph, pl)) {
       ex.warnings.push_back("phrase at " + FormatDouble(pc.begin_s, 4) +
                             " s: no database segment with motion to match; idle motion there");
@@ -295,7 +318,9 @@ Result<SynthesisResult> Synthesize(const InputAnalysis& input, const database::D
   ex.params = params;
   ex.duration_s = input.duration_s;
   if (input.segmentation.segments().empty()) ex.warnings.push_back(kNoSpeechWarning);
-  const MotionCurve curve = SynthesizeCurve(input, db, params, options, nullptr, ex);
+  Result<Prepared> prepared = Prepare(db, params, options);
+  if (!prepared) return prepared.error();
+  const MotionCurve curve = SynthesizeCurve(input, db, params, *prepared, options, nullptr, ex);
   result.motion = ToOutput(curve, input.duration_s, params.output);
   return result;
 }
@@ -366,12 +391,8 @@ Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
   all.database = db.path();
   all.params = params;
   all.duration_s = duration_s;
-  std::optional<PhraseIndex> own_index;
-  SynthesisOptions opts = options;
-  if (opts.index == nullptr) {
-    own_index = PhraseIndex::Build(db);
-    opts.index = &*own_index;
-  }
+  Result<Prepared> prepared = Prepare(db, params, options);
+  if (!prepared) return prepared.error();
   const int64_t nominal = std::max<int64_t>(1, std::llround(parts.part_s / step));
   const int64_t search = std::llround(parts.search_s / step);
   std::vector<pitch::PitchFrame> pending;  // pending[0] is grid frame `base`.
@@ -399,7 +420,7 @@ Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
     if (!input) return input.error().InFile(audio_path);
     Explanation ex;
     carry.last = last;
-    const MotionCurve curve = SynthesizeCurve(*input, db, params, opts, &carry, ex);
+    const MotionCurve curve = SynthesizeCurve(*input, db, params, *prepared, options, &carry, ex);
     voiced = voiced || !input->segmentation.segments().empty();
     // This part's output frames: those before the boundary between its last pitch frame and
     // the next part's first.
@@ -478,6 +499,7 @@ std::string ExplanationToJson(const Explanation& ex) {
           {"ldist", s.chosen.ldist},
           {"dtotal", s.chosen.dtotal},
           {"tail_dist", s.chosen.tail_dist},
+          {"style", s.chosen.style},
           {"S", s.chosen.cost}}},
         {"transition_cost",
          {{"position", s.transition.position},
@@ -491,6 +513,7 @@ std::string ExplanationToJson(const Explanation& ex) {
   }
   json doc = {
       {"format", "headmotion-explanation"}, {"version", 1},         {"database", ex.database},
+      {"styles", ex.params.style.tags},
       {"duration_s", ex.duration_s},        {"parameters", params}, {"warnings", ex.warnings},
       {"part_cuts_s", ex.part_cuts_s},      {"phrases", phrases},   {"segments", segments},
   };

@@ -35,10 +35,11 @@ TEST(ManifestTest, ParsesEveryField) {
      "options": {"fps": 120, "reference": "Spine3", "head": "Head", "frame_time": 0.0083,
                  "markers": ["LFHD", "RFHD"], "min_confidence": 0.5},
      "audio_offset_s": -0.125, "license": "CC0", "source": "here", "frames": 10,
-     "audio_s": 1.5},
+     "audio_s": 1.5, "style": ["calm", "zeggs:Relaxed"]},
     {"id": "t2", "speaker": "alice", "audio": "/abs/t2.wav", "motion": "t2.mat",
      "motion_format": "3dmm-mat", "duplicate_of": "t1",
-     "options": {"variable": "pose", "angle_columns": [3, 6], "translation_columns": [0, 3]}}
+     "options": {"variable": "pose", "angle_columns": [3, 6], "translation_columns": [0, 3]},
+     "style": "angry"}
   )");
   Result<Manifest> m = ParseManifest(text, "/data/corpus/manifest.json");
   ASSERT_TRUE(m) << m.error().ToString();
@@ -63,6 +64,7 @@ TEST(ManifestTest, ParsesEveryField) {
   EXPECT_EQ(t1.source, "here");
   EXPECT_EQ(*t1.frames, 10);
   EXPECT_EQ(*t1.audio_s, 1.5);
+  EXPECT_EQ(t1.style, (std::vector<std::string>{"calm", "zeggs:Relaxed"}));
   const Take& t2 = m->takes[1];
   EXPECT_EQ(t2.audio_path, "/abs/t2.wav");
   EXPECT_EQ(t2.duplicate_of, "t1");
@@ -70,6 +72,7 @@ TEST(ManifestTest, ParsesEveryField) {
   EXPECT_EQ(t2.options.angle_columns_begin, 3);
   EXPECT_EQ(t2.options.translation_columns_begin, 0);
   EXPECT_FALSE(t2.frames);
+  EXPECT_EQ(t2.style, (std::vector<std::string>{"angry"}));
   EXPECT_EQ(t2.FieldPath("motion"), "takes[1].motion");
   EXPECT_EQ(m->Find("t2"), &m->takes[1]);
   EXPECT_EQ(m->Find("t3"), nullptr);
@@ -121,6 +124,14 @@ TEST(ManifestTest, InvalidManifestsFailWithFieldPaths) {
       {"takes object", R"({"format": "headmotion-corpus", "version": 1, "takes": {}})", "takes",
        "expected an array, found an object"},
       {"take not object", ManifestText("3"), "takes[0]", "expected an object, found a number"},
+      {"style number", take(R"("motion_format": "bvh", "style": 3)"), "takes[0].style",
+       "expected a string or an array of strings, found a number"},
+      {"style empty", take(R"("motion_format": "bvh", "style": ["calm", " "])"),
+       "takes[0].style[1]", "must not be empty"},
+      {"style comma", take(R"("motion_format": "bvh", "style": "calm,busy")"), "takes[0].style",
+       "style tags use letters"},
+      {"style twice", take(R"("motion_format": "bvh", "style": ["calm", "calm"])"),
+       "takes[0].style[1]", "given twice"},
       {"missing id", ManifestText(R"({"speaker": "s", "audio": "a", "motion": "m",
          "motion_format": "bvh"})"),
        "takes[0].id", "required field is missing"},

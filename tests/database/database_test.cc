@@ -269,6 +269,55 @@ TEST(Database, VersionOneFilesAreReadAsBuiltWithoutTheSpeakerRange) {
       << v2.error().ToString();
 }
 
+// Style tags: stored per take, shared by the mirrored copy, read back; a version-2 file has
+// none (its takes keep their speaker as their one style), a version-3 file must have them.
+TEST(Database, StoresStyleTagsAndReadsVersionTwoFilesWithoutThem) {
+  AnalyzedTake calm = testing::SyntheticTake("calm-take", 8.0, 0);
+  calm.info.styles = {"calm", "zeggs:Relaxed"};
+  const AnalyzedTake plain = testing::SyntheticTake("plain-take", 6.0, 1);
+  Result<Database> db = AssembleDatabase({&calm, &plain}, BuildParams{}, {"s.json", ""});
+  ASSERT_TRUE(db.ok()) << db.error().ToString();
+  Result<Database> back = Load(ImageOf(*db));
+  ASSERT_TRUE(back.ok()) << back.error().ToString();
+  EXPECT_EQ(back->archive().format_version(), 3u);
+  EXPECT_EQ(back->take(0).styles, (std::vector<std::string>{"calm", "zeggs:Relaxed"}));
+  EXPECT_EQ(back->take(1).styles, back->take(0).styles);  // The mirrored copy.
+  EXPECT_TRUE(back->take(2).styles.empty());
+  EXPECT_EQ(StylesOf(back->take(0)),
+            (std::vector<std::string>{"speaker-0", "calm", "zeggs:Relaxed"}));
+  EXPECT_TRUE(HasStyle(back->take(1), "calm"));
+  EXPECT_TRUE(HasStyle(back->take(2), "speaker-1"));
+  EXPECT_FALSE(HasStyle(back->take(2), "calm"));
+  EXPECT_EQ(DatabaseStyles(*back),
+            (std::vector<std::string>{"calm", "speaker-0", "speaker-1", "zeggs:Relaxed"}));
+
+  auto drop_styles = [](std::string& text) {
+    size_t at = 0;
+    while ((at = text.find("\"styles\"")) != std::string::npos) {
+      const size_t end = text.find(']', at);
+      ASSERT_NE(end, std::string::npos);
+      text.erase(at, end + 2 - at);  // The field, its array and the comma.
+    }
+  };
+  Result<Database> v2 = Load(Rewrite(*db, kTakesSection, drop_styles, 2));
+  ASSERT_TRUE(v2.ok()) << v2.error().ToString();
+  EXPECT_TRUE(v2->take(0).styles.empty());
+  EXPECT_EQ(DatabaseStyles(*v2), (std::vector<std::string>{"speaker-0", "speaker-1"}));
+  Result<Database> v3 = Load(Rewrite(*db, kTakesSection, drop_styles));
+  ASSERT_FALSE(v3.ok());
+  EXPECT_NE(v3.error().ToString().find("takes[0].styles"), std::string::npos)
+      << v3.error().ToString();
+  auto bad_tag = [](std::string& text) {
+    const size_t at = text.find("\"calm\"");
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, 6, "7");
+  };
+  Result<Database> bad = Load(Rewrite(*db, kTakesSection, bad_tag));
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().ToString().find("takes[0].styles"), std::string::npos)
+      << bad.error().ToString();
+}
+
 TEST(Database, StructuralDefectsAreReportedWithTheirLocation) {
   const Database db = SyntheticDatabase(false);
   struct Case {

@@ -201,3 +201,41 @@ TEST(SummaryToJson, CarriesTheSameNumbersAsTheSummary) {
 
 }  // namespace
 }  // namespace headmotion::database
+
+namespace headmotion::database {
+namespace {
+
+// db info's styles: every speaker and tag with the audio of the recordings carrying it.
+TEST(Summarize, ListsEveryStyleWithItsDuration) {
+  AnalyzedTake a = testing::SyntheticTake("a", 8.0, 0);
+  AnalyzedTake b = testing::SyntheticTake("b", 6.0, 1);
+  AnalyzedTake c = testing::SyntheticTake("c", 5.0, 2);  // speaker-0 again.
+  a.info.styles = {"calm"};
+  c.info.styles = {"calm", "busy"};
+  Result<Database> db = AssembleDatabase({&a, &b, &c}, BuildParams{}, {"s.json", ""});
+  ASSERT_TRUE(db.ok()) << db.error().ToString();
+  const DatabaseSummary s = Summarize(*db);
+  ASSERT_EQ(s.styles.size(), 4u);
+  EXPECT_EQ(s.styles[0].tag, "busy");
+  EXPECT_EQ(s.styles[1].tag, "calm");
+  EXPECT_EQ(s.styles[1].recordings, 2u);
+  EXPECT_NEAR(s.styles[1].audio_s, db->take(0).audio_duration_s + db->take(4).audio_duration_s,
+              1e-9);
+  EXPECT_EQ(s.styles[2].tag, "speaker-0");
+  EXPECT_EQ(s.styles[2].recordings, 2u);
+  EXPECT_EQ(s.styles[3].tag, "speaker-1");
+  EXPECT_NEAR(s.styles[3].audio_s, db->take(2).audio_duration_s, 1e-9);
+  // Mirrored copies add motion, not recordings.
+  EXPECT_GT(s.styles[3].motion_s, 1.9 * db->take(2).audio_duration_s);
+  const std::string text = FormatSummary(*db, s);
+  EXPECT_NE(text.find("styles       4"), std::string::npos) << text;
+  EXPECT_NE(text.find("calm"), std::string::npos) << text;
+  const nlohmann::json doc = nlohmann::json::parse(SummaryToJson(*db, s));
+  ASSERT_EQ(doc.at("styles").size(), 4u);
+  EXPECT_EQ(doc.at("styles")[1].at("tag"), "calm");
+  EXPECT_EQ(doc.at("styles")[1].at("recordings"), 2);
+  EXPECT_EQ(doc.at("per_take")[0].at("styles"), nlohmann::json({"speaker-0", "calm"}));
+}
+
+}  // namespace
+}  // namespace headmotion::database

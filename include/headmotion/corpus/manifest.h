@@ -34,6 +34,11 @@ struct Take {
   size_t index = 0;                // Position in `takes`, for messages ("takes[3]").
   std::string id;                  // Unique within the manifest.
   std::string speaker;             // Takes of one speaker share it.
+  // Style tags ("style": a string or an array of strings): a delivery, an emotion, a manner
+  // (ZEGGS's style names, "calm", ...). Each is non-empty, unique within the take, of letters,
+  // digits, '-', '_', '.' and ':' (no ',' or space: synth --style lists them with commas).
+  // The speaker is a style of every take too (database::StylesOf); it need not be repeated.
+  std::vector<std::string> style;
   std::string capture;             // Free text: how the motion was captured.
   std::string audio;               // As written in the manifest (relative to its folder).
   std::string motion;              // As written.

@@ -43,9 +43,10 @@ namespace headmotion::database {
 
 // File identity: 8-byte magic and the format versions this build reads and writes.
 inline constexpr std::string_view kMagic{"HMDB\r\n\x1a\n", 8};
-// Version 2 records pitch.speaker_range; version 1 files were built without it (Praat's
-// single pass) and are read so.
-inline constexpr uint32_t kFormatVersion = 2;
+// Version 3 records each take's style tags; version 2 files are read with none (their takes
+// keep the speaker as their one style). Version 2 records pitch.speaker_range; version 1
+// files were built without it (Praat's single pass) and are read so.
+inline constexpr uint32_t kFormatVersion = 3;
 inline constexpr uint32_t kMinFormatVersion = 1;
 // The usual file extension.
 inline constexpr const char* kExtension = ".hmdb";
@@ -100,6 +101,8 @@ struct TakeInfo {
   std::string id;         // Unique; a mirrored copy is "<source_id>~mirror".
   std::string source_id;  // The manifest take it was built from.
   std::string speaker;
+  // The manifest's style tags (corpus::Take::style), in its order; a mirrored copy shares them.
+  std::vector<std::string> styles;
   bool mirrored = false;
   bool has_translation = false;  // False: the capture had no head position (zeros stored).
   std::string audio;             // Audio file, as resolved when the database was built.
@@ -231,6 +234,13 @@ class Database {
   std::span<const float> segment_contour_;
   std::span<const float> segment_boundary_;  // 26 per segment: start then end boundary.
 };
+
+// The styles of a take: its speaker, then its style tags (each once).
+std::vector<std::string> StylesOf(const TakeInfo& take);
+// Whether `tag` is one of StylesOf(take).
+bool HasStyle(const TakeInfo& take, std::string_view tag);
+// Every style of the database's takes, sorted, each once.
+std::vector<std::string> DatabaseStyles(const Database& db);
 
 // Field count of a Boundary in the segment_boundary section: rotation (4), translation (3),
 // angular velocity (3), linear velocity (3).

@@ -30,6 +30,7 @@ Distribution Describe(std::vector<double> values);
 struct TakeSummary {
   std::string id;
   std::string speaker;
+  std::vector<std::string> styles;  // StylesOf the take.
   bool mirrored = false;
   double audio_s = 0.0;
   size_t phrases = 0;
@@ -37,6 +38,14 @@ struct TakeSummary {
   size_t usable_segments = 0;     // With complete motion.
   double motion_coverage = 0.0;   // Share of the frames with a motion sample.
   Distribution segment_length_s;  // Whole segments (pitch segment + tail).
+};
+
+// One style (database::StylesOf) and how much of the database carries it.
+struct StyleSummary {
+  std::string tag;
+  size_t recordings = 0;  // Takes with it, mirrored copies not counted.
+  double audio_s = 0.0;   // Their audio.
+  double motion_s = 0.0;  // Their motion frames, mirrored copies included.
 };
 
 struct AxisRange {
@@ -48,6 +57,7 @@ struct DatabaseSummary {
   size_t takes = 0;
   size_t recordings = 0;  // Takes that are not mirrored copies.
   std::vector<std::string> speakers;
+  std::vector<StyleSummary> styles;  // Sorted by tag.
   size_t phrases = 0;
   size_t segments = 0;
   size_t usable_segments = 0;

@@ -63,10 +63,12 @@ int64_t RecordedRun(const database::Database& db, int64_t take, int64_t frame, i
 // Idle sway frame by frame, for as long as asked (memory: one piece): pieces of recorded
 // database motion of idle_piece_s, low-passed (Gaussian, idle_sigma_s), scaled by
 // idle_amplitude and joined end to start. Deterministic for a seed; zeros when the database
-// has no stretch of motion to sway with or idle_amplitude is 0.
+// has no stretch of motion to sway with or idle_amplitude is 0. `takes`: the takes to cut
+// pieces from (TakeSelection::StyledTakes); empty for every take.
 class IdleSway {
  public:
-  IdleSway(const database::Database& db, const JoinParams& params, uint64_t seed);
+  IdleSway(const database::Database& db, const JoinParams& params, uint64_t seed,
+           std::vector<int64_t> takes = {});
   void Next(Eigen::Vector3d& phi, Eigen::Vector3d& position);
   size_t memory_bytes() const;
 
@@ -74,6 +76,7 @@ class IdleSway {
   bool NextPiece();
   const database::Database* db_;
   JoinParams params_;
+  std::vector<int64_t> takes_;
   SplitMix64 rng_;
   double step_;
   int64_t piece_;
@@ -88,7 +91,8 @@ class IdleSway {
 
 // `frames` of IdleSway.
 MotionCurve IdleMotion(const database::Database& db, int64_t frames, double first_time_s,
-                       const JoinParams& params, uint64_t seed);
+                       const JoinParams& params, uint64_t seed,
+                       const std::vector<int64_t>& takes = {});
 
 // Lays a phrase's placements (contiguous, in order) onto `curve`, which holds the motion
 // before them (idle or earlier phrases): each starts one frame of its own motion after the

@@ -25,6 +25,7 @@
 #include "headmotion/prosody/features.h"
 #include "headmotion/prosody/segmentation.h"
 #include "headmotion/synthesis/params.h"
+#include "headmotion/synthesis/style.h"
 
 namespace headmotion::synthesis {
 
@@ -57,7 +58,8 @@ struct PhraseMatch {
 struct PhraseIndex {
   std::vector<int64_t> phrases;                   // Database phrase indices.
   std::vector<prosody::PhraseFeatures> features;  // Normalised, one per entry.
-  static PhraseIndex Build(const database::Database& db);
+  // With a restricting `styles`, only the phrases of the styled takes.
+  static PhraseIndex Build(const database::Database& db, const TakeSelection* styles = nullptr);
 };
 
 // Stage 1: the `params.phrases` nearest phrases (all when 0 or more than exist) that have at
@@ -79,15 +81,18 @@ struct Candidate {
   double ldist = 0.0;      // Relative pitch-segment length difference.
   double dtotal = 0.0;     // c * pdist + (1 - c) * ldist.
   double tail_dist = 0.0;  // |tail_db - tail_in| / input segment length.
-  double cost = 0.0;       // S = dtotal + tail_weight * tail_dist.
+  double style = 0.0;      // TakeSelection::CostOf its take (0 without --style-weight).
+  double cost = 0.0;       // S = dtotal + tail_weight * tail_dist + style.
 };
 
 // Stage 2 for every segment of input phrase `phrase`: per segment the `params.match.candidates`
 // lowest-cost candidates, lowest first, ties by segment index. Every list is non-empty when
-// `near` holds a phrase with a usable segment.
+// `near` holds a phrase with a usable segment (of a take `styles` allows). `styles`: the
+// takes of params.style (SelectTakes); null for every take at no extra cost.
 std::vector<std::vector<Candidate>> MatchSegments(const database::Database& db,
                                                   const InputAnalysis& input, size_t phrase,
                                                   const std::vector<PhraseMatch>& near,
-                                                  const SynthesisParams& params);
+                                                  const SynthesisParams& params,
+                                                  const TakeSelection* styles = nullptr);
 
 }  // namespace headmotion::synthesis

@@ -103,11 +103,25 @@ struct OutputParams {
   uint64_t seed = 0;        // 0: the best path; other values: a variant (PathParams::variation).
 };
 
+// Which takes the motion is drawn from (synth --style, --style-weight). A take has a style
+// when it is its speaker or one of its manifest style tags (database::StylesOf).
+struct StyleParams {
+  // Empty: every take, as without styles. Otherwise the takes with any of these styles; each
+  // must be a style of some take of the database (the synthesis fails, listing them).
+  std::vector<std::string> tags;
+  // 0: only those takes (stage 1, stage 2 and the idle sway). > 0: every take, but a stage-2
+  // candidate from a take without the style pays this much more segment cost (a weight of 1
+  // is about a semitone of RMS contour difference), and the idle sway comes from the styled
+  // takes.
+  double weight = 0.0;
+};
+
 struct SynthesisParams {
   MatchParams match;
   PathParams path;
   JoinParams join;
   OutputParams output;
+  StyleParams style;  // The tags are not numbers: VisitSynthesisParams visits the weight only.
 
   // Every field within its ParamInfo range; the error names the field.
   Status Validate() const;
@@ -160,6 +174,7 @@ void VisitSynthesisParams(Params& params, Visit&& visit) {
   visit(ParamInfo{.name = "join.idle_amplitude"}, j.idle_amplitude);
   visit(ParamInfo{.name = "join.idle_blend_s", .unit = "s"}, j.idle_blend_s);
   visit(ParamInfo{.name = "join.idle_piece_s", .unit = "s", .min = 0.1}, j.idle_piece_s);
+  visit(ParamInfo{.name = "style.weight"}, params.style.weight);
   auto& o = params.output;
   visit(ParamInfo{.name = "output.fps", .unit = "Hz", .min = 1, .max = 1000, .tunable = false},
         o.fps);

@@ -1,0 +1,199 @@
+// Styles (synthesis/style.h): which takes the motion comes from, in the batch and the
+// streaming synthesiser, on the synthetic database and on the default database's speakers.
+#include "headmotion/synthesis/style.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <memory>
+#include <set>
+
+#include "headmotion/audio/decode.h"
+#include "headmotion/synthesis/join.h"
+#include "headmotion/synthesis/stream.h"
+#include "support/test_support.h"
+#include "synthesis/synthetic_input.h"
+
+namespace headmotion::synthesis {
+namespace {
+
+// The database takes' speakers behind every chosen segment.
+std::set<std::string> SpeakersOf(const database::Database& db, const Explanation& ex) {
+  std::set<std::string> out;
+  for (const SegmentChoice& s : ex.segments) {
+    out.insert(db.take(static_cast<size_t>(db.FindTake(s.take))).speaker);
+  }
+  return out;
+}
+
+TEST(SelectTakes, MarksTheTakesWithAnyOfTheTags) {
+  const database::Database& db = SyntheticDb();  // alpha: speaker-0, beta: speaker-1.
+  Result<TakeSelection> none = SelectTakes(db, {});
+  ASSERT_TRUE(none.ok());
+  EXPECT_FALSE(none->active());
+  EXPECT_TRUE(none->allows(3));
+  EXPECT_EQ(none->CostOf(3), 0.0);
+  EXPECT_TRUE(none->StyledTakes().empty());
+  Result<TakeSelection> beta = SelectTakes(db, {.tags = {"speaker-1"}, .weight = 0.0});
+  ASSERT_TRUE(beta.ok()) << beta.error().ToString();
+  EXPECT_TRUE(beta->restricts());
+  EXPECT_EQ(beta->StyledTakes(), (std::vector<int64_t>{2, 3}));  // beta and its mirror.
+  EXPECT_FALSE(beta->allows(0));
+  Result<TakeSelection> prefer = SelectTakes(db, {.tags = {"speaker-1"}, .weight = 2.5});
+  ASSERT_TRUE(prefer.ok());
+  EXPECT_FALSE(prefer->restricts());
+  EXPECT_TRUE(prefer->allows(0));
+  EXPECT_EQ(prefer->CostOf(0), 2.5);
+  EXPECT_EQ(prefer->CostOf(2), 0.0);
+  Result<TakeSelection> both = SelectTakes(db, {.tags = {"speaker-1", "speaker-0"}});
+  ASSERT_TRUE(both.ok());
+  EXPECT_EQ(both->StyledTakes().size(), 4u);
+}
+
+TEST(SelectTakes, AnUnknownTagListsTheDatabasesStyles) {
+  Result<TakeSelection> r = SelectTakes(SyntheticDb(), {.tags = {"speaker-1", "angry"}});
+  ASSERT_FALSE(r.ok());
+  const std::string text = r.error().ToString();
+  EXPECT_NE(text.find("'angry'"), std::string::npos) << text;
+  EXPECT_NE(text.find("the database's styles: speaker-0, speaker-1"), std::string::npos) << text;
+  EXPECT_NE(text.find("--style"), std::string::npos) << text;
+  // Synthesis refuses it too, before any work.
+  SynthesisParams params;
+  params.style.tags = {"angry"};
+  EXPECT_FALSE(Synthesize(SelfInput(6.0, 3), SyntheticDb(), params).ok());
+}
+
+TEST(StyleSynthesis, ARestrictingStyleUsesOnlyItsTakes) {
+  const database::Database& db = SyntheticDb();
+  const InputAnalysis in = SelfInput(20.0, 3);
+  for (const char* speaker : {"speaker-0", "speaker-1"}) {
+    SynthesisParams params;
+    params.style.tags = {speaker};
+    for (uint64_t seed : {0, 7}) {
+      params.output.seed = seed;
+      Result<SynthesisResult> r = Synthesize(in, db, params);
+      ASSERT_TRUE(r.ok()) << r.error().ToString();
+      ASSERT_FALSE(r->explanation.segments.empty());
+      EXPECT_EQ(SpeakersOf(db, r->explanation), std::set<std::string>{speaker});
+      for (const PhraseChoice& pc : r->explanation.phrases) {
+        for (const PhraseMatch& m : pc.nearest) {
+          EXPECT_EQ(db.take(static_cast<size_t>(db.phrase(static_cast<size_t>(m.phrase)).take))
+                        .speaker,
+                    speaker);
+        }
+      }
+    }
+  }
+}
+
+TEST(StyleSynthesis, AWeightPrefersTheStyleMoreAsItGrows) {
+  const database::Database& db = SyntheticDb();
+  const InputAnalysis in = SelfInput(20.0, 0);  // Its exact match is alpha (speaker-0).
+  auto styled_share = [&](double weight) {
+    SynthesisParams params;
+    params.style = {.tags = {"speaker-1"}, .weight = weight};
+    Result<SynthesisResult> r = Synthesize(in, db, params);
+    HM_ASSERT(r.ok());
+    double styled = 0.0;
+    for (const SegmentChoice& s : r->explanation.segments) {
+      const bool is_styled = db.take(static_cast<size_t>(db.FindTake(s.take))).speaker ==
+                             "speaker-1";
+      styled += is_styled ? 1.0 : 0.0;
+      EXPECT_EQ(s.chosen.style, is_styled ? 0.0 : weight);
+    }
+    return styled / static_cast<double>(r->explanation.segments.size());
+  };
+  const double low = styled_share(0.01), mid = styled_share(0.3), high = styled_share(100.0);
+  EXPECT_LT(low, 0.5);  // Nearly free: the exact match (the other speaker) mostly wins.
+  EXPECT_LE(low, mid);
+  EXPECT_LE(mid, high);
+  EXPECT_EQ(high, 1.0);
+}
+
+TEST(StyleSynthesis, WithoutStylesTheMotionIsUnchangedAndPrefersNothing) {
+  const InputAnalysis in = SelfInput(12.0, 3);
+  SynthesisParams params;
+  Result<SynthesisResult> plain = Synthesize(in, SyntheticDb(), params);
+  params.style.weight = 4.0;  // A weight without tags prefers nothing.
+  Result<SynthesisResult> weighted = Synthesize(in, SyntheticDb(), params);
+  ASSERT_TRUE(plain.ok() && weighted.ok());
+  ASSERT_EQ(plain->motion.size(), weighted->motion.size());
+  for (int64_t i = 0; i < plain->motion.size(); ++i) {
+    ASSERT_EQ(plain->motion.rotations[i].coeffs(), weighted->motion.rotations[i].coeffs());
+  }
+}
+
+TEST(StyleSynthesis, IdleSwayComesFromTheGivenTakes) {
+  const database::Database& db = SyntheticDb();
+  JoinParams join;
+  join.idle_amplitude = 1.0;
+  const MotionCurve all = IdleMotion(db, 2000, 0.0, join, 3);
+  const MotionCurve same = IdleMotion(db, 2000, 0.0, join, 3, {});
+  const MotionCurve beta = IdleMotion(db, 2000, 0.0, join, 3, {2});
+  ASSERT_EQ(all.size(), same.size());
+  double differs = 0.0;
+  for (int64_t i = 0; i < all.size(); ++i) {
+    ASSERT_EQ(all.phi[static_cast<size_t>(i)], same.phi[static_cast<size_t>(i)]);
+    differs = std::max(differs, (all.phi[static_cast<size_t>(i)] - beta.phi[static_cast<size_t>(i)])
+                                    .norm());
+  }
+  EXPECT_GT(differs, 1e-3);
+}
+
+// --- The default database's speakers -------------------------------------------------------
+
+class DefaultDatabaseStyles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!std::filesystem::exists(HEADMOTION_DEFAULT_DB_FILE)) {
+      GTEST_SKIP() << "default database not built";
+    }
+    if (!testing::HaveShared()) GTEST_SKIP() << "../shared not found";
+    Result<database::Database> db = database::Database::Open(HEADMOTION_DEFAULT_DB_FILE);
+    ASSERT_TRUE(db.ok()) << db.error().ToString();
+    db_ = std::make_unique<database::Database>(std::move(*db));
+  }
+  std::unique_ptr<database::Database> db_;
+};
+
+TEST_F(DefaultDatabaseStyles, EverySpeakerIsAStyleAndDrawsOnlyOnItsTakes) {
+  const std::vector<std::string> styles = database::DatabaseStyles(*db_);
+  ASSERT_GE(styles.size(), 6u);
+  const std::string wav = testing::SharedPath("corpus/styletalk/feifeili_clip1.wav");
+  for (const std::string speaker : {"beat-scott", "zeggs-actress", "styletalk-obama"}) {
+    ASSERT_NE(std::find(styles.begin(), styles.end(), speaker), styles.end());
+    SynthesisParams params;
+    params.style.tags = {speaker};
+    Result<SynthesisResult> r = SynthesizeFile(wav, *db_, params);
+    ASSERT_TRUE(r.ok()) << r.error().ToString();
+    ASSERT_GT(r->explanation.segments.size(), 5u);
+    EXPECT_EQ(SpeakersOf(*db_, r->explanation), std::set<std::string>{speaker});
+  }
+}
+
+TEST_F(DefaultDatabaseStyles, TheStreamingSynthesiserKeepsToTheStyle) {
+  Result<audio::Signal> speech =
+      audio::DecodeMono(testing::SharedPath("corpus/styletalk/feifeili_clip1.wav"));
+  ASSERT_TRUE(speech.ok()) << speech.error().ToString();
+  SynthesisParams params;
+  params.style.tags = {"zeggs-actress"};
+  Result<StreamSynthesizer> s =
+      StreamSynthesizer::Create(*db_, speech->sample_rate, params, LiveParams{});
+  ASSERT_TRUE(s.ok()) << s.error().ToString();
+  std::vector<SegmentChoice> log;
+  s->LogChoices(&log);
+  std::vector<StreamPose> poses;
+  ASSERT_TRUE(s->Push(speech->samples).ok());
+  ASSERT_TRUE(s->Finish().ok());
+  s->Pull(poses);
+  ASSERT_GT(log.size(), 5u);
+  for (const SegmentChoice& c : log) {
+    const int64_t take = db_->segment(static_cast<size_t>(c.chosen.segment)).take;
+    EXPECT_EQ(db_->take(static_cast<size_t>(take)).speaker, "zeggs-actress") << c.take;
+  }
+  params.style.tags = {"nobody"};
+  EXPECT_FALSE(StreamSynthesizer::Create(*db_, speech->sample_rate, params, LiveParams{}).ok());
+}
+
+}  // namespace
+}  // namespace headmotion::synthesis
