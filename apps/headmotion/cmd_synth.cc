@@ -1,5 +1,6 @@
 // `headmotion synth AUDIO... [-o OUT] [--db DB] [--fps F] [--seed S] [--variants K]
-//  [--intensity X] [--still] [--style TAG,...] [--style-weight W] [--no-translation]
+//  [--intensity X] [--still] [--style TAG,...] [--style-weight W] [--activity X]
+//  [--no-translation]
 //  [--explain FILE.json] [--format EXT] [--jobs N]`
 // Speech in, head motion out. One input: OUT is the motion file (default <stem>.bvh). Several
 // inputs, a directory, or --variants > 1: OUT is a folder (default .) receiving
@@ -26,7 +27,7 @@
 #include "headmotion/core/text.h"
 #include "headmotion/database/database.h"
 #include "headmotion/motion/export.h"
-#include "headmotion/synthesis/style.h"
+#include "headmotion/synthesis/direction.h"
 #include "headmotion/synthesis/synthesize.h"
 
 namespace {
@@ -42,7 +43,7 @@ struct SynthArgs {
   std::string format = "bvh";
   // --fps, --seed, --intensity, --still; the translation follows --no-translation.
   synthesis::OutputParams params;
-  synthesis::StyleParams style;  // --style, --style-weight.
+  synthesis::DirectionParams direction;  // --style, --style-weight.
   int variants = 1;
   cli::ExportArgs export_args;
   bool quiet = false;
@@ -147,7 +148,7 @@ int Run(const SynthArgs& args) {
   if (int refused = cli::CheckFiles(files)) return refused;
   Result<database::Database> db = database::Database::Open(db_path);
   if (!db) return cli::ReportError(db.error());
-  if (Result<synthesis::TakeSelection> styled = synthesis::SelectTakes(*db, args.style); !styled) {
+  if (Result<synthesis::Direction> styled = synthesis::PrepareDirection(*db, args.direction); !styled) {
     return cli::ReportError(styled.error());
   }
   const bool batch = jobs->size() > 1;
@@ -174,7 +175,7 @@ int Run(const SynthArgs& args) {
 
   synthesis::SynthesisParams params;
   params.output = args.params;
-  params.style = args.style;
+  params.direction = args.direction;
   params.output.translation = !args.export_args.no_translation;
   Result<motion::ExportOptions> export_options = cli::ToExportOptions(args.export_args);
   if (!export_options) return cli::ReportError(export_options.error());
@@ -285,14 +286,19 @@ HM_REGISTER_COMMAND(synth, [](CLI::App& app) -> headmotion::cli::CommandRunner {
       ->check(headmotion::cli::Number(0, 10))
       ->capture_default_str();
   sub->add_flag("--still", args->params.still, "Write a still head");
-  sub->add_option("--style", args->style.tags,
+  sub->add_option("--style", args->direction.styles,
                   "Draw the motion from the takes with these styles (speakers or manifest style "
                   "tags, comma-separated; db info lists them)")
       ->delimiter(',');
-  sub->add_option("--style-weight", args->style.weight,
+  sub->add_option("--style-weight", args->direction.style_weight,
                   "With --style: prefer the styled takes, a candidate from another take paying "
                   "this much segment cost, instead of using them only (0)")
       ->check(headmotion::cli::Number(0, 1000))
+      ->capture_default_str();
+  sub->add_option("--activity", args->direction.activity,
+                  "How often and how quickly the head moves, independently of --intensity: "
+                  "below 1 calmer, above 1 busier")
+      ->check(headmotion::cli::Number(0.1, 10))
       ->capture_default_str();
   headmotion::cli::AddExportOptions(sub, &args->export_args);
   sub->add_option("--explain", args->explain,

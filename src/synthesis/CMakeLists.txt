@@ -1,5 +1,5 @@
 headmotion_module(NAME synthesis
-  SOURCES params.cc style.cc matching.cc path.cc join.cc synthesize.cc synthesize_file.cc stream.cc
+  SOURCES params.cc direction.cc matching.cc path.cc join.cc synthesize.cc synthesize_file.cc stream.cc
   PUBLIC_DEPS headmotion::database
   PRIVATE_DEPS nlohmann_json::nlohmann_json
   PRECOMPILE <Eigen/Geometry> <nlohmann/json.hpp>)

@@ -102,10 +102,11 @@ int64_t RecordedRun(const database::Database& db, int64_t take, int64_t frame, i
 }
 
 IdleSway::IdleSway(const database::Database& db, const JoinParams& params, uint64_t seed,
-                   std::vector<int64_t> takes)
+                   std::vector<int64_t> takes, double rate)
     : db_(&db),
       params_(params),
       takes_(std::move(takes)),
+      rate_(rate),
       rng_(seed ^ 0x1d1e5a7f00d5eedULL),
       step_(db.build().params.pitch.time_step_s),
       piece_(FramesOf(params.idle_piece_s, step_)),
@@ -166,6 +167,7 @@ bool IdleSway::NextPiece() {
   d_pos_ = started_ ? Eigen::Vector3d(last_pos_ - x0) : Eigen::Vector3d::Zero();
   fade_ = std::max(1.0, 0.5 * static_cast<double>(piece_));
   index_ = 0;
+  position_ = 0.0;
   length_ = piece_;
   return true;
 }
@@ -175,6 +177,23 @@ void IdleSway::Next(Eigen::Vector3d& phi, Eigen::Vector3d& position) {
   if (exhausted_) {
     phi.setZero();
     position.setZero();
+    return;
+  }
+  if (rate_ != 1.0) {
+    // The piece played faster or slower: linear between its frames; the offset to the
+    // previous piece fades over the same played frames.
+    const double at = static_cast<double>(offset_) + position_;
+    const auto i0 = std::min(static_cast<size_t>(at), phi_.size() - 1);
+    const size_t i1 = std::min(i0 + 1, phi_.size() - 1);
+    const double u = at - static_cast<double>(i0);
+    const double g = RaisedCosineDecay(position_ / fade_);
+    phi = params_.idle_amplitude * ((1.0 - u) * phi_[i0] + u * phi_[i1]) + g * d_phi_;
+    position = params_.idle_amplitude * ((1.0 - u) * pos_[i0] + u * pos_[i1]) + g * d_pos_;
+    last_phi_ = phi;
+    last_pos_ = position;
+    started_ = true;
+    position_ += rate_;
+    index_ = static_cast<int64_t>(std::ceil(position_ - 1e-9));
     return;
   }
   const auto src = static_cast<size_t>(offset_ + index_);
@@ -193,14 +212,14 @@ size_t IdleSway::memory_bytes() const {
 
 MotionCurve IdleMotion(const database::Database& db, int64_t frames, double first_time_s,
                        const JoinParams& params, uint64_t seed,
-                       const std::vector<int64_t>& takes) {
+                       const std::vector<int64_t>& takes, double rate) {
   MotionCurve curve;
   curve.step_s = db.build().params.pitch.time_step_s;
   curve.first_time_s = first_time_s;
   const auto n = static_cast<size_t>(std::max<int64_t>(frames, 0));
   curve.phi.resize(n);
   curve.position.resize(n);
-  IdleSway sway(db, params, seed, takes);
+  IdleSway sway(db, params, seed, takes, rate);
   for (size_t k = 0; k < n; ++k) sway.Next(curve.phi[k], curve.position[k]);
   return curve;
 }

@@ -51,11 +51,11 @@ Result<InputAnalysis> AnalyzeInputFile(const std::string& audio_path, const data
   return WithFeatures(std::move(*speech), db);
 }
 
-PhraseIndex PhraseIndex::Build(const database::Database& db, const TakeSelection* styles) {
+PhraseIndex PhraseIndex::Build(const database::Database& db, const Direction* direction) {
   PhraseIndex index;
   for (size_t p = 0; p < db.phrase_count(); ++p) {
     const database::PhraseRecord rec = db.phrase(p);
-    if (styles != nullptr && !styles->allows(rec.take)) continue;
+    if (direction != nullptr && !direction->allows(rec.take)) continue;
     bool usable = false;
     for (int64_t s = rec.first_segment; s < rec.first_segment + rec.segment_count && !usable; ++s) {
       usable = db.segment(static_cast<size_t>(s)).usable();
@@ -101,7 +101,7 @@ std::vector<std::vector<Candidate>> MatchSegments(const database::Database& db,
                                                   const InputAnalysis& input, size_t phrase,
                                                   const std::vector<PhraseMatch>& near,
                                                   const SynthesisParams& params,
-                                                  const TakeSelection* styles) {
+                                                  const Direction* direction) {
   const prosody::Phrase& ph = input.segmentation.phrases()[phrase];
   const double c = params.match.c;
   const auto n_keep = static_cast<size_t>(std::max(1, params.match.candidates));
@@ -119,7 +119,7 @@ std::vector<std::vector<Candidate>> MatchSegments(const database::Database& db,
       const database::PhraseRecord rec = db.phrase(static_cast<size_t>(near[rank].phrase));
       for (int64_t d = rec.first_segment; d < rec.first_segment + rec.segment_count; ++d) {
         const database::SegmentRecord ds = db.segment(static_cast<size_t>(d));
-        if (!ds.usable() || (styles != nullptr && !styles->allows(ds.take))) continue;
+        if (!ds.usable() || (direction != nullptr && !direction->allows(ds.take))) continue;
         std::span<const float> contour = db.contour(static_cast<size_t>(d));
         double ss = 0.0;
         for (size_t j = 0; j < contour.size(); ++j) {
@@ -137,9 +137,10 @@ std::vector<std::vector<Candidate>> MatchSegments(const database::Database& db,
             std::abs(static_cast<double>(ds.tail_length()) - static_cast<double>(in.tail_frames)) /
             in_length;
         cand.cost = cand.dtotal + params.path.tail_weight * cand.tail_dist;
-        if (styles != nullptr && styles->active()) {
-          cand.style = styles->CostOf(ds.take);
-          cand.cost += cand.style;
+        if (direction != nullptr && direction->biases()) {
+          cand.style = direction->StyleCostOf(ds.take);
+          cand.activity = direction->ActivityCostOf(d);
+          cand.cost += cand.style + cand.activity;
         }
         list.push_back(cand);
       }

@@ -281,9 +281,9 @@ Status LiveParams::Validate() const {
 
 struct StreamSynthesizer::State {
   State(const database::Database& database, double audio_rate, const SynthesisParams& p,
-        const LiveParams& l, TakeSelection take_styles)
+        const LiveParams& l, Direction prepared)
       : db(&database),
-        styles(std::move(take_styles)),
+        direction(std::move(prepared)),
         sample_rate(audio_rate),
         params(p),
         live(l),
@@ -292,8 +292,8 @@ struct StreamSynthesizer::State {
         pitch(audio_rate, database.build().params.pitch, l.pitch),
         range(seg),
         cleaner(seg, step),
-        index(PhraseIndex::Build(database, &styles)),
-        sway(database, p.join, p.output.seed, styles.StyledTakes()),
+        index(PhraseIndex::Build(database, &direction)),
+        sway(database, p.join, p.output.seed, direction.StyledTakes(), direction.activity),
         noise(p.output.seed * 0x2545f4914f6cdd1dULL + 1) {
     lookahead = std::max<int64_t>(0, std::llround(l.lookahead_s / step));
     min_pause = std::max<int64_t>(1, prosody::FramesOf(seg.min_pause_s, step));
@@ -330,7 +330,7 @@ struct StreamSynthesizer::State {
   }
 
   const database::Database* db;
-  TakeSelection styles;
+  Direction direction;
   double sample_rate;
   SynthesisParams params;
   LiveParams live;
@@ -473,7 +473,7 @@ std::vector<Candidate> StreamSynthesizer::State::MatchPrefix(
                                [prosody::kF0Mean];
     for (int64_t s = ph.first_segment; s < ph.first_segment + ph.segment_count; ++s) {
       const database::SegmentRecord rec = db->segment(static_cast<size_t>(s));
-      if (!rec.usable() || !styles.allows(rec.take)) continue;
+      if (!rec.usable() || !direction.allows(rec.take)) continue;
       const int64_t v = rec.voiced_length();
       const int64_t overlap = std::min(m, v);
       double sq = 0.0;
@@ -496,9 +496,10 @@ std::vector<Candidate> StreamSynthesizer::State::MatchPrefix(
                       : static_cast<double>(std::max<int64_t>(0, m - v)) / md;
       c.dtotal = mp.c * c.pdist + (1.0 - mp.c) * c.ldist;
       c.cost = c.dtotal;
-      if (styles.active()) {
-        c.style = styles.CostOf(rec.take);
-        c.cost += c.style;
+      if (direction.biases()) {
+        c.style = direction.StyleCostOf(rec.take);
+        c.activity = direction.ActivityCostOf(s);
+        c.cost += c.style + c.activity;
       }
       all.push_back(c);
     }
@@ -752,9 +753,11 @@ Result<StreamSynthesizer> StreamSynthesizer::Create(const database::Database& db
   HM_RETURN_IF_ERROR(params.Validate());
   HM_RETURN_IF_ERROR(live.Validate());
   HM_RETURN_IF_ERROR(db.build().params.pitch.Validate(sample_rate));
-  Result<TakeSelection> styles = SelectTakes(db, params.style);
-  if (!styles) return styles.error();
-  auto state = std::make_unique<State>(db, sample_rate, params, live, std::move(*styles));
+  Result<Direction> direction = PrepareDirection(db, params.direction);
+  if (!direction) return direction.error();
+  SynthesisParams directed = params;
+  directed.path = DirectedPath(params.path, params.direction);
+  auto state = std::make_unique<State>(db, sample_rate, directed, live, std::move(*direction));
   HM_RETURN_IF_ERROR(state->pitch.status());
   return StreamSynthesizer(std::move(state));
 }

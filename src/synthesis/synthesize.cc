@@ -222,10 +222,10 @@ void PassOn(const MotionCurve& curve, Continuation& carry) {
 // The method on one input: the joined motion on the input's 120 Hz timeline, and `ex` filled
 // with every choice. With `carry`, the motion continues from the previous part's last frame
 // and `carry` is updated for the next part.
-// What every part of one synthesis shares: the styled takes and stage 1's index (the
-// caller's, unless the style restricts the phrases).
+// What every part of one synthesis shares: the direction and stage 1's index (the caller's,
+// unless a style restricts the phrases).
 struct Prepared {
-  TakeSelection styles;
+  Direction direction;
   std::optional<PhraseIndex> own_index;
   const PhraseIndex* caller_index = nullptr;
   const PhraseIndex& index() const { return own_index ? *own_index : *caller_index; }
@@ -233,14 +233,14 @@ struct Prepared {
 
 Result<Prepared> Prepare(const database::Database& db, const SynthesisParams& params,
                          const SynthesisOptions& options) {
-  Result<TakeSelection> styles = SelectTakes(db, params.style);
-  if (!styles) return styles.error();
+  Result<Direction> direction = PrepareDirection(db, params.direction);
+  if (!direction) return direction.error();
   Prepared out;
-  out.styles = std::move(*styles);
-  if (options.index != nullptr && !out.styles.restricts()) {
+  out.direction = std::move(*direction);
+  if (options.index != nullptr && !out.direction.restricts()) {
     out.caller_index = options.index;
   } else {
-    out.own_index = PhraseIndex::Build(db, &out.styles);
+    out.own_index = PhraseIndex::Build(db, &out.direction);
   }
   return out;
 }
@@ -255,7 +255,7 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
   const uint64_t seed =
       carry != nullptr ? PartSeed(params.output.seed, carry->part) : params.output.seed;
   MotionCurve curve = IdleMotion(db, frames, seg.pitch().grid().first_time_s, params.join, seed,
-                                 prepared.styles.StyledTakes());
+                                 prepared.direction.StyledTakes(), prepared.direction.activity);
   const bool continues = carry != nullptr && carry->part > 0 && frames > 0;
   // Continue from the previous part (cut in a pause): the idle sway too, so that a lead-in
   // starts from the continued motion.
@@ -266,6 +266,7 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
   std::vector<int64_t> seams;
   const auto& phrases = seg.phrases();
   const PhraseIndex& index = prepared.index();
+  const PathParams path_params = DirectedPath(params.path, params.direction);
   for (size_t p = 0; p < phrases.size(); ++p) {
     const prosody::Phrase& ph = phrases[p];
     PhraseChoice pc;
@@ -274,17 +275,17 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
     pc.end_s = seg.pitch().time_s(ph.end - 1) + step;
     pc.nearest = NearestPhrases(index, input.phrase_features[p], params.match);
     PhraseLattice pl;
-    pl.candidates = MatchSegments(db, input, p, pc.nearest, params, &prepared.styles);
+    pl.candidates = MatchSegments(db, input, p, pc.nearest, params, &prepared.direction);
     if (!PrepareLattice(db, seg, ph, pl)) {
       ex.warnings.push_back("phrase at " + FormatDouble(pc.begin_s, 4) +
                             " s: no database segment with motion to match; idle motion there");
       ex.phrases.push_back(std::move(pc));
       continue;
     }
-    AddExtraCosts(used, params.path, seed != 0, noise, pl);
-    const std::vector<int> path = SearchPath(db, params.path, options.search, pl, pc.search_passes);
+    AddExtraCosts(used, path_params, seed != 0, noise, pl);
+    const std::vector<int> path = SearchPath(db, path_params, options.search, pl, pc.search_passes);
     std::vector<Placement> placements;
-    pc.path_cost = RecordChoices(db, seg, ph, p, pl, path, params.path, used, ex, placements);
+    pc.path_cost = RecordChoices(db, seg, ph, p, pl, path, path_params, used, ex, placements);
     const int64_t fade_limit = p + 1 < phrases.size() ? phrases[p + 1].begin : frames;
     // Lead-in and lead-out: each takes at most half of a pause between phrases, all of the
     // silence before the first phrase or after the last (of a part cut from a longer
@@ -500,6 +501,7 @@ std::string ExplanationToJson(const Explanation& ex) {
           {"dtotal", s.chosen.dtotal},
           {"tail_dist", s.chosen.tail_dist},
           {"style", s.chosen.style},
+          {"activity", s.chosen.activity},
           {"S", s.chosen.cost}}},
         {"transition_cost",
          {{"position", s.transition.position},
@@ -513,7 +515,7 @@ std::string ExplanationToJson(const Explanation& ex) {
   }
   json doc = {
       {"format", "headmotion-explanation"}, {"version", 1},         {"database", ex.database},
-      {"styles", ex.params.style.tags},
+      {"styles", ex.params.direction.styles},
       {"duration_s", ex.duration_s},        {"parameters", params}, {"warnings", ex.warnings},
       {"part_cuts_s", ex.part_cuts_s},      {"phrases", phrases},   {"segments", segments},
   };

@@ -295,8 +295,10 @@ TEST(Database, StoresStyleTagsAndReadsVersionTwoFilesWithoutThem) {
     size_t at = 0;
     while ((at = text.find("\"styles\"")) != std::string::npos) {
       const size_t end = text.find(']', at);
+      const size_t comma = text.rfind(',', at);  // JSON objects are written sorted: it is last.
       ASSERT_NE(end, std::string::npos);
-      text.erase(at, end + 2 - at);  // The field, its array and the comma.
+      ASSERT_NE(comma, std::string::npos);
+      text.erase(comma, end + 1 - comma);
     }
   };
   Result<Database> v2 = Load(Rewrite(*db, kTakesSection, drop_styles, 2));

@@ -64,11 +64,13 @@ int64_t RecordedRun(const database::Database& db, int64_t take, int64_t frame, i
 // database motion of idle_piece_s, low-passed (Gaussian, idle_sigma_s), scaled by
 // idle_amplitude and joined end to start. Deterministic for a seed; zeros when the database
 // has no stretch of motion to sway with or idle_amplitude is 0. `takes`: the takes to cut
-// pieces from (TakeSelection::StyledTakes); empty for every take.
+// pieces from (Direction::StyledTakes); empty for every take. `rate`: the pieces play at this
+// many times their recorded speed (DirectionParams::activity; the low pass then acts on the
+// played motion's time scale).
 class IdleSway {
  public:
   IdleSway(const database::Database& db, const JoinParams& params, uint64_t seed,
-           std::vector<int64_t> takes = {});
+           std::vector<int64_t> takes = {}, double rate = 1.0);
   void Next(Eigen::Vector3d& phi, Eigen::Vector3d& position);
   size_t memory_bytes() const;
 
@@ -77,6 +79,8 @@ class IdleSway {
   const database::Database* db_;
   JoinParams params_;
   std::vector<int64_t> takes_;
+  double rate_ = 1.0;
+  double position_ = 0.0;  // Fractional index into the piece when rate_ != 1.
   SplitMix64 rng_;
   double step_;
   int64_t piece_;
@@ -92,7 +96,7 @@ class IdleSway {
 // `frames` of IdleSway.
 MotionCurve IdleMotion(const database::Database& db, int64_t frames, double first_time_s,
                        const JoinParams& params, uint64_t seed,
-                       const std::vector<int64_t>& takes = {});
+                       const std::vector<int64_t>& takes = {}, double rate = 1.0);
 
 // Lays a phrase's placements (contiguous, in order) onto `curve`, which holds the motion
 // before them (idle or earlier phrases): each starts one frame of its own motion after the

@@ -25,7 +25,7 @@
 #include "headmotion/prosody/features.h"
 #include "headmotion/prosody/segmentation.h"
 #include "headmotion/synthesis/params.h"
-#include "headmotion/synthesis/style.h"
+#include "headmotion/synthesis/direction.h"
 
 namespace headmotion::synthesis {
 
@@ -58,8 +58,8 @@ struct PhraseMatch {
 struct PhraseIndex {
   std::vector<int64_t> phrases;                   // Database phrase indices.
   std::vector<prosody::PhraseFeatures> features;  // Normalised, one per entry.
-  // With a restricting `styles`, only the phrases of the styled takes.
-  static PhraseIndex Build(const database::Database& db, const TakeSelection* styles = nullptr);
+  // With a restricting `direction` (a style without a weight), only the phrases of the styled takes.
+  static PhraseIndex Build(const database::Database& db, const Direction* direction = nullptr);
 };
 
 // Stage 1: the `params.phrases` nearest phrases (all when 0 or more than exist) that have at
@@ -81,18 +81,19 @@ struct Candidate {
   double ldist = 0.0;      // Relative pitch-segment length difference.
   double dtotal = 0.0;     // c * pdist + (1 - c) * ldist.
   double tail_dist = 0.0;  // |tail_db - tail_in| / input segment length.
-  double style = 0.0;      // TakeSelection::CostOf its take (0 without --style-weight).
-  double cost = 0.0;       // S = dtotal + tail_weight * tail_dist + style.
+  double style = 0.0;      // Direction::StyleCostOf its take (0 without --style-weight).
+  double activity = 0.0;   // Direction::ActivityCostOf the segment (0 at activity 1).
+  double cost = 0.0;       // S = dtotal + tail_weight * tail_dist + style + activity.
 };
 
 // Stage 2 for every segment of input phrase `phrase`: per segment the `params.match.candidates`
 // lowest-cost candidates, lowest first, ties by segment index. Every list is non-empty when
-// `near` holds a phrase with a usable segment (of a take `styles` allows). `styles`: the
-// takes of params.style (SelectTakes); null for every take at no extra cost.
+// `near` holds a phrase with a usable segment (of a take `direction` allows). `direction`:
+// params.direction prepared (PrepareDirection); null for every take at no extra cost.
 std::vector<std::vector<Candidate>> MatchSegments(const database::Database& db,
                                                   const InputAnalysis& input, size_t phrase,
                                                   const std::vector<PhraseMatch>& near,
                                                   const SynthesisParams& params,
-                                                  const TakeSelection* styles = nullptr);
+                                                  const Direction* direction = nullptr);
 
 }  // namespace headmotion::synthesis

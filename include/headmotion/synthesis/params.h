@@ -103,17 +103,24 @@ struct OutputParams {
   uint64_t seed = 0;        // 0: the best path; other values: a variant (PathParams::variation).
 };
 
-// Which takes the motion is drawn from (synth --style, --style-weight). A take has a style
-// when it is its speaker or one of its manifest style tags (database::StylesOf).
-struct StyleParams {
+// Directing the motion (synth --style, --style-weight, --activity). A take has a style when
+// it is its speaker or one of its manifest style tags (database::StylesOf).
+struct DirectionParams {
   // Empty: every take, as without styles. Otherwise the takes with any of these styles; each
   // must be a style of some take of the database (the synthesis fails, listing them).
-  std::vector<std::string> tags;
+  std::vector<std::string> styles;
   // 0: only those takes (stage 1, stage 2 and the idle sway). > 0: every take, but a stage-2
   // candidate from a take without the style pays this much more segment cost (a weight of 1
   // is about a semitone of RMS contour difference), and the idle sway comes from the styled
   // takes.
-  double weight = 0.0;
+  double style_weight = 0.0;
+  // How often and how quickly the head moves, independently of output.intensity (which scales
+  // the amplitude): below 1 calmer, above 1 busier. A candidate segment pays
+  // -activity_weight * ln(activity) * z more, z its recorded motion's standardised log mean
+  // angular speed; the consecutive bonus is divided by the activity (a calm head stays in one
+  // recording longer); the idle sway plays at activity times its recorded speed.
+  double activity = 1.0;
+  double activity_weight = 1.0;
 };
 
 struct SynthesisParams {
@@ -121,7 +128,8 @@ struct SynthesisParams {
   PathParams path;
   JoinParams join;
   OutputParams output;
-  StyleParams style;  // The tags are not numbers: VisitSynthesisParams visits the weight only.
+  // The style tags are not numbers: VisitSynthesisParams visits the rest.
+  DirectionParams direction;
 
   // Every field within its ParamInfo range; the error names the field.
   Status Validate() const;
@@ -174,7 +182,10 @@ void VisitSynthesisParams(Params& params, Visit&& visit) {
   visit(ParamInfo{.name = "join.idle_amplitude"}, j.idle_amplitude);
   visit(ParamInfo{.name = "join.idle_blend_s", .unit = "s"}, j.idle_blend_s);
   visit(ParamInfo{.name = "join.idle_piece_s", .unit = "s", .min = 0.1}, j.idle_piece_s);
-  visit(ParamInfo{.name = "style.weight"}, params.style.weight);
+  auto& d = params.direction;
+  visit(ParamInfo{.name = "direction.style_weight"}, d.style_weight);
+  visit(ParamInfo{.name = "direction.activity", .min = 0.1, .max = 10}, d.activity);
+  visit(ParamInfo{.name = "direction.activity_weight"}, d.activity_weight);
   auto& o = params.output;
   visit(ParamInfo{.name = "output.fps", .unit = "Hz", .min = 1, .max = 1000, .tunable = false},
         o.fps);

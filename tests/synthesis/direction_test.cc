@@ -1,6 +1,6 @@
-// Styles (synthesis/style.h): which takes the motion comes from, in the batch and the
+// Styles (synthesis/direction.h): which takes the motion comes from, in the batch and the
 // streaming synthesiser, on the synthetic database and on the default database's speakers.
-#include "headmotion/synthesis/style.h"
+#include "headmotion/synthesis/direction.h"
 
 #include <gtest/gtest.h>
 
@@ -26,32 +26,32 @@ std::set<std::string> SpeakersOf(const database::Database& db, const Explanation
   return out;
 }
 
-TEST(SelectTakes, MarksTheTakesWithAnyOfTheTags) {
+TEST(PrepareDirection, MarksTheTakesWithAnyOfTheTags) {
   const database::Database& db = SyntheticDb();  // alpha: speaker-0, beta: speaker-1.
-  Result<TakeSelection> none = SelectTakes(db, {});
+  Result<Direction> none = PrepareDirection(db, {});
   ASSERT_TRUE(none.ok());
   EXPECT_FALSE(none->active());
   EXPECT_TRUE(none->allows(3));
-  EXPECT_EQ(none->CostOf(3), 0.0);
+  EXPECT_EQ(none->StyleCostOf(3), 0.0);
   EXPECT_TRUE(none->StyledTakes().empty());
-  Result<TakeSelection> beta = SelectTakes(db, {.tags = {"speaker-1"}, .weight = 0.0});
+  Result<Direction> beta = PrepareDirection(db, {.styles = {"speaker-1"}, .style_weight = 0.0});
   ASSERT_TRUE(beta.ok()) << beta.error().ToString();
   EXPECT_TRUE(beta->restricts());
   EXPECT_EQ(beta->StyledTakes(), (std::vector<int64_t>{2, 3}));  // beta and its mirror.
   EXPECT_FALSE(beta->allows(0));
-  Result<TakeSelection> prefer = SelectTakes(db, {.tags = {"speaker-1"}, .weight = 2.5});
+  Result<Direction> prefer = PrepareDirection(db, {.styles = {"speaker-1"}, .style_weight = 2.5});
   ASSERT_TRUE(prefer.ok());
   EXPECT_FALSE(prefer->restricts());
   EXPECT_TRUE(prefer->allows(0));
-  EXPECT_EQ(prefer->CostOf(0), 2.5);
-  EXPECT_EQ(prefer->CostOf(2), 0.0);
-  Result<TakeSelection> both = SelectTakes(db, {.tags = {"speaker-1", "speaker-0"}});
+  EXPECT_EQ(prefer->StyleCostOf(0), 2.5);
+  EXPECT_EQ(prefer->StyleCostOf(2), 0.0);
+  Result<Direction> both = PrepareDirection(db, {.styles = {"speaker-1", "speaker-0"}});
   ASSERT_TRUE(both.ok());
   EXPECT_EQ(both->StyledTakes().size(), 4u);
 }
 
-TEST(SelectTakes, AnUnknownTagListsTheDatabasesStyles) {
-  Result<TakeSelection> r = SelectTakes(SyntheticDb(), {.tags = {"speaker-1", "angry"}});
+TEST(PrepareDirection, AnUnknownTagListsTheDatabasesStyles) {
+  Result<Direction> r = PrepareDirection(SyntheticDb(), {.styles = {"speaker-1", "angry"}});
   ASSERT_FALSE(r.ok());
   const std::string text = r.error().ToString();
   EXPECT_NE(text.find("'angry'"), std::string::npos) << text;
@@ -59,7 +59,7 @@ TEST(SelectTakes, AnUnknownTagListsTheDatabasesStyles) {
   EXPECT_NE(text.find("--style"), std::string::npos) << text;
   // Synthesis refuses it too, before any work.
   SynthesisParams params;
-  params.style.tags = {"angry"};
+  params.direction.styles = {"angry"};
   EXPECT_FALSE(Synthesize(SelfInput(6.0, 3), SyntheticDb(), params).ok());
 }
 
@@ -68,7 +68,7 @@ TEST(StyleSynthesis, ARestrictingStyleUsesOnlyItsTakes) {
   const InputAnalysis in = SelfInput(20.0, 3);
   for (const char* speaker : {"speaker-0", "speaker-1"}) {
     SynthesisParams params;
-    params.style.tags = {speaker};
+    params.direction.styles = {speaker};
     for (uint64_t seed : {0, 7}) {
       params.output.seed = seed;
       Result<SynthesisResult> r = Synthesize(in, db, params);
@@ -91,7 +91,7 @@ TEST(StyleSynthesis, AWeightPrefersTheStyleMoreAsItGrows) {
   const InputAnalysis in = SelfInput(20.0, 0);  // Its exact match is alpha (speaker-0).
   auto styled_share = [&](double weight) {
     SynthesisParams params;
-    params.style = {.tags = {"speaker-1"}, .weight = weight};
+    params.direction = {.styles = {"speaker-1"}, .style_weight = weight};
     Result<SynthesisResult> r = Synthesize(in, db, params);
     HM_ASSERT(r.ok());
     double styled = 0.0;
@@ -114,7 +114,7 @@ TEST(StyleSynthesis, WithoutStylesTheMotionIsUnchangedAndPrefersNothing) {
   const InputAnalysis in = SelfInput(12.0, 3);
   SynthesisParams params;
   Result<SynthesisResult> plain = Synthesize(in, SyntheticDb(), params);
-  params.style.weight = 4.0;  // A weight without tags prefers nothing.
+  params.direction.style_weight = 4.0;  // A weight without tags prefers nothing.
   Result<SynthesisResult> weighted = Synthesize(in, SyntheticDb(), params);
   ASSERT_TRUE(plain.ok() && weighted.ok());
   ASSERT_EQ(plain->motion.size(), weighted->motion.size());
@@ -163,7 +163,7 @@ TEST_F(DefaultDatabaseStyles, EverySpeakerIsAStyleAndDrawsOnlyOnItsTakes) {
   for (const std::string speaker : {"beat-scott", "zeggs-actress", "styletalk-obama"}) {
     ASSERT_NE(std::find(styles.begin(), styles.end(), speaker), styles.end());
     SynthesisParams params;
-    params.style.tags = {speaker};
+    params.direction.styles = {speaker};
     Result<SynthesisResult> r = SynthesizeFile(wav, *db_, params);
     ASSERT_TRUE(r.ok()) << r.error().ToString();
     ASSERT_GT(r->explanation.segments.size(), 5u);
@@ -176,7 +176,7 @@ TEST_F(DefaultDatabaseStyles, TheStreamingSynthesiserKeepsToTheStyle) {
       audio::DecodeMono(testing::SharedPath("corpus/styletalk/feifeili_clip1.wav"));
   ASSERT_TRUE(speech.ok()) << speech.error().ToString();
   SynthesisParams params;
-  params.style.tags = {"zeggs-actress"};
+  params.direction.styles = {"zeggs-actress"};
   Result<StreamSynthesizer> s =
       StreamSynthesizer::Create(*db_, speech->sample_rate, params, LiveParams{});
   ASSERT_TRUE(s.ok()) << s.error().ToString();
@@ -191,7 +191,7 @@ TEST_F(DefaultDatabaseStyles, TheStreamingSynthesiserKeepsToTheStyle) {
     const int64_t take = db_->segment(static_cast<size_t>(c.chosen.segment)).take;
     EXPECT_EQ(db_->take(static_cast<size_t>(take)).speaker, "zeggs-actress") << c.take;
   }
-  params.style.tags = {"nobody"};
+  params.direction.styles = {"nobody"};
   EXPECT_FALSE(StreamSynthesizer::Create(*db_, speech->sample_rate, params, LiveParams{}).ok());
 }
 
