@@ -1,7 +1,9 @@
 // `headmotion eval MANIFEST [--holdout ID...] [--leave-one-out] [--db-manifest M] [--seeds N]
-//                  [--write-motion DIR] [--jobs N] -o REPORT_DIR`
+//                  [--write-motion DIR] [--jobs N] [--styles] -o REPORT_DIR`
 // Scores headmotion and the baselines against the recorded motion of held-out takes and
-// writes REPORT_DIR/report.json, report.md and figures (docs/evaluation.md).
+// writes REPORT_DIR/report.json, report.md and figures (docs/evaluation.md). With --styles it
+// measures instead whether synth --style SPEAKER moves like that speaker: REPORT_DIR/styles.json
+// and styles.md with the confusion table.
 #include <unistd.h>
 
 #include <cstdio>
@@ -13,6 +15,7 @@
 #include "command.h"
 #include "headmotion/core/text.h"
 #include "headmotion/evaluation/evaluate.h"
+#include "headmotion/evaluation/styles.h"
 
 namespace {
 
@@ -26,6 +29,7 @@ struct EvalArgs {
   std::vector<std::string> synthesis_params;
   double live_lookahead_s = synthesis::LiveParams{}.lookahead_s;
   bool quiet = false;
+  bool styles = false;
 };
 
 // The report folder is checked before the (long) evaluation runs.
@@ -42,13 +46,32 @@ Status PrepareFolder(const std::string& dir) {
   return Status::Ok();
 }
 
+int RunStyles(const EvalArgs& args, const evaluation::EvalParams& params,
+              const std::function<void(const evaluation::EvalProgress&)>& progress) {
+  Result<evaluation::StyleReport> report =
+      evaluation::RunStyleEvaluation(args.request, params, {}, progress);
+  if (!report) return cli::ReportError(report.error());
+  Status written = evaluation::WriteStyleReport(*report, args.output);
+  if (!written) return cli::ReportError(written.error());
+  if (!args.quiet) {
+    std::cout << "styles: " << report->runs.size() << " syntheses, "
+              << FormatDouble(100.0 * report->accuracy, 3)
+              << " % assigned to the requested speaker: "
+              << (std::filesystem::path(args.output) / "styles.md").string() << "\n";
+  }
+  return 0;
+}
+
 int Run(const EvalArgs& args) {
   namespace fs = std::filesystem;
   std::vector<FileUse> files = {{args.request.manifest, "the manifest", false}};
   if (!args.request.db_manifest.empty()) {
     files.push_back({args.request.db_manifest, "the --db-manifest", false});
   }
-  for (const char* name : {"report.json", "report.md"}) {
+  const std::vector<const char*> outputs =
+      args.styles ? std::vector<const char*>{"styles.json", "styles.md"}
+                  : std::vector<const char*>{"report.json", "report.md"};
+  for (const char* name : outputs) {
     files.push_back({(fs::path(args.output) / name).string(), "the report", true});
   }
   if (int refused = cli::CheckFiles(files)) return refused;
@@ -75,6 +98,7 @@ int Run(const EvalArgs& args) {
       std::fflush(stderr);
     };
   }
+  if (args.styles) return RunStyles(args, params, progress);
   Result<evaluation::EvalReport> report = evaluation::RunEvaluation(args.request, params, progress);
   if (!report) return cli::ReportError(report.error());
   Status written = evaluation::WriteReport(*report, args.output);
@@ -113,6 +137,9 @@ HM_REGISTER_COMMAND(eval, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   sub->add_option("-j,--jobs", args->jobs, "Threads over held-out takes (0 = one per core)")
       ->check(headmotion::cli::WholeNumber(0, 4096));
   sub->add_option("-o,--output", args->output, "Report folder")->required();
+  sub->add_flag("--styles", args->styles,
+                "Measure instead whether synth --style SPEAKER moves like that speaker "
+                "(REPORT_DIR/styles.json, styles.md)");
   sub->add_flag("-q,--quiet", args->quiet, "No progress and no summary line");
   return [args] { return Run(*args); };
 });

@@ -11,6 +11,7 @@
 
 #include "cli_args.h"
 #include "command.h"
+#include "direction_options.h"
 #include "export_options.h"
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
@@ -40,6 +41,7 @@ struct LiveArgs {
   std::string database;
   // --fps, --seed, --intensity; the translation follows --no-translation.
   synthesis::OutputParams params;
+  synthesis::DirectionParams direction;  // --style, --style-weight, --activity.
   ExportArgs export_args;
   bool quiet = false;
 };
@@ -126,6 +128,7 @@ int Run(const LiveArgs& args) {
 
   synthesis::SynthesisParams params;
   params.output = args.params;
+  params.direction = args.direction;
   params.output.translation = !args.export_args.no_translation;
   if (Status ok = params.Validate(); !ok) return ReportError(ok.error());
   synthesis::LiveParams live_params;
@@ -136,6 +139,7 @@ int Run(const LiveArgs& args) {
 
   Result<database::Database> db = database::Database::Open(db_path);
   if (!db) return ReportError(db.error());
+  if (int refused = CheckDirection(*db, args.direction)) return refused;
   Result<std::unique_ptr<LiveInput>> opened = OpenInput(args);
   if (!opened) return ReportError(opened.error());
   LiveInput& input = **opened;
@@ -270,6 +274,7 @@ CommandRunner SetUpLive(CLI::App& app) {
   sub->add_option("--intensity", args->params.intensity, "Scale the motion around the neutral pose")
       ->check(Number(0, 10))
       ->capture_default_str();
+  AddDirectionOptions(sub, &args->direction);
   AddExportOptions(sub, &args->export_args);
   sub->add_flag("-q,--quiet", args->quiet, "Print nothing but errors on stderr");
   sub->footer(

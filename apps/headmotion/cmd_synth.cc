@@ -1,7 +1,6 @@
 // `headmotion synth AUDIO... [-o OUT] [--db DB] [--fps F] [--seed S] [--variants K]
 //  [--intensity X] [--still] [--style TAG,...] [--style-weight W] [--activity X]
-//  [--no-translation]
-//  [--explain FILE.json] [--format EXT] [--jobs N]`
+//  [--no-translation] [--explain FILE.json] [--format EXT] [--jobs N]`
 // Speech in, head motion out. One input: OUT is the motion file (default <stem>.bvh). Several
 // inputs, a directory, or --variants > 1: OUT is a folder (default .) receiving
 // <stem>[-<k>].<format> per input and variant. Inputs are processed in parallel; a file that
@@ -21,13 +20,13 @@
 
 #include "cli_args.h"
 #include "command.h"
+#include "direction_options.h"
 #include "export_options.h"
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/parallel.h"
 #include "headmotion/core/text.h"
 #include "headmotion/database/database.h"
 #include "headmotion/motion/export.h"
-#include "headmotion/synthesis/direction.h"
 #include "headmotion/synthesis/synthesize.h"
 
 namespace {
@@ -43,7 +42,7 @@ struct SynthArgs {
   std::string format = "bvh";
   // --fps, --seed, --intensity, --still; the translation follows --no-translation.
   synthesis::OutputParams params;
-  synthesis::DirectionParams direction;  // --style, --style-weight.
+  synthesis::DirectionParams direction;  // --style, --style-weight, --activity.
   int variants = 1;
   cli::ExportArgs export_args;
   bool quiet = false;
@@ -148,9 +147,7 @@ int Run(const SynthArgs& args) {
   if (int refused = cli::CheckFiles(files)) return refused;
   Result<database::Database> db = database::Database::Open(db_path);
   if (!db) return cli::ReportError(db.error());
-  if (Result<synthesis::Direction> styled = synthesis::PrepareDirection(*db, args.direction); !styled) {
-    return cli::ReportError(styled.error());
-  }
+  if (int refused = cli::CheckDirection(*db, args.direction)) return refused;
   const bool batch = jobs->size() > 1;
   if (batch) {
     std::set<fs::path> folders;
@@ -286,20 +283,7 @@ HM_REGISTER_COMMAND(synth, [](CLI::App& app) -> headmotion::cli::CommandRunner {
       ->check(headmotion::cli::Number(0, 10))
       ->capture_default_str();
   sub->add_flag("--still", args->params.still, "Write a still head");
-  sub->add_option("--style", args->direction.styles,
-                  "Draw the motion from the takes with these styles (speakers or manifest style "
-                  "tags, comma-separated; db info lists them)")
-      ->delimiter(',');
-  sub->add_option("--style-weight", args->direction.style_weight,
-                  "With --style: prefer the styled takes, a candidate from another take paying "
-                  "this much segment cost, instead of using them only (0)")
-      ->check(headmotion::cli::Number(0, 1000))
-      ->capture_default_str();
-  sub->add_option("--activity", args->direction.activity,
-                  "How often and how quickly the head moves, independently of --intensity: "
-                  "below 1 calmer, above 1 busier")
-      ->check(headmotion::cli::Number(0.1, 10))
-      ->capture_default_str();
+  headmotion::cli::AddDirectionOptions(sub, &args->direction);
   headmotion::cli::AddExportOptions(sub, &args->export_args);
   sub->add_option("--explain", args->explain,
                   "Write the chosen path with every cost term (JSON; a folder in batch mode)");

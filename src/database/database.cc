@@ -198,7 +198,8 @@ Status Database::LoadBuild(const Sections& s) {
 // The take list and the array lengths it implies; keeps the views.
 Status Database::LoadTakes(const Sections& s) {
   const Checker check(archive_.path());
-  Result<std::vector<TakeInfo>> takes = ParseTakes(s.takes, archive_.path(), archive_.format_version());
+  Result<std::vector<TakeInfo>> takes =
+      ParseTakes(s.takes, archive_.path(), archive_.format_version());
   if (!takes) return takes.error();
   takes_ = std::move(*takes);
   const size_t take_count = takes_.size();
@@ -462,8 +463,8 @@ std::vector<std::string> StylesOf(const TakeInfo& take) {
 }
 
 bool HasStyle(const TakeInfo& take, std::string_view tag) {
-  return take.speaker == tag || std::find(take.styles.begin(), take.styles.end(), tag) !=
-                                    take.styles.end();
+  return take.speaker == tag ||
+         std::find(take.styles.begin(), take.styles.end(), tag) != take.styles.end();
 }
 
 std::vector<std::string> DatabaseStyles(const Database& db) {

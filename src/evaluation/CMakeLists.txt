@@ -1,5 +1,5 @@
 headmotion_module(NAME evaluation
-  SOURCES metrics.cc baselines.cc evaluate.cc report.cc
+  SOURCES metrics.cc baselines.cc evaluate.cc report.cc styles.cc
   PUBLIC_DEPS headmotion::synthesis headmotion::prosody headmotion::motion
   PRIVATE_DEPS headmotion::render nlohmann_json::nlohmann_json PkgConfig::CAIRO
   PRECOMPILE <Eigen/Geometry> <nlohmann/json.hpp>)

@@ -9,6 +9,7 @@
 #include <optional>
 #include <set>
 
+#include "evaluation/held_out.h"
 #include "headmotion/core/parallel.h"
 #include "headmotion/core/text.h"
 #include "headmotion/corpus/manifest.h"
@@ -20,7 +21,99 @@
 #include "headmotion/synthesis/synthesize.h"
 
 namespace headmotion::evaluation {
+
+namespace internal {
+
+bool Related(const corpus::Take& held, const corpus::Take& candidate) {
+  return candidate.id == held.id || candidate.id == held.duplicate_of ||
+         candidate.duplicate_of == held.id ||
+         (!held.duplicate_of.empty() && candidate.duplicate_of == held.duplicate_of) ||
+         candidate.audio_path == held.audio_path || candidate.motion_path == held.motion_path;
+}
+
+Result<AngleSeries> EvalAngles(const motion::HeadTrack& track, double start_s, double fps,
+                               int64_t frames) {
+  Result<motion::HeadTrack> sampled = motion::SampleTimeline(track, start_s, fps, frames);
+  if (!sampled) return sampled.error();
+  return AnglesOf(*sampled);
+}
+
+int64_t TimelineFrames(const database::AnalyzedTake& take, double fps) {
+  const pitch::FrameGrid& grid = take.pitch.grid;
+  if (grid.count < 2) return 0;
+  return static_cast<int64_t>(
+             std::floor(static_cast<double>(grid.count - 1) * grid.step_s * fps + 1e-9)) +
+         1;
+}
+
+std::vector<const database::AnalyzedTake*> HeldOutCorpus::TrainingFor(size_t h) const {
+  std::vector<const database::AnalyzedTake*> training;
+  for (size_t i = 0; i < db_count; ++i) {
+    if (!Related(*held[h], *refs[i].take)) training.push_back(&analysed[i]);
+  }
+  return training;
+}
+
+Result<HeldOutCorpus> PrepareHeldOut(const EvalRequest& request, const EvalParams& params,
+                                     const std::function<void(const EvalProgress&)>& progress) {
+  HeldOutCorpus c;
+  Result<corpus::Manifest> manifest = corpus::ReadManifest(request.manifest);
+  if (!manifest) return manifest.error();
+  c.manifest = std::make_unique<corpus::Manifest>(std::move(*manifest));
+  if (!request.db_manifest.empty() && request.db_manifest != request.manifest) {
+    Result<corpus::Manifest> m = corpus::ReadManifest(request.db_manifest);
+    if (!m) return m.error();
+    c.db_manifest = std::make_unique<corpus::Manifest>(std::move(*m));
+  }
+  const corpus::Manifest* db_manifest = c.db_manifest ? c.db_manifest.get() : c.manifest.get();
+  if (request.leave_one_out) c.held = c.manifest->PrimaryTakes();
+  for (const std::string& id : request.holdout) {
+    const corpus::Take* t = c.manifest->Find(id);
+    if (t == nullptr) {
+      return MakeError(ErrorCode::kNotFound, c.manifest->path, "--holdout",
+                       "no take with id '" + id + "'");
+    }
+    if (std::find(c.held.begin(), c.held.end(), t) == c.held.end()) c.held.push_back(t);
+  }
+  if (c.held.empty()) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "no held-out take: give --holdout or --leave-one-out");
+  }
+  // Every take to analyse, once: the database manifest's primary takes and the held-out ones.
+  for (const corpus::Take* t : db_manifest->PrimaryTakes()) c.refs.push_back({db_manifest, t});
+  c.db_count = c.refs.size();
+  for (const corpus::Take* t : c.held) {
+    size_t found = c.refs.size();
+    for (size_t i = 0; i < c.refs.size(); ++i) {
+      if (c.refs[i].manifest == c.manifest.get() && c.refs[i].take == t) found = i;
+    }
+    if (found == c.refs.size()) c.refs.push_back({c.manifest.get(), t});
+    c.held_ref.push_back(found);
+  }
+  std::vector<std::optional<Result<database::AnalyzedTake>>> analysed(c.refs.size());
+  size_t done = 0;
+  ParallelFor(
+      c.refs.size(), params.jobs,
+      [&](size_t i) {
+        analysed[i] = database::AnalyzeTake(*c.refs[i].manifest, *c.refs[i].take, params.build);
+      },
+      [&](size_t i) {
+        ++done;
+        if (progress) progress({"analyse", done, c.refs.size(), c.refs[i].take->id});
+      });
+  for (auto& a : analysed) {
+    if (!a->ok()) return a->error();
+    c.analysed.push_back(std::move(a->value()));
+  }
+  return c;
+}
+
+}  // namespace internal
+
 namespace {
+
+using internal::EvalAngles;
+using internal::TimelineFrames;
 
 enum System : size_t {
   kReal,
@@ -303,34 +396,6 @@ MetricValue Aggregate(const std::vector<double>& values) {
   }
   if (finite.empty()) return {kNaN, kNaN};
   return {Mean(finite), SampleStd(finite)};
-}
-
-struct TakeRef {
-  const corpus::Manifest* manifest = nullptr;
-  const corpus::Take* take = nullptr;
-};
-
-// True when `candidate` (a database take) must stay out of a database that evaluates `held`.
-bool Related(const corpus::Take& held, const corpus::Take& candidate) {
-  return candidate.id == held.id || candidate.id == held.duplicate_of ||
-         candidate.duplicate_of == held.id ||
-         (!held.duplicate_of.empty() && candidate.duplicate_of == held.duplicate_of) ||
-         candidate.audio_path == held.audio_path || candidate.motion_path == held.motion_path;
-}
-
-Result<AngleSeries> EvalAngles(const motion::HeadTrack& track, double start_s, double fps,
-                               int64_t frames) {
-  Result<motion::HeadTrack> sampled = motion::SampleTimeline(track, start_s, fps, frames);
-  if (!sampled) return sampled.error();
-  return AnglesOf(*sampled);
-}
-
-int64_t TimelineFrames(const database::AnalyzedTake& take, double fps) {
-  const pitch::FrameGrid& grid = take.pitch.grid;
-  if (grid.count < 2) return 0;
-  return static_cast<int64_t>(
-             std::floor(static_cast<double>(grid.count - 1) * grid.step_s * fps + 1e-9)) +
-         1;
 }
 
 uint64_t SeedOf(const std::string& take_id, size_t system, int seed) {
@@ -644,70 +709,16 @@ Result<EvalReport> RunEvaluation(const EvalRequest& request, const EvalParams& p
   }
   HM_RETURN_IF_ERROR(params.synthesis.Validate());
   HM_RETURN_IF_ERROR(params.build.Validate());
-  Result<corpus::Manifest> manifest = corpus::ReadManifest(request.manifest);
-  if (!manifest) return manifest.error();
-  std::optional<corpus::Manifest> db_manifest_storage;
-  const corpus::Manifest* db_manifest = &*manifest;
-  if (!request.db_manifest.empty() && request.db_manifest != request.manifest) {
-    Result<corpus::Manifest> m = corpus::ReadManifest(request.db_manifest);
-    if (!m) return m.error();
-    db_manifest_storage = std::move(*m);
-    db_manifest = &*db_manifest_storage;
-  }
-  // Held-out takes.
-  std::vector<const corpus::Take*> held;
-  if (request.leave_one_out) held = manifest->PrimaryTakes();
-  for (const std::string& id : request.holdout) {
-    const corpus::Take* t = manifest->Find(id);
-    if (t == nullptr) {
-      return MakeError(ErrorCode::kNotFound, manifest->path, "--holdout",
-                       "no take with id '" + id + "'");
-    }
-    if (std::find(held.begin(), held.end(), t) == held.end()) held.push_back(t);
-  }
-  if (held.empty()) {
-    return MakeError(ErrorCode::kInvalidArgument,
-                     "no held-out take: give --holdout or --leave-one-out");
-  }
-  // Every take to analyse, once: the database manifest's primary takes and the held-out ones.
-  std::vector<TakeRef> refs;
-  for (const corpus::Take* t : db_manifest->PrimaryTakes()) refs.push_back({db_manifest, t});
-  std::vector<size_t> held_ref;
-  for (const corpus::Take* t : held) {
-    size_t found = refs.size();
-    for (size_t i = 0; i < refs.size(); ++i) {
-      if (refs[i].manifest == &*manifest && refs[i].take == t) found = i;
-    }
-    if (found == refs.size()) refs.push_back({&*manifest, t});
-    held_ref.push_back(found);
-  }
-  const size_t db_count = db_manifest->PrimaryTakes().size();
-  std::vector<std::optional<Result<database::AnalyzedTake>>> analysed(refs.size());
-  size_t done = 0;
-  ParallelFor(
-      refs.size(), params.jobs,
-      [&](size_t i) {
-        analysed[i] = database::AnalyzeTake(*refs[i].manifest, *refs[i].take, params.build);
-      },
-      [&](size_t i) {
-        ++done;
-        if (progress) progress({"analyse", done, refs.size(), refs[i].take->id});
-      });
-  for (auto& a : analysed) {
-    if (!a->ok()) return a->error();
-  }
+  Result<internal::HeldOutCorpus> c = internal::PrepareHeldOut(request, params, progress);
+  if (!c) return c.error();
+  const std::vector<const corpus::Take*>& held = c->held;
   // Evaluation per held-out take.
   std::vector<std::optional<Result<TakeEvaluation>>> results(held.size());
-  done = 0;
+  size_t done = 0;
   ParallelFor(
       held.size(), params.jobs,
       [&](size_t h) {
-        std::vector<const database::AnalyzedTake*> training;
-        for (size_t i = 0; i < db_count; ++i) {
-          if (!Related(*held[h], *refs[i].take)) training.push_back(&analysed[i]->value());
-        }
-        results[h] =
-            EvaluateTake(*held[h], analysed[held_ref[h]]->value(), training, request, params);
+        results[h] = EvaluateTake(*held[h], c->HeldAnalysis(h), c->TrainingFor(h), request, params);
       },
       [&](size_t h) {
         ++done;

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "evaluation/held_out.h"
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 #include "headmotion/evaluation/evaluate.h"
@@ -334,13 +335,22 @@ std::string ReportToMarkdown(const EvalReport& report) {
   return md.str();
 }
 
-Status WriteReport(const EvalReport& report, const std::string& dir) {
+namespace internal {
+
+Status CreateReportFolder(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir)) {
     return MakeError(ErrorCode::kIo, dir, "",
                      "cannot create the report folder: " + (ec ? ec.message() : "not a folder"));
   }
+  return Status::Ok();
+}
+
+}  // namespace internal
+
+Status WriteReport(const EvalReport& report, const std::string& dir) {
+  HM_RETURN_IF_ERROR(internal::CreateReportFolder(dir));
   const std::filesystem::path base(dir);
   HM_RETURN_IF_ERROR(WriteFileAtomic((base / "report.json").string(), ReportToJson(report)));
   for (const TakeEvaluation& t : report.takes) {

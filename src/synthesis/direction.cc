@@ -101,7 +101,8 @@ Result<Direction> PrepareDirection(const database::Database& db, const Direction
 
 PathParams DirectedPath(const PathParams& path, const DirectionParams& direction) {
   PathParams out = path;
-  if (direction.activity != 1.0) out.consecutive_bonus = path.consecutive_bonus / direction.activity;
+  if (direction.activity != 1.0)
+    out.consecutive_bonus = path.consecutive_bonus / direction.activity;
   return out;
 }
 

@@ -211,8 +211,8 @@ size_t IdleSway::memory_bytes() const {
 }
 
 MotionCurve IdleMotion(const database::Database& db, int64_t frames, double first_time_s,
-                       const JoinParams& params, uint64_t seed,
-                       const std::vector<int64_t>& takes, double rate) {
+                       const JoinParams& params, uint64_t seed, const std::vector<int64_t>& takes,
+                       double rate) {
   MotionCurve curve;
   curve.step_s = db.build().params.pitch.time_step_s;
   curve.first_time_s = first_time_s;

@@ -247,8 +247,7 @@ Result<Prepared> Prepare(const database::Database& db, const SynthesisParams& pa
 
 MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database& db,
                             const SynthesisParams& params, const Prepared& prepared,
-                            const SynthesisOptions& options, Continuation* carry,
-                            Explanation& ex) {
+                            const SynthesisOptions& options, Continuation* carry, Explanation& ex) {
   const prosody::Segmentation& seg = input.segmentation;
   const int64_t frames = seg.pitch().size();
   const double step = seg.step_s();
@@ -514,10 +513,16 @@ std::string ExplanationToJson(const Explanation& ex) {
     });
   }
   json doc = {
-      {"format", "headmotion-explanation"}, {"version", 1},         {"database", ex.database},
+      {"format", "headmotion-explanation"},
+      {"version", 1},
+      {"database", ex.database},
       {"styles", ex.params.direction.styles},
-      {"duration_s", ex.duration_s},        {"parameters", params}, {"warnings", ex.warnings},
-      {"part_cuts_s", ex.part_cuts_s},      {"phrases", phrases},   {"segments", segments},
+      {"duration_s", ex.duration_s},
+      {"parameters", params},
+      {"warnings", ex.warnings},
+      {"part_cuts_s", ex.part_cuts_s},
+      {"phrases", phrases},
+      {"segments", segments},
   };
   return doc.dump(2) + "\n";
 }

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <set>
@@ -77,9 +78,9 @@ TEST(StyleSynthesis, ARestrictingStyleUsesOnlyItsTakes) {
       EXPECT_EQ(SpeakersOf(db, r->explanation), std::set<std::string>{speaker});
       for (const PhraseChoice& pc : r->explanation.phrases) {
         for (const PhraseMatch& m : pc.nearest) {
-          EXPECT_EQ(db.take(static_cast<size_t>(db.phrase(static_cast<size_t>(m.phrase)).take))
-                        .speaker,
-                    speaker);
+          EXPECT_EQ(
+              db.take(static_cast<size_t>(db.phrase(static_cast<size_t>(m.phrase)).take)).speaker,
+              speaker);
         }
       }
     }
@@ -96,8 +97,8 @@ TEST(StyleSynthesis, AWeightPrefersTheStyleMoreAsItGrows) {
     HM_ASSERT(r.ok());
     double styled = 0.0;
     for (const SegmentChoice& s : r->explanation.segments) {
-      const bool is_styled = db.take(static_cast<size_t>(db.FindTake(s.take))).speaker ==
-                             "speaker-1";
+      const bool is_styled =
+          db.take(static_cast<size_t>(db.FindTake(s.take))).speaker == "speaker-1";
       styled += is_styled ? 1.0 : 0.0;
       EXPECT_EQ(s.chosen.style, is_styled ? 0.0 : weight);
     }
@@ -134,10 +135,110 @@ TEST(StyleSynthesis, IdleSwayComesFromTheGivenTakes) {
   double differs = 0.0;
   for (int64_t i = 0; i < all.size(); ++i) {
     ASSERT_EQ(all.phi[static_cast<size_t>(i)], same.phi[static_cast<size_t>(i)]);
-    differs = std::max(differs, (all.phi[static_cast<size_t>(i)] - beta.phi[static_cast<size_t>(i)])
-                                    .norm());
+    differs = std::max(differs,
+                       (all.phi[static_cast<size_t>(i)] - beta.phi[static_cast<size_t>(i)]).norm());
   }
   EXPECT_GT(differs, 1e-3);
+}
+
+// --- Activity ------------------------------------------------------------------------------
+
+// Mean recorded speed of the chosen segments.
+double ChosenSpeed(const std::vector<double>& speeds, const Explanation& ex) {
+  double sum = 0.0;
+  for (const SegmentChoice& s : ex.segments) sum += speeds[static_cast<size_t>(s.chosen.segment)];
+  return sum / static_cast<double>(ex.segments.size());
+}
+
+// Mean frame-to-frame rotation of a curve (rad).
+double MeanStep(const MotionCurve& c) {
+  double sum = 0.0;
+  for (size_t i = 1; i < c.phi.size(); ++i) sum += (c.phi[i] - c.phi[i - 1]).norm();
+  return sum / static_cast<double>(c.phi.size() - 1);
+}
+
+TEST(Activity, SegmentSpeedsAreTheRecordedMeanAngularSpeed) {
+  const database::Database& db = SyntheticDb();
+  const std::vector<double> speeds = SegmentSpeeds(db);
+  ASSERT_EQ(speeds.size(), db.segment_count());
+  for (size_t s = 0; s < db.segment_count(); s += 7) {
+    const database::SegmentRecord seg = db.segment(s);
+    if (!seg.usable()) {
+      EXPECT_EQ(speeds[s], 0.0);
+      continue;
+    }
+    // The first and last frames bound the mean speed from below.
+    const auto t = static_cast<size_t>(seg.take);
+    const double chord =
+        db.pose(t, seg.end - 1).rotation.angularDistance(db.pose(t, seg.begin).rotation);
+    const double span = static_cast<double>(seg.length() - 1) / db.frame_rate_hz();
+    EXPECT_GE(speeds[s] + 1e-6, chord / span) << s;
+    EXPECT_GT(speeds[s], 0.0);
+  }
+}
+
+TEST(Activity, CostsFavourBusySegmentsAboveOneAndCalmOnesBelow) {
+  const database::Database& db = SyntheticDb();
+  const std::vector<double> speeds = SegmentSpeeds(db);
+  Result<Direction> neutral = PrepareDirection(db, {});
+  ASSERT_TRUE(neutral.ok());
+  EXPECT_TRUE(neutral->activity_cost.empty());
+  EXPECT_FALSE(neutral->biases());
+  for (double x : {0.25, 4.0}) {
+    Result<Direction> d = PrepareDirection(db, {.activity = x});
+    ASSERT_TRUE(d.ok());
+    ASSERT_EQ(d->activity_cost.size(), db.segment_count());
+    for (size_t a = 0; a < speeds.size(); a += 5) {
+      for (size_t b = a + 1; b < speeds.size(); b += 11) {
+        if (!db.segment(a).usable() || !db.segment(b).usable() || speeds[a] == speeds[b]) continue;
+        const bool a_busier = speeds[a] > speeds[b];
+        const bool a_cheaper =
+            d->ActivityCostOf(static_cast<int64_t>(a)) < d->ActivityCostOf(static_cast<int64_t>(b));
+        EXPECT_EQ(a_cheaper, x > 1.0 ? a_busier : !a_busier) << a << " " << b;
+      }
+    }
+  }
+  PathParams path;
+  EXPECT_EQ(DirectedPath(path, {.activity = 2.0}).consecutive_bonus, path.consecutive_bonus / 2);
+  EXPECT_EQ(DirectedPath(path, {}).consecutive_bonus, path.consecutive_bonus);
+}
+
+TEST(Activity, ChosenSegmentsGetBusierAsItGrows) {
+  const database::Database& db = SyntheticDb();
+  const std::vector<double> speeds = SegmentSpeeds(db);
+  const InputAnalysis in = SelfInput(20.0, 3);
+  std::vector<double> chosen;
+  for (double x : {0.25, 1.0, 4.0}) {
+    SynthesisParams params;
+    params.direction.activity = x;
+    Result<SynthesisResult> r = Synthesize(in, db, params);
+    ASSERT_TRUE(r.ok()) << r.error().ToString();
+    chosen.push_back(ChosenSpeed(speeds, r->explanation));
+    double activity_terms = 0.0;
+    for (const SegmentChoice& s : r->explanation.segments) {
+      activity_terms += std::abs(s.chosen.activity);
+    }
+    if (x == 1.0) {
+      EXPECT_EQ(activity_terms, 0.0);
+    } else {
+      EXPECT_GT(activity_terms, 0.0);
+    }
+  }
+  EXPECT_LT(chosen[0], chosen[1]);
+  EXPECT_LT(chosen[1], chosen[2]);
+}
+
+TEST(Activity, IdleSwayPlaysAtTheRate) {
+  const database::Database& db = SyntheticDb();
+  JoinParams join;
+  join.idle_amplitude = 1.0;
+  const MotionCurve normal = IdleMotion(db, 3000, 0.0, join, 5);
+  const MotionCurve one = IdleMotion(db, 3000, 0.0, join, 5, {}, 1.0);
+  const MotionCurve slow = IdleMotion(db, 3000, 0.0, join, 5, {}, 0.5);
+  const MotionCurve fast = IdleMotion(db, 3000, 0.0, join, 5, {}, 2.0);
+  for (size_t i = 0; i < normal.phi.size(); ++i) ASSERT_EQ(normal.phi[i], one.phi[i]);
+  EXPECT_LT(MeanStep(slow), 0.75 * MeanStep(normal));
+  EXPECT_GT(MeanStep(fast), 1.4 * MeanStep(normal));
 }
 
 // --- The default database's speakers -------------------------------------------------------

@@ -31,9 +31,7 @@ struct Direction {
   bool active() const { return !styled.empty(); }
   // Only the styled takes may be used (a style without --style-weight).
   bool restricts() const { return active() && style_weight == 0.0; }
-  bool allows(int64_t take) const {
-    return !restricts() || styled[static_cast<size_t>(take)] != 0;
-  }
+  bool allows(int64_t take) const { return !restricts() || styled[static_cast<size_t>(take)] != 0; }
   // The extra segment cost of a candidate from `take` (0 for a styled take, or no style).
   double StyleCostOf(int64_t take) const {
     return active() && styled[static_cast<size_t>(take)] == 0 ? style_weight : 0.0;

@@ -24,8 +24,8 @@
 #include "headmotion/pitch/tracker.h"
 #include "headmotion/prosody/features.h"
 #include "headmotion/prosody/segmentation.h"
-#include "headmotion/synthesis/params.h"
 #include "headmotion/synthesis/direction.h"
+#include "headmotion/synthesis/params.h"
 
 namespace headmotion::synthesis {
 
@@ -58,7 +58,8 @@ struct PhraseMatch {
 struct PhraseIndex {
   std::vector<int64_t> phrases;                   // Database phrase indices.
   std::vector<prosody::PhraseFeatures> features;  // Normalised, one per entry.
-  // With a restricting `direction` (a style without a weight), only the phrases of the styled takes.
+  // With a restricting `direction` (a style without a weight), only the phrases of the styled
+  // takes.
   static PhraseIndex Build(const database::Database& db, const Direction* direction = nullptr);
 };
 
