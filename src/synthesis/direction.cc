@@ -1,7 +1,10 @@
 #include "headmotion/synthesis/direction.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+
+#include "synthesis/rotation.h"
 
 namespace headmotion::synthesis {
 
@@ -34,6 +37,23 @@ std::vector<double> SegmentSpeeds(const database::Database& db) {
 
 namespace {
 
+// RMS rotation from the take's neutral pose of every usable segment (rad); 0 for the others.
+std::vector<double> SegmentAmplitudes(const database::Database& db) {
+  std::vector<double> out(db.segment_count(), 0.0);
+  for (size_t s = 0; s < db.segment_count(); ++s) {
+    const database::SegmentRecord seg = db.segment(s);
+    if (!seg.usable()) continue;
+    const auto t = static_cast<size_t>(seg.take);
+    const Eigen::Quaterniond neutral = db.take(t).neutral.rotation.cast<double>();
+    double sum = 0.0;
+    for (int64_t f = seg.begin; f < seg.end; ++f) {
+      sum += RelativeTo(db.pose(t, f).rotation.cast<double>(), neutral).squaredNorm();
+    }
+    out[s] = std::sqrt(sum / static_cast<double>(seg.length()));
+  }
+  return out;
+}
+
 // -weight * ln(activity) * z per segment, z the standardised log speed over the usable ones.
 std::vector<double> ActivityCosts(const database::Database& db, const DirectionParams& params) {
   const std::vector<double> speeds = SegmentSpeeds(db);
@@ -62,14 +82,9 @@ std::vector<double> ActivityCosts(const database::Database& db, const DirectionP
   return costs;
 }
 
-}  // namespace
-
-Result<Direction> PrepareDirection(const database::Database& db, const DirectionParams& params) {
-  Direction direction;
-  direction.style_weight = params.style_weight;
-  direction.activity = params.activity;
-  if (params.activity != 1.0) direction.activity_cost = ActivityCosts(db, params);
-  if (params.styles.empty()) return direction;
+// Marks the takes with any of params.styles; fails on a style no take has.
+Status MarkStyledTakes(const database::Database& db, const DirectionParams& params,
+                       Direction& direction) {
   direction.styled.assign(db.take_count(), 0);
   for (const std::string& tag : params.styles) {
     bool found = false;
@@ -96,13 +111,46 @@ Result<Direction> PrepareDirection(const database::Database& db, const Direction
     return MakeError(ErrorCode::kData, db.path(), "--style",
                      "the takes with the requested styles have no segment with complete motion");
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<Direction> PrepareDirection(const database::Database& db, const DirectionParams& params) {
+  Direction direction;
+  direction.style_weight = params.style_weight;
+  direction.activity = params.activity;
+  if (params.activity != 1.0) {
+    direction.activity_cost = ActivityCosts(db, params);
+    direction.segment_amplitude = SegmentAmplitudes(db);
+  }
+  if (!params.styles.empty()) HM_RETURN_IF_ERROR(MarkStyledTakes(db, params, direction));
   return direction;
+}
+
+double AmplitudeGain(const Direction& direction,
+                     const std::vector<std::pair<int64_t, int64_t>>& chosen,
+                     const std::vector<std::pair<int64_t, int64_t>>& reference) {
+  if (direction.segment_amplitude.empty()) return 1.0;
+  auto mean = [&](const std::vector<std::pair<int64_t, int64_t>>& segments) {
+    double sum = 0.0, frames = 0.0;
+    for (const auto& [segment, length] : segments) {
+      sum +=
+          direction.segment_amplitude[static_cast<size_t>(segment)] * static_cast<double>(length);
+      frames += static_cast<double>(length);
+    }
+    return frames > 0.0 ? sum / frames : 0.0;
+  };
+  const double a = mean(chosen), r = mean(reference);
+  if (!(a > 0.0) || !(r > 0.0)) return 1.0;
+  return std::clamp(r / a, 0.25, 4.0);
 }
 
 PathParams DirectedPath(const PathParams& path, const DirectionParams& direction) {
   PathParams out = path;
-  if (direction.activity != 1.0)
+  if (direction.activity != 1.0) {
     out.consecutive_bonus = path.consecutive_bonus / direction.activity;
+  }
   return out;
 }
 

@@ -229,7 +229,32 @@ struct Prepared {
   std::optional<PhraseIndex> own_index;
   const PhraseIndex* caller_index = nullptr;
   const PhraseIndex& index() const { return own_index ? *own_index : *caller_index; }
+  // The direction without its activity (styles kept): the reference of the amplitude gain.
+  Direction calm_free;
+  bool gains_amplitude() const { return !direction.segment_amplitude.empty(); }
 };
+
+// The segments (and their frames) the path would choose at activity 1 for one phrase, without
+// repeat penalties or variant noise.
+void AddUndirectedChoice(const database::Database& db, const InputAnalysis& input, size_t p,
+                         const std::vector<PhraseMatch>& near, const SynthesisParams& params,
+                         const Prepared& prepared, SearchMode search,
+                         std::vector<std::pair<int64_t, int64_t>>& out) {
+  PhraseLattice ref;
+  ref.candidates = MatchSegments(db, input, p, near, params, &prepared.calm_free);
+  const prosody::Segmentation& seg = input.segmentation;
+  const prosody::Phrase& ph = seg.phrases()[p];
+  if (!PrepareLattice(db, seg, ph, ref)) return;
+  ref.extra.assign(ref.candidates.size(), {});
+  for (size_t k = 0; k < ref.candidates.size(); ++k)
+    ref.extra[k].assign(ref.candidates[k].size(), 0.0);
+  int passes = 0;
+  const std::vector<int> path = SearchPath(db, params.path, search, ref, passes);
+  for (size_t k = 0; k < path.size(); ++k) {
+    const prosody::Segment& in = seg.segments()[static_cast<size_t>(ph.first_segment) + k];
+    out.emplace_back(ref.candidates[k][static_cast<size_t>(path[k])].segment, in.length());
+  }
+}
 
 Result<Prepared> Prepare(const database::Database& db, const SynthesisParams& params,
                          const SynthesisOptions& options) {
@@ -237,6 +262,8 @@ Result<Prepared> Prepare(const database::Database& db, const SynthesisParams& pa
   if (!direction) return direction.error();
   Prepared out;
   out.direction = std::move(*direction);
+  out.calm_free = out.direction;
+  out.calm_free.activity_cost.clear();
   if (options.index != nullptr && !out.direction.restricts()) {
     out.caller_index = options.index;
   } else {
@@ -266,6 +293,8 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
   const auto& phrases = seg.phrases();
   const PhraseIndex& index = prepared.index();
   const PathParams path_params = DirectedPath(params.path, params.direction);
+  // Segments and frames of the choice and of the choice at activity 1, for AmplitudeGain.
+  std::vector<std::pair<int64_t, int64_t>> chosen, undirected;
   for (size_t p = 0; p < phrases.size(); ++p) {
     const prosody::Phrase& ph = phrases[p];
     PhraseChoice pc;
@@ -280,6 +309,9 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
                             " s: no database segment with motion to match; idle motion there");
       ex.phrases.push_back(std::move(pc));
       continue;
+    }
+    if (prepared.gains_amplitude()) {
+      AddUndirectedChoice(db, input, p, pc.nearest, params, prepared, options.search, undirected);
     }
     AddExtraCosts(used, path_params, seed != 0, noise, pl);
     const std::vector<int> path = SearchPath(db, path_params, options.search, pl, pc.search_passes);
@@ -298,9 +330,20 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
                                    : (part_after ? (frames - ph.end) / 2 : frames - ph.end);
     AddLeads(db, params.join, step, room_before, room_after, placements, pc);
     ex.phrases.push_back(std::move(pc));
+    for (const Placement& placed : placements) {
+      if (placed.segment >= 0) chosen.emplace_back(placed.segment, placed.end - placed.begin);
+    }
     PlacePhrase(db, placements, params.join, fade_limit, curve, &seams);
   }
   SmoothSeams(seams, params.join, curve);
+  // A busier or calmer choice moves further or less far too; the activity leaves the amplitude
+  // to output.intensity.
+  const double gain =
+      prepared.gains_amplitude() ? AmplitudeGain(prepared.direction, chosen, undirected) : 1.0;
+  if (gain != 1.0) {
+    for (Eigen::Vector3d& v : curve.phi) v *= gain;
+    for (Eigen::Vector3d& v : curve.position) v *= gain;
+  }
   // Whatever the part begins with, it starts one frame on from where the previous ended.
   if (continues) ContinueFrom(*carry, params.join.idle_blend_s / step, curve);
   if (carry != nullptr && frames > 0) PassOn(curve, *carry);

@@ -143,6 +143,12 @@ TEST(StyleSynthesis, IdleSwayComesFromTheGivenTakes) {
 
 // --- Activity ------------------------------------------------------------------------------
 
+DirectionParams WithActivity(double x) {
+  DirectionParams d;
+  d.activity = x;
+  return d;
+}
+
 // Mean recorded speed of the chosen segments.
 double ChosenSpeed(const std::vector<double>& speeds, const Explanation& ex) {
   double sum = 0.0;
@@ -185,7 +191,7 @@ TEST(Activity, CostsFavourBusySegmentsAboveOneAndCalmOnesBelow) {
   EXPECT_TRUE(neutral->activity_cost.empty());
   EXPECT_FALSE(neutral->biases());
   for (double x : {0.25, 4.0}) {
-    Result<Direction> d = PrepareDirection(db, {.activity = x});
+    Result<Direction> d = PrepareDirection(db, WithActivity(x));
     ASSERT_TRUE(d.ok());
     ASSERT_EQ(d->activity_cost.size(), db.segment_count());
     for (size_t a = 0; a < speeds.size(); a += 5) {
@@ -199,7 +205,7 @@ TEST(Activity, CostsFavourBusySegmentsAboveOneAndCalmOnesBelow) {
     }
   }
   PathParams path;
-  EXPECT_EQ(DirectedPath(path, {.activity = 2.0}).consecutive_bonus, path.consecutive_bonus / 2);
+  EXPECT_EQ(DirectedPath(path, WithActivity(2.0)).consecutive_bonus, path.consecutive_bonus / 2);
   EXPECT_EQ(DirectedPath(path, {}).consecutive_bonus, path.consecutive_bonus);
 }
 

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "headmotion/core/result.h"
@@ -27,6 +28,11 @@ struct Direction {
   // log mean angular speed (DirectionParams). Empty at activity 1.
   std::vector<double> activity_cost;
   double activity = 1.0;  // DirectionParams::activity.
+  // At an activity other than 1: per segment the RMS rotation (rad) of its recorded motion
+  // from its take's neutral pose. Busy segments also move further; the synthesis scales its
+  // motion by the amplitude of the segments activity 1 would choose over that of the chosen
+  // ones (AmplitudeGain), so that the activity leaves the amplitude to output.intensity.
+  std::vector<double> segment_amplitude;
 
   bool active() const { return !styled.empty(); }
   // Only the styled takes may be used (a style without --style-weight).
@@ -52,6 +58,13 @@ Result<Direction> PrepareDirection(const database::Database& db, const Direction
 // Mean angular speed (rad/s) of every database segment's recorded motion; 0 for one that is
 // not usable. What the activity prefers or avoids.
 std::vector<double> SegmentSpeeds(const database::Database& db);
+
+// The length-weighted mean segment_amplitude of `reference` (the segments the path chooses at
+// activity 1, each with its length in frames) over that of `chosen`, within [0.25, 4]; 1 at
+// activity 1 or when either is empty.
+double AmplitudeGain(const Direction& direction,
+                     const std::vector<std::pair<int64_t, int64_t>>& chosen,
+                     const std::vector<std::pair<int64_t, int64_t>>& reference);
 
 // `path` with the consecutive bonus scaled by 1 / activity: a calm head stays in one
 // recording longer, a busy one switches more often.
