@@ -219,9 +219,6 @@ void PassOn(const MotionCurve& curve, Continuation& carry) {
   ++carry.part;
 }
 
-// The method on one input: the joined motion on the input's 120 Hz timeline, and `ex` filled
-// with every choice. With `carry`, the motion continues from the previous part's last frame
-// and `carry` is updated for the next part.
 // What every part of one synthesis shares: the direction and stage 1's index (the caller's,
 // unless a style restricts the phrases).
 struct Prepared {
@@ -246,8 +243,9 @@ void AddUndirectedChoice(const database::Database& db, const InputAnalysis& inpu
   const prosody::Phrase& ph = seg.phrases()[p];
   if (!PrepareLattice(db, seg, ph, ref)) return;
   ref.extra.assign(ref.candidates.size(), {});
-  for (size_t k = 0; k < ref.candidates.size(); ++k)
+  for (size_t k = 0; k < ref.candidates.size(); ++k) {
     ref.extra[k].assign(ref.candidates[k].size(), 0.0);
+  }
   int passes = 0;
   const std::vector<int> path = SearchPath(db, params.path, search, ref, passes);
   for (size_t k = 0; k < path.size(); ++k) {
@@ -272,6 +270,9 @@ Result<Prepared> Prepare(const database::Database& db, const SynthesisParams& pa
   return out;
 }
 
+// The method on one input: the joined motion on the input's 120 Hz timeline, and `ex` filled
+// with every choice. With `carry`, the motion continues from the previous part's last frame
+// and `carry` is updated for the next part.
 MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database& db,
                             const SynthesisParams& params, const Prepared& prepared,
                             const SynthesisOptions& options, Continuation* carry, Explanation& ex) {
