@@ -1,5 +1,6 @@
 // `headmotion synth AUDIO... [-o OUT] [--db DB] [--fps F] [--seed S] [--variants K]
-//  [--intensity X] [--still] [--no-translation] [--explain FILE.json] [--format EXT] [--jobs N]`
+//  [--intensity X] [--still] [--style TAG,...] [--style-weight W] [--activity X]
+//  [--no-translation] [--explain FILE.json] [--format EXT] [--jobs N]`
 // Speech in, head motion out. One input: OUT is the motion file (default <stem>.bvh). Several
 // inputs, a directory, or --variants > 1: OUT is a folder (default .) receiving
 // <stem>[-<k>].<format> per input and variant. Inputs are processed in parallel; a file that
@@ -19,6 +20,7 @@
 
 #include "cli_args.h"
 #include "command.h"
+#include "direction_options.h"
 #include "export_options.h"
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/parallel.h"
@@ -40,6 +42,7 @@ struct SynthArgs {
   std::string format = "bvh";
   // --fps, --seed, --intensity, --still; the translation follows --no-translation.
   synthesis::OutputParams params;
+  synthesis::DirectionParams direction;  // --style, --style-weight, --activity.
   int variants = 1;
   cli::ExportArgs export_args;
   bool quiet = false;
@@ -144,6 +147,7 @@ int Run(const SynthArgs& args) {
   if (int refused = cli::CheckFiles(files)) return refused;
   Result<database::Database> db = database::Database::Open(db_path);
   if (!db) return cli::ReportError(db.error());
+  if (int refused = cli::CheckDirection(*db, args.direction)) return refused;
   const bool batch = jobs->size() > 1;
   if (batch) {
     std::set<fs::path> folders;
@@ -168,6 +172,7 @@ int Run(const SynthArgs& args) {
 
   synthesis::SynthesisParams params;
   params.output = args.params;
+  params.direction = args.direction;
   params.output.translation = !args.export_args.no_translation;
   Result<motion::ExportOptions> export_options = cli::ToExportOptions(args.export_args);
   if (!export_options) return cli::ReportError(export_options.error());
@@ -278,6 +283,7 @@ HM_REGISTER_COMMAND(synth, [](CLI::App& app) -> headmotion::cli::CommandRunner {
       ->check(headmotion::cli::Number(0, 10))
       ->capture_default_str();
   sub->add_flag("--still", args->params.still, "Write a still head");
+  headmotion::cli::AddDirectionOptions(sub, &args->direction);
   headmotion::cli::AddExportOptions(sub, &args->export_args);
   sub->add_option("--explain", args->explain,
                   "Write the chosen path with every cost term (JSON; a folder in batch mode)");

@@ -219,18 +219,70 @@ void PassOn(const MotionCurve& curve, Continuation& carry) {
   ++carry.part;
 }
 
+// What every part of one synthesis shares: the direction and stage 1's index (the caller's,
+// unless a style restricts the phrases).
+struct Prepared {
+  Direction direction;
+  std::optional<PhraseIndex> own_index;
+  const PhraseIndex* caller_index = nullptr;
+  const PhraseIndex& index() const { return own_index ? *own_index : *caller_index; }
+  // The direction without its activity (styles kept): the reference of the amplitude gain.
+  Direction calm_free;
+  bool gains_amplitude() const { return !direction.segment_amplitude.empty(); }
+};
+
+// The segments (and their frames) the path would choose at activity 1 for one phrase, without
+// repeat penalties or variant noise.
+void AddUndirectedChoice(const database::Database& db, const InputAnalysis& input, size_t p,
+                         const std::vector<PhraseMatch>& near, const SynthesisParams& params,
+                         const Prepared& prepared, SearchMode search,
+                         std::vector<std::pair<int64_t, int64_t>>& out) {
+  PhraseLattice ref;
+  ref.candidates = MatchSegments(db, input, p, near, params, &prepared.calm_free);
+  const prosody::Segmentation& seg = input.segmentation;
+  const prosody::Phrase& ph = seg.phrases()[p];
+  if (!PrepareLattice(db, seg, ph, ref)) return;
+  ref.extra.assign(ref.candidates.size(), {});
+  for (size_t k = 0; k < ref.candidates.size(); ++k) {
+    ref.extra[k].assign(ref.candidates[k].size(), 0.0);
+  }
+  int passes = 0;
+  const std::vector<int> path = SearchPath(db, params.path, search, ref, passes);
+  for (size_t k = 0; k < path.size(); ++k) {
+    const prosody::Segment& in = seg.segments()[static_cast<size_t>(ph.first_segment) + k];
+    out.emplace_back(ref.candidates[k][static_cast<size_t>(path[k])].segment, in.length());
+  }
+}
+
+Result<Prepared> Prepare(const database::Database& db, const SynthesisParams& params,
+                         const SynthesisOptions& options) {
+  Result<Direction> direction = PrepareDirection(db, params.direction);
+  if (!direction) return direction.error();
+  Prepared out;
+  out.direction = std::move(*direction);
+  out.calm_free = out.direction;
+  out.calm_free.activity_cost.clear();
+  if (options.index != nullptr && !out.direction.restricts()) {
+    out.caller_index = options.index;
+  } else {
+    out.own_index = PhraseIndex::Build(db, &out.direction);
+  }
+  return out;
+}
+
 // The method on one input: the joined motion on the input's 120 Hz timeline, and `ex` filled
 // with every choice. With `carry`, the motion continues from the previous part's last frame
 // and `carry` is updated for the next part.
 MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database& db,
-                            const SynthesisParams& params, const SynthesisOptions& options,
-                            Continuation* carry, Explanation& ex) {
+                            const SynthesisParams& params, const Prepared& prepared,
+                            const SynthesisOptions& options, Continuation* carry, Explanation& ex) {
   const prosody::Segmentation& seg = input.segmentation;
   const int64_t frames = seg.pitch().size();
   const double step = seg.step_s();
   const uint64_t seed =
       carry != nullptr ? PartSeed(params.output.seed, carry->part) : params.output.seed;
-  MotionCurve curve = IdleMotion(db, frames, seg.pitch().grid().first_time_s, params.join, seed);
+  MotionCurve curve = IdleMotion(db, frames, seg.pitch().grid().first_time_s, params.join, seed,
+                                 prepared.direction.StyledTakes(), prepared.direction.activity);
   const bool continues = carry != nullptr && carry->part > 0 && frames > 0;
   // Continue from the previous part (cut in a pause): the idle sway too, so that a lead-in
   // starts from the continued motion.
@@ -240,9 +292,10 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
   std::unordered_map<int64_t, double>& used = carry != nullptr ? carry->used : own_used;
   std::vector<int64_t> seams;
   const auto& phrases = seg.phrases();
-  std::optional<PhraseIndex> own_index;
-  if (options.index == nullptr && !phrases.empty()) own_index = PhraseIndex::Build(db);
-  const PhraseIndex& index = options.index != nullptr ? *options.index : *own_index;
+  const PhraseIndex& index = prepared.index();
+  const PathParams path_params = DirectedPath(params.path, params.direction);
+  // Segments and frames of the choice and of the choice at activity 1, for AmplitudeGain.
+  std::vector<std::pair<int64_t, int64_t>> chosen, undirected;
   for (size_t p = 0; p < phrases.size(); ++p) {
     const prosody::Phrase& ph = phrases[p];
     PhraseChoice pc;
@@ -251,17 +304,20 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
     pc.end_s = seg.pitch().time_s(ph.end - 1) + step;
     pc.nearest = NearestPhrases(index, input.phrase_features[p], params.match);
     PhraseLattice pl;
-    pl.candidates = MatchSegments(db, input, p, pc.nearest, params);
+    pl.candidates = MatchSegments(db, input, p, pc.nearest, params, &prepared.direction);
     if (!PrepareLattice(db, seg, ph, pl)) {
       ex.warnings.push_back("phrase at " + FormatDouble(pc.begin_s, 4) +
                             " s: no database segment with motion to match; idle motion there");
       ex.phrases.push_back(std::move(pc));
       continue;
     }
-    AddExtraCosts(used, params.path, seed != 0, noise, pl);
-    const std::vector<int> path = SearchPath(db, params.path, options.search, pl, pc.search_passes);
+    if (prepared.gains_amplitude()) {
+      AddUndirectedChoice(db, input, p, pc.nearest, params, prepared, options.search, undirected);
+    }
+    AddExtraCosts(used, path_params, seed != 0, noise, pl);
+    const std::vector<int> path = SearchPath(db, path_params, options.search, pl, pc.search_passes);
     std::vector<Placement> placements;
-    pc.path_cost = RecordChoices(db, seg, ph, p, pl, path, params.path, used, ex, placements);
+    pc.path_cost = RecordChoices(db, seg, ph, p, pl, path, path_params, used, ex, placements);
     const int64_t fade_limit = p + 1 < phrases.size() ? phrases[p + 1].begin : frames;
     // Lead-in and lead-out: each takes at most half of a pause between phrases, all of the
     // silence before the first phrase or after the last (of a part cut from a longer
@@ -275,9 +331,20 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
                                    : (part_after ? (frames - ph.end) / 2 : frames - ph.end);
     AddLeads(db, params.join, step, room_before, room_after, placements, pc);
     ex.phrases.push_back(std::move(pc));
+    for (const Placement& placed : placements) {
+      if (placed.segment >= 0) chosen.emplace_back(placed.segment, placed.end - placed.begin);
+    }
     PlacePhrase(db, placements, params.join, fade_limit, curve, &seams);
   }
   SmoothSeams(seams, params.join, curve);
+  // A busier or calmer choice moves further or less far too; the activity leaves the amplitude
+  // to output.intensity.
+  const double gain =
+      prepared.gains_amplitude() ? AmplitudeGain(prepared.direction, chosen, undirected) : 1.0;
+  if (gain != 1.0) {
+    for (Eigen::Vector3d& v : curve.phi) v *= gain;
+    for (Eigen::Vector3d& v : curve.position) v *= gain;
+  }
   // Whatever the part begins with, it starts one frame on from where the previous ended.
   if (continues) ContinueFrom(*carry, params.join.idle_blend_s / step, curve);
   if (carry != nullptr && frames > 0) PassOn(curve, *carry);
@@ -295,7 +362,9 @@ Result<SynthesisResult> Synthesize(const InputAnalysis& input, const database::D
   ex.params = params;
   ex.duration_s = input.duration_s;
   if (input.segmentation.segments().empty()) ex.warnings.push_back(kNoSpeechWarning);
-  const MotionCurve curve = SynthesizeCurve(input, db, params, options, nullptr, ex);
+  Result<Prepared> prepared = Prepare(db, params, options);
+  if (!prepared) return prepared.error();
+  const MotionCurve curve = SynthesizeCurve(input, db, params, *prepared, options, nullptr, ex);
   result.motion = ToOutput(curve, input.duration_s, params.output);
   return result;
 }
@@ -366,12 +435,8 @@ Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
   all.database = db.path();
   all.params = params;
   all.duration_s = duration_s;
-  std::optional<PhraseIndex> own_index;
-  SynthesisOptions opts = options;
-  if (opts.index == nullptr) {
-    own_index = PhraseIndex::Build(db);
-    opts.index = &*own_index;
-  }
+  Result<Prepared> prepared = Prepare(db, params, options);
+  if (!prepared) return prepared.error();
   const int64_t nominal = std::max<int64_t>(1, std::llround(parts.part_s / step));
   const int64_t search = std::llround(parts.search_s / step);
   std::vector<pitch::PitchFrame> pending;  // pending[0] is grid frame `base`.
@@ -399,7 +464,7 @@ Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
     if (!input) return input.error().InFile(audio_path);
     Explanation ex;
     carry.last = last;
-    const MotionCurve curve = SynthesizeCurve(*input, db, params, opts, &carry, ex);
+    const MotionCurve curve = SynthesizeCurve(*input, db, params, *prepared, options, &carry, ex);
     voiced = voiced || !input->segmentation.segments().empty();
     // This part's output frames: those before the boundary between its last pitch frame and
     // the next part's first.
@@ -478,6 +543,8 @@ std::string ExplanationToJson(const Explanation& ex) {
           {"ldist", s.chosen.ldist},
           {"dtotal", s.chosen.dtotal},
           {"tail_dist", s.chosen.tail_dist},
+          {"style", s.chosen.style},
+          {"activity", s.chosen.activity},
           {"S", s.chosen.cost}}},
         {"transition_cost",
          {{"position", s.transition.position},
@@ -490,9 +557,16 @@ std::string ExplanationToJson(const Explanation& ex) {
     });
   }
   json doc = {
-      {"format", "headmotion-explanation"}, {"version", 1},         {"database", ex.database},
-      {"duration_s", ex.duration_s},        {"parameters", params}, {"warnings", ex.warnings},
-      {"part_cuts_s", ex.part_cuts_s},      {"phrases", phrases},   {"segments", segments},
+      {"format", "headmotion-explanation"},
+      {"version", 1},
+      {"database", ex.database},
+      {"styles", ex.params.direction.styles},
+      {"duration_s", ex.duration_s},
+      {"parameters", params},
+      {"warnings", ex.warnings},
+      {"part_cuts_s", ex.part_cuts_s},
+      {"phrases", phrases},
+      {"segments", segments},
   };
   return doc.dump(2) + "\n";
 }
