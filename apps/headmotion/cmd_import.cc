@@ -7,8 +7,8 @@
 
 #include "cli_args.h"
 #include "command.h"
-#include "headmotion/core/atomic_file.h"
 #include "export_options.h"
+#include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 #include "headmotion/corpus/manifest.h"
 #include "headmotion/motion/export.h"
@@ -69,10 +69,16 @@ int Run(const ImportArgs& args) {
     if (!by_extension) return ReportError(by_extension.error());
     format = *by_extension;
   }
-  if (int refused = CheckFiles({{args.motion.input, "the input", false},
-                                 {args.output, "the output (-o)", true}})) {
-    return refused;
+  if (export_options->target_rig) {
+    Result<motion::RetargetSetup> setup = motion::CheckRigOutput(*export_options, format);
+    if (!setup) return ReportError(setup.error());
   }
+  std::vector<FileUse> files = {{args.motion.input, "the input", false},
+                                {args.output, "the output (-o)", true}};
+  if (!args.output_options.target_rig.empty()) {
+    files.push_back({args.output_options.target_rig, "the target rig (--target-rig)", false});
+  }
+  if (int refused = CheckFiles(files)) return refused;
   if (args.take.empty()) {
     if (Status ok = CheckWritable(args.output); !ok) return ReportError(ok.error());
     if (Status ok = RefuseManifestWithoutTake(args.motion.input); !ok) {
@@ -91,9 +97,9 @@ int Run(const ImportArgs& args) {
     std::cout << "imported " << track->size() << " frames (" << FormatDouble(track->fps, 6)
               << " fps, " << FormatDouble(track->duration_s(), 6) << " s) of " << track->info.format
               << " head motion, head " << EscapeForTerminal(track->info.head) << " relative to "
-              << EscapeForTerminal(track->info.reference) << " -> " << EscapeForTerminal(args.output)
-              << " ("
-              << motion::OutputFormatName(format) << ")\n";
+              << EscapeForTerminal(track->info.reference) << " -> "
+              << EscapeForTerminal(args.output) << " (" << motion::OutputFormatName(format)
+              << ")\n";
   }
   return 0;
 }

@@ -118,6 +118,9 @@ int Run(const LiveArgs& args) {
   std::vector<FileUse> files = {{db_path, "the database", false}};
   if (!args.mic && args.input != "-") files.push_back({args.input, "the audio input", false});
   if (!args.output.empty()) files.push_back({args.output, "the motion output (-o)", true});
+  if (!args.export_args.target_rig.empty()) {
+    files.push_back({args.export_args.target_rig, "the target rig (--target-rig)", false});
+  }
   AddSenderOutputs(urls, files);
   if (int refused = CheckFiles(files)) return refused;
   if (!args.output.empty()) {
@@ -133,6 +136,15 @@ int Run(const LiveArgs& args) {
   if (Status ok = live_params.Validate(); !ok) return ReportError(ok.error());
   Result<motion::ExportOptions> export_options = ToExportOptions(args.export_args);
   if (!export_options) return ReportError(export_options.error());
+  if (export_options->target_rig) {
+    if (args.output.empty()) {
+      return ReportError(MakeError(ErrorCode::kInvalidArgument, "", "--target-rig",
+                                   "applies to the motion file (-o OUT), which is not written"));
+    }
+    if (Status ok = CheckMotionOutput(args.output, *export_options); !ok) {
+      return ReportError(ok.error());
+    }
+  }
 
   Result<database::Database> db = database::Database::Open(db_path);
   if (!db) return ReportError(db.error());

@@ -124,8 +124,10 @@ int Run(const SynthArgs& args) {
   // The output format is checked before any work.
   Result<std::vector<Job>> jobs = PlanJobs(args);
   if (!jobs) return cli::ReportError(jobs.error());
+  Result<motion::ExportOptions> export_options = cli::ToExportOptions(args.export_args);
+  if (!export_options) return cli::ReportError(export_options.error());
   for (const Job& j : *jobs) {
-    Status ok = cli::CheckMotionOutput(j.output);
+    Status ok = cli::CheckMotionOutput(j.output, *export_options);
     if (!ok) return cli::ReportError(ok.error());
   }
   std::string db_path = args.database;
@@ -136,6 +138,9 @@ int Run(const SynthArgs& args) {
   }
   // No output may be an input or another output (before the database is even opened).
   std::vector<FileUse> files = {{db_path, "the database", false}};
+  if (!args.export_args.target_rig.empty()) {
+    files.push_back({args.export_args.target_rig, "the target rig (--target-rig)", false});
+  }
   for (const Job& j : *jobs) files.push_back({j.audio, "the audio input", false});
   for (const Job& j : *jobs) {
     files.push_back({j.output, "the motion output", true});
@@ -169,8 +174,6 @@ int Run(const SynthArgs& args) {
   synthesis::SynthesisParams params;
   params.output = args.params;
   params.output.translation = !args.export_args.no_translation;
-  Result<motion::ExportOptions> export_options = cli::ToExportOptions(args.export_args);
-  if (!export_options) return cli::ReportError(export_options.error());
   if (Status valid = params.Validate(); !valid) return cli::ReportError(valid.error());
 
   // Stage 1's index depends on the database only: built once here rather than once per input.
@@ -273,8 +276,7 @@ HM_REGISTER_COMMAND(synth, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   sub->add_option("--variants", args->variants, "Write this many variants (seeds S, S+1, ...)")
       ->check(headmotion::cli::WholeNumber(1, 1000))
       ->capture_default_str();
-  sub->add_option("--intensity", args->params.intensity,
-                  "Scale the motion around the neutral pose")
+  sub->add_option("--intensity", args->params.intensity, "Scale the motion around the neutral pose")
       ->check(headmotion::cli::Number(0, 10))
       ->capture_default_str();
   sub->add_flag("--still", args->params.still, "Write a still head");

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <memory>
 #include <string>
 
 #include "headmotion/core/result.h"
@@ -15,14 +16,31 @@ struct ExportArgs {
   motion::ExportOptions options;
   bool no_translation = false;
   std::string rotation_order = motion::RotationOrderName(motion::ExportOptions{}.rotation_order);
+  // --target-rig FILE and --neck-share F; with a rig, --joint and --parent (when given) name
+  // its head and neck bones.
+  std::string target_rig;
+  double neck_share = 0.0;
+  CLI::Option* joint = nullptr;
+  CLI::Option* parent = nullptr;
 };
 
-// Adds --no-translation, --joint, --parent, --rotation-order to `command`.
+// The rig of --target-rig (read once), with --joint / --parent / --neck-share as retarget
+// options; null rig without --target-rig.
+struct TargetRigArgs {
+  std::string path;
+  double neck_share = 0.0;
+  std::string head, neck;
+};
+Result<std::shared_ptr<const motion::Rig>> ReadTargetRig(const TargetRigArgs& args,
+                                                         motion::RetargetOptions* retarget);
+
+// Adds --no-translation, --joint, --parent, --rotation-order, --target-rig, --neck-share.
 void AddExportOptions(CLI::App* command, ExportArgs* args);
 
 Result<motion::ExportOptions> ToExportOptions(const ExportArgs& args);
 
-// Fails when the extension names no supported format.
-Status CheckMotionOutput(const std::string& path);
+// Fails when the extension names no supported format, or one the target rig (if any) is not
+// written in.
+Status CheckMotionOutput(const std::string& path, const motion::ExportOptions& options = {});
 
 }  // namespace headmotion::cli

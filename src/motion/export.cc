@@ -10,9 +10,9 @@
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 #include "headmotion/motion/formats/gltf/gltf.h"
-#include "headmotion/motion/frame_rate.h"
 #include "headmotion/motion/formats/head_track_csv/head_track_csv.h"
 #include "headmotion/motion/formats/motion_json/motion_json.h"
+#include "headmotion/motion/frame_rate.h"
 
 namespace headmotion::motion {
 namespace {
@@ -112,10 +112,25 @@ Result<OutputFormat> OutputFormatFromPath(const std::string& path) {
 
 bool IsTextFormat(OutputFormat format) { return format != OutputFormat::kGlb; }
 
+Result<RetargetSetup> CheckRigOutput(const ExportOptions& options, OutputFormat format) {
+  const Rig& rig = *options.target_rig;
+  const bool gltf = format == OutputFormat::kGltf || format == OutputFormat::kGlb;
+  if (rig.format == RigFormat::kBvh ? format != OutputFormat::kBvh : !gltf) {
+    return MakeError(
+        ErrorCode::kInvalidArgument, rig.file_name, "",
+        std::string("motion on a ") +
+            (rig.format == RigFormat::kBvh ? "BVH target rig is written as .bvh"
+                                           : "glTF target rig is written as .gltf or .glb") +
+            ", not ." + OutputFormatName(format));
+  }
+  return ResolveRetarget(rig, options.retarget);
+}
+
 Status ValidateExportOptions(const ExportOptions& options) {
   HM_RETURN_IF_ERROR(CheckName(options.joint_name, "joint_name"));
   HM_RETURN_IF_ERROR(CheckName(options.parent_name, "parent_name"));
   HM_RETURN_IF_ERROR(CheckName(options.animation_name, "animation_name"));
+  HM_RETURN_IF_ERROR(ValidateRetargetOptions(options.retarget));
   if (ToLower(options.joint_name) == ToLower(options.parent_name)) {
     return MakeError(ErrorCode::kInvalidArgument, "", "option parent_name",
                      "the head joint and its parent need different names");
@@ -145,6 +160,19 @@ Result<std::string> FormatHeadTrack(const HeadTrack& track, OutputFormat format,
   HM_RETURN_IF_ERROR(ValidateExportOptions(options));
   // What is written must read back: the readers refuse implausible rates (frame_rate.h).
   HM_RETURN_IF_ERROR(CheckFrameRate(track.fps, ErrorCode::kInvalidArgument, "", "fps"));
+  if (options.target_rig) {
+    Result<RetargetSetup> setup = CheckRigOutput(options, format);
+    if (!setup) return setup.error();
+    if (format == OutputFormat::kBvh) {
+      Result<BvhFile> bvh = RigMotionToBvh(track, *options.target_rig, *setup, options);
+      if (!bvh) return bvh.error();
+      BvhWriteOptions write;
+      write.decimals = options.bvh_decimals;
+      return FormatBvh(*bvh, write);
+    }
+    return FormatGltfRigMotion(track, *options.target_rig, *setup, options,
+                               format == OutputFormat::kGlb);
+  }
   switch (format) {
     case OutputFormat::kCsv: {
       if (options.translation || !track.has_translation()) return FormatHeadTrackCsv(track);

@@ -1,11 +1,12 @@
 // HeadTrackWriter: a head track written part by part (export.h).
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/motion/export.h"
-#include "headmotion/motion/frame_rate.h"
 #include "headmotion/motion/formats/head_track_csv/head_track_csv.h"
+#include "headmotion/motion/frame_rate.h"
 
 namespace headmotion::motion {
 
@@ -20,6 +21,7 @@ struct HeadTrackWriter::State {
   bool streamed = false;  // CSV and BVH; the other formats gather into `gathered`.
   AtomicFile file;
   HeadTrack gathered;
+  std::optional<RetargetSetup> rig;  // With options.target_rig.
 };
 
 HeadTrackWriter::HeadTrackWriter() : state_(std::make_unique<State>()) {}
@@ -40,6 +42,12 @@ Result<std::unique_ptr<HeadTrackWriter>> HeadTrackWriter::Open(const std::string
                      std::string("only CSV is written to standard output in parts, not .") +
                          OutputFormatName(format));
   }
+  std::optional<RetargetSetup> rig;
+  if (options.target_rig) {
+    Result<RetargetSetup> setup = CheckRigOutput(options, format);
+    if (!setup) return setup.error();
+    rig = *setup;
+  }
   std::unique_ptr<HeadTrackWriter> w(new HeadTrackWriter());
   State& s = *w->state_;
   s.path = path;
@@ -48,6 +56,7 @@ Result<std::unique_ptr<HeadTrackWriter>> HeadTrackWriter::Open(const std::string
   s.frames = frames;
   s.fps = fps;
   s.translation = translation && options.translation;
+  s.rig = rig;
   s.streamed = format == OutputFormat::kCsv || format == OutputFormat::kBvh;
   // Opened now so that an unwritable path fails before any work.
   HM_RETURN_IF_ERROR(s.file.Open(path, /*binary=*/!IsTextFormat(format)));
@@ -94,7 +103,8 @@ Status HeadTrackWriter::Append(const HeadTrack& part) {
   } else {
     // Euler angles are unwrapped within a part; a head never turns near 180 degrees, where
     // parts would differ from the whole.
-    Result<BvhFile> bvh = HeadTrackToBvh(*track, s.options);
+    Result<BvhFile> bvh = s.rig ? RigMotionToBvh(*track, *s.options.target_rig, *s.rig, s.options)
+                                : HeadTrackToBvh(*track, s.options);
     if (!bvh) return bvh.error().InFile(s.path);
     BvhWriteOptions write;
     write.decimals = s.options.bvh_decimals;

@@ -18,6 +18,8 @@
 #include <thread>
 
 #include "headmotion/motion/export.h"
+#include "headmotion/motion/import.h"
+#include "headmotion/motion/rig.h"
 #include "support/test_support.h"
 
 extern char** environ;
@@ -44,7 +46,8 @@ std::optional<fs::path> FindBlender() {
 }
 
 // Runs `args` with stdout and stderr to `log`; the exit code, or -1 on a time-out.
-int Run(const std::vector<std::string>& args, const fs::path& log, std::chrono::seconds limit) {
+int RunChild(const std::vector<std::string>& args, const fs::path& log,
+             std::chrono::seconds limit) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -97,9 +100,9 @@ std::optional<BlenderMotion> ImportInBlender(const fs::path& blender, const fs::
   const std::string script =
       std::string(HEADMOTION_SOURCE_DIR) + "/tests/blender/read_head_motion.py";
   const auto started = std::chrono::steady_clock::now();
-  int code = Run({blender.string(), "-b", "--factory-startup", "--python-exit-code", "1",
-                  "--python", script, "--", file.string(), "head", out.string(), "30"},
-                 log, std::chrono::seconds(240));
+  int code = RunChild({blender.string(), "-b", "--factory-startup", "--python-exit-code", "1",
+                       "--python", script, "--", file.string(), "head", out.string(), "30"},
+                      log, std::chrono::seconds(240));
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::cout << "blender import of " << file.filename() << ": " << seconds << " s\n";
@@ -181,6 +184,122 @@ TEST(BlenderTest, ImportsTheGlbWithTheHeadNodeMovingAsTheTrack) {
     EXPECT_EQ(got->json.at("first_frame").get<int>(), 15);
     EXPECT_EQ(got->json.at("last_frame").get<int>(), 74);
     ExpectMotion(track, got->json, 1.0, kBlenderRotationTolerance, 1e-6);
+  }
+}
+
+// Retargeting onto a character built in Blender (tests/blender/rig_motion.py): its neck leans
+// 20 degrees and is rolled 90 degrees, its head is tilted and rolled -90 degrees, and Blender's
+// own exporters write it as glTF (node rest rotations) and BVH (Z up). The head bone's world
+// orientation in Blender must be the track's rotation, in the character's frame, at every frame.
+class BlenderRig : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    blender_ = FindBlender();
+    if (!blender_) return;
+    dir_ = new fs::path(TempDir());
+    const std::string script = std::string(HEADMOTION_SOURCE_DIR) + "/tests/blender/rig_motion.py";
+    const int code = RunChild({blender_->string(), "-b", "--factory-startup", "--python-exit-code",
+                               "1", "--python", script, "--", "make", dir_->string()},
+                              *dir_ / "make.log", std::chrono::seconds(240));
+    made_ = code == 0 && fs::exists(*dir_ / "rig.glb") && fs::exists(*dir_ / "rig.bvh");
+    if (!made_) std::cout << ReadFile(*dir_ / "make.log");
+  }
+
+  void SetUp() override {
+    if (!blender_) GTEST_SKIP() << "blender is not installed";
+    ASSERT_TRUE(made_) << "Blender did not build the rig";
+  }
+
+  // Per frame, how far Blender turned the head and neck from their rest (character frame).
+  static std::optional<nlohmann::json> ReadRigMotion(const fs::path& file) {
+    const std::string script = std::string(HEADMOTION_SOURCE_DIR) + "/tests/blender/rig_motion.py";
+    const fs::path out = file.string() + ".turns.json";
+    const fs::path log = file.string() + ".log";
+    const int code =
+        RunChild({blender_->string(), "-b", "--factory-startup", "--python-exit-code", "1",
+                  "--python", script, "--", "read", file.string(), "head", "neck", out.string()},
+                 log, std::chrono::seconds(240));
+    EXPECT_EQ(code, 0) << ReadFile(log);
+    if (code != 0 || !fs::exists(out)) return std::nullopt;
+    return nlohmann::json::parse(ReadFile(out));
+  }
+
+  // Worst angle (degrees) between Blender's turns of `bone` and `expected`.
+  static double WorstDegrees(const nlohmann::json& got, const char* bone,
+                             const std::vector<Eigen::Quaterniond>& expected) {
+    const auto& turns = got.at(bone);
+    EXPECT_EQ(turns.size(), expected.size());
+    double worst = 0.0;
+    for (size_t i = 0; i < std::min(turns.size(), expected.size()); ++i) {
+      const auto& r = turns[i];
+      Eigen::Quaterniond q(r[0].get<double>(), r[1].get<double>(), r[2].get<double>(),
+                           r[3].get<double>());
+      worst = std::max(worst, q.normalized().angularDistance(expected[i]) * kDegreesPerRadian);
+    }
+    return worst;
+  }
+
+  static std::vector<Eigen::Quaterniond> Share(const HeadTrack& track, double share) {
+    std::vector<Eigen::Quaterniond> out;
+    for (const Eigen::Quaterniond& q : track.rotations) out.push_back(PartialRotation(q, share));
+    return out;
+  }
+
+  static inline std::optional<fs::path> blender_;
+  static inline fs::path* dir_ = nullptr;
+  static inline bool made_ = false;
+};
+
+// The tolerance is 0.5 degrees; Blender's 32-bit curves and glTF's floats keep the
+// measured error near 1e-3 degrees.
+constexpr double kRigToleranceDeg = 0.01;
+
+TEST_F(BlenderRig, ImportedMotionOnTheRigsHeadMatchesTheTrackInWorldSpace) {
+  const fs::path dir = TempDir();
+  const HeadTrack track = MakeTrack();  // Up to 52 degrees of yaw, 23 of pitch, 14 of roll.
+  ASSERT_TRUE(WriteHeadTrack(track, (dir / "track.csv").string()).ok());
+  for (const char* rig : {"rig.glb", "rig.bvh"}) {
+    for (double share : {0.0, 0.4}) {
+      const std::string ext = std::string(rig).substr(3);
+      const fs::path out = dir / ("on_" + std::to_string(static_cast<int>(share * 10)) + "_" + ext);
+      testing::CommandResult r = testing::RunCli(
+          {"import", (dir / "track.csv").string(), "--target-rig", (*dir_ / rig).string(),
+           "--neck-share", std::to_string(share), "-o", out.string()});
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      std::optional<nlohmann::json> got = ReadRigMotion(out);
+      ASSERT_TRUE(got.has_value());
+      const double head = WorstDegrees(*got, "head", track.rotations);
+      const double neck = WorstDegrees(*got, "neck", Share(track, share));
+      std::cout << rig << " neck share " << share << ": worst head error " << head << " deg, neck "
+                << neck << " deg" << std::endl;
+      EXPECT_LE(head, kRigToleranceDeg) << rig << " share " << share;
+      EXPECT_LE(neck, kRigToleranceDeg) << rig << " share " << share;
+    }
+  }
+}
+
+TEST_F(BlenderRig, SynthesisedMotionOnTheRigsHeadMatchesTheSynthesisedTrack) {
+  if (!fs::exists(testing::kLibriVoxClip)) GTEST_SKIP() << "pocketsphinx-testdata not installed";
+  const fs::path dir = TempDir();
+  const fs::path reference = dir / "speech.csv";
+  testing::CommandResult r =
+      testing::RunCli({"synth", testing::kLibriVoxClip, "-o", reference.string(), "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  Result<HeadTrack> track = ImportHeadTrack(reference.string(), ImportOptions{});
+  ASSERT_TRUE(track.ok()) << track.error().ToString();
+  for (const char* rig : {"rig.glb", "rig.bvh"}) {
+    const fs::path out = dir / (std::string("speech_on_") + rig);
+    r = testing::RunCli({"synth", testing::kLibriVoxClip, "--target-rig", (*dir_ / rig).string(),
+                         "--joint", "HEAD", "--parent", "Neck", "--neck-share", "0.3", "-o",
+                         out.string(), "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::optional<nlohmann::json> got = ReadRigMotion(out);
+    ASSERT_TRUE(got.has_value());
+    const double head = WorstDegrees(*got, "head", track->rotations);
+    std::cout << rig << ": worst head error " << head << " deg over " << track->size() << " frames"
+              << std::endl;
+    EXPECT_LE(head, kRigToleranceDeg) << rig;
+    EXPECT_LE(WorstDegrees(*got, "neck", Share(*track, 0.3)), kRigToleranceDeg) << rig;
   }
 }
 

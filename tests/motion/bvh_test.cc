@@ -157,7 +157,7 @@ TEST(BvhKinematicsTest, PositionChannelsReplaceTheOffsetInAnyOrder) {
 
 // Hips -> Spine -> Spine1 -> Spine2 -> Spine3 -> Neck -> Neck1 -> Head, Y up, facing +Z,
 // left shoulder on +X. Each joint has "Zrotation Xrotation Yrotation" (ZEGGS-like orders vary).
-struct Rig {
+struct CaptureRig {
   BvhFile bvh;
   int column(const std::string& joint, BvhChannel c) const {
     for (const BvhJoint& j : bvh.joints) {
@@ -171,8 +171,8 @@ struct Rig {
   }
 };
 
-Rig MakeRig(double height_units, int frames) {
-  Rig rig;
+CaptureRig MakeRig(double height_units, int frames) {
+  CaptureRig rig;
   BvhFile& b = rig.bvh;
   auto add = [&](const std::string& name, int parent, Eigen::Vector3d offset,
                  std::vector<BvhChannel> channels) {
@@ -214,7 +214,7 @@ Rig MakeRig(double height_units, int frames) {
   return rig;
 }
 
-void Set(Rig& rig, int frame, const std::string& joint, BvhChannel c, double value) {
+void Set(CaptureRig& rig, int frame, const std::string& joint, BvhChannel c, double value) {
   rig.bvh.values[static_cast<size_t>(frame * rig.bvh.channel_count + rig.column(joint, c))] = value;
 }
 
@@ -224,7 +224,7 @@ YawPitchRoll Degrees(const Eigen::Quaterniond& q) {
 }
 
 TEST(BvhHeadTest, DefaultsPickHeadAndNearestSpineAndTheStandardFacing) {
-  Rig rig = MakeRig(170, 1);
+  CaptureRig rig = MakeRig(170, 1);
   Result<BvhHeadSetup> setup = ResolveBvhHead(rig.bvh, {});
   ASSERT_TRUE(setup.ok()) << setup.error().ToString();
   EXPECT_EQ(rig.bvh.joints[setup->head].name, "Head");
@@ -240,7 +240,7 @@ TEST(BvhHeadTest, DefaultsPickHeadAndNearestSpineAndTheStandardFacing) {
 }
 
 TEST(BvhHeadTest, OrientationIsRelativeToTheReferenceJoint) {
-  Rig rig = MakeRig(170, 1);
+  CaptureRig rig = MakeRig(170, 1);
   using C = BvhChannel;
   Set(rig, 0, "Spine3", C::kYrotation, 20);  // The torso turns...
   Set(rig, 0, "Neck", C::kXrotation, 6);     // ...the neck and head nod 6 + 4 degrees.
@@ -277,7 +277,7 @@ TEST(BvhHeadTest, OrientationIsRelativeToTheReferenceJoint) {
 }
 
 TEST(BvhHeadTest, TranslationIsHeadPositionInTheReferenceFrameInMetres) {
-  Rig rig = MakeRig(170, 1);
+  CaptureRig rig = MakeRig(170, 1);
   Set(rig, 0, "Spine3", BvhChannel::kXrotation, 30);
   Result<HeadTrack> track = BvhToHeadTrack(rig.bvh, {});
   ASSERT_TRUE(track.ok());
@@ -362,7 +362,7 @@ TEST(BvhHeadTest, WithoutSidedNamesTheUsualFacingIsAssumedAndSaid) {
 }
 
 TEST(BvhHeadTest, ChoosesHeadAndReferenceByName) {
-  Rig rig = MakeRig(170, 1);
+  CaptureRig rig = MakeRig(170, 1);
   BvhHeadOptions options;
   options.head = "NECK1";
   options.reference = "hips";

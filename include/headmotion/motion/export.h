@@ -38,6 +38,9 @@ const char* OutputFormatName(OutputFormat format);
 Result<OutputFormat> OutputFormatFromPath(const std::string& path);
 // True for the formats that can go to standard output (all but .glb).
 bool IsTextFormat(OutputFormat format);
+// With options.target_rig: fails unless `format` suits the rig (.bvh for a BVH rig, .gltf or
+// .glb for a glTF rig) and its head and neck resolve; gives the resolved setup.
+Result<RetargetSetup> CheckRigOutput(const ExportOptions& options, OutputFormat format);
 
 // The file contents for `format` (binary bytes for kGlb). Fails on a track that does not
 // Validate, and for BVH and glTF on a track with invalid frames (they cannot mark gaps:
@@ -85,5 +88,13 @@ class HeadTrackWriter {
 // written, then the three rotation channels in rotation_order) -> End Site (0 head_length 0).
 // Reading it back with ImportHeadTrack (head joint_name) gives the track's rotations.
 Result<BvhFile> HeadTrackToBvh(const HeadTrack& track, const ExportOptions& options = {});
+
+// The BVH rig's own file (rig.bvh: hierarchy, offsets, channel lists) with one frame per track
+// frame: the head's (and, with a neck share, the neck's) rotation channels retargeted
+// (RetargetPose, in each joint's own channel order), every other rotation channel 0, position
+// channels at the rig's first frame (or its OFFSETs when it has no frames). Fails on a glTF
+// rig or a head or neck joint without three rotation channels.
+Result<BvhFile> RigMotionToBvh(const HeadTrack& track, const Rig& rig, const RetargetSetup& setup,
+                               const ExportOptions& options = {});
 
 }  // namespace headmotion::motion

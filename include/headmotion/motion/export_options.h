@@ -6,9 +6,11 @@
 //   HM_RETURN_IF_ERROR(ValidateExportOptions(options));
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "headmotion/core/result.h"
+#include "headmotion/motion/rig.h"
 #include "headmotion/motion/rotation.h"
 
 namespace headmotion::motion {
@@ -39,6 +41,15 @@ struct ExportOptions {
   // Give the glTF head node a small mesh (a head-sized box with a nose on +Z) so that viewers
   // show the motion; false writes nodes only.
   bool gltf_mesh = true;
+  // A character's skeleton to write the motion onto (rig.h, --target-rig): its head (and
+  // neck) bones get the rotation in their own rest frames, every other bone stays at rest.
+  // A BVH rig is written as .bvh, a glTF rig as .gltf or .glb; CSV and JSON are refused.
+  // The translation, joint_name, parent_name, neck_offset_m, head_length_m, gltf_mesh and
+  // rotation_order are then unused (the rig's names, offsets and channel orders are kept).
+  // Null: the two-joint skeleton parent_name -> joint_name.
+  std::shared_ptr<const Rig> target_rig;
+  // Which bones of target_rig carry the motion, and the neck's share.
+  RetargetOptions retarget;
 };
 
 // Checks the options (non-empty, distinct, single-line UTF-8 names; positive sizes).

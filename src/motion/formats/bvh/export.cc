@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "headmotion/core/text.h"
 #include "headmotion/motion/rotation.h"
@@ -89,6 +90,98 @@ Result<BvhFile> HeadTrackToBvh(const HeadTrack& track, const ExportOptions& opti
       bvh.values.push_back(angles[k]);
     }
     previous = angles;
+  }
+  HM_RETURN_IF_ERROR(CheckBvhFile(bvh));
+  return bvh;
+}
+
+}  // namespace headmotion::motion
+
+namespace headmotion::motion {
+
+Result<BvhFile> RigMotionToBvh(const HeadTrack& track, const Rig& rig, const RetargetSetup& setup,
+                               const ExportOptions& options) {
+  HM_RETURN_IF_ERROR(ValidateExportOptions(options));
+  HM_RETURN_IF_ERROR(internal::CheckExportable(track, "BVH", true));
+  if (!rig.bvh) {
+    return MakeError(ErrorCode::kInvalidArgument, rig.file_name, "",
+                     "a glTF target rig is written as .gltf or .glb, not .bvh (BVH bones have no "
+                     "rest orientation to keep)");
+  }
+  BvhFile bvh = *rig.bvh;
+  bvh.file_name.clear();
+  bvh.notes.clear();
+  std::vector<int> joint_of_bone;  // Rig joint -> BVH joint.
+  for (size_t j = 0; j < bvh.joints.size(); ++j) {
+    if (!bvh.joints[j].end_site) joint_of_bone.push_back(static_cast<int>(j));
+  }
+  // The columns and Euler order of a bone's rotation channels.
+  struct Rotated {
+    int joint = -1;
+    std::vector<int> columns;
+    RotationOrder order = RotationOrder::kYXZ;
+  };
+  auto rotated = [&](int bone) -> Result<Rotated> {
+    Rotated r;
+    r.joint = joint_of_bone[static_cast<size_t>(bone)];
+    const BvhJoint& joint = bvh.joints[static_cast<size_t>(r.joint)];
+    std::string axes;
+    for (size_t c = 0; c < joint.channels.size(); ++c) {
+      if (!IsBvhRotation(joint.channels[c])) continue;
+      r.columns.push_back(joint.first_channel + static_cast<int>(c));
+      axes += static_cast<char>('X' + BvhChannelAxis(joint.channels[c]));
+    }
+    Result<RotationOrder> order = ParseRotationOrder(axes);
+    if (axes.size() != 3 || !order) {
+      return MakeError(ErrorCode::kData, rig.file_name, "line " + std::to_string(joint.line),
+                       "joint " + joint.name +
+                           " needs three rotation channels about X, Y and Z to carry the head "
+                           "motion (it has '" +
+                           axes + "')");
+    }
+    r.order = *order;
+    return r;
+  };
+  Result<Rotated> head = rotated(setup.head);
+  if (!head) return head.error();
+  std::optional<Rotated> neck;
+  if (setup.neck >= 0 && setup.neck_share > 0.0) {
+    Result<Rotated> n = rotated(setup.neck);
+    if (!n) return n.error();
+    neck = *n;
+  }
+  // Every other channel holds the rest pose: rotations zero, positions at the rig's first
+  // frame (a root's place in the scene) or, in a file without frames, at the OFFSET.
+  std::vector<double> rest(static_cast<size_t>(bvh.channel_count), 0.0);
+  for (const BvhJoint& joint : bvh.joints) {
+    for (size_t c = 0; c < joint.channels.size(); ++c) {
+      if (IsBvhRotation(joint.channels[c])) continue;
+      const size_t column = static_cast<size_t>(joint.first_channel) + c;
+      rest[column] = rig.bvh->frames() > 0 ? rig.bvh->frame(0)[column]
+                                           : joint.offset[BvhChannelAxis(joint.channels[c])];
+    }
+  }
+  bvh.frame_time_s = 1.0 / track.fps;
+  bvh.declared_frames = track.size();
+  bvh.declared_frames_line = 0;
+  bvh.values.clear();
+  bvh.values.reserve(rest.size() * static_cast<size_t>(track.size()));
+  Eigen::Vector3d previous_head = Eigen::Vector3d::Zero(), previous_neck = previous_head;
+  auto put = [&](const Rotated& r, const Eigen::Quaterniond& q, Eigen::Vector3d* previous,
+                 size_t row, bool first) {
+    Eigen::Vector3d angles = ToEulerAngles(q, r.order) * kDegreesPerRadian;
+    for (int k = 0; k < 3; ++k) {
+      if (!first) angles[k] = Unwrapped(angles[k], (*previous)[k]);
+      bvh.values[row + static_cast<size_t>(r.columns[static_cast<size_t>(k)])] = angles[k];
+    }
+    *previous = angles;
+  };
+  for (int64_t i = 0; i < track.size(); ++i) {
+    const size_t row = bvh.values.size();
+    bvh.values.insert(bvh.values.end(), rest.begin(), rest.end());
+    const RigPose pose = RetargetPose(setup, rig, track.rotations[i]);
+    put(*head, pose.head_local, &previous_head, row, i == 0);
+    if (neck) put(*neck, pose.neck_local, &previous_neck, row, i == 0);
   }
   HM_RETURN_IF_ERROR(CheckBvhFile(bvh));
   return bvh;

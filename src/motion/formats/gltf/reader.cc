@@ -817,6 +817,106 @@ Result<GltfSummary> SummarizeGltf(std::string_view bytes, const std::string& fil
   return summary;
 }
 
+Result<Rig> ParseGltfRig(std::string_view bytes, const std::string& file_name,
+                         const std::string& base_dir) {
+  Result<Loaded> loaded = Load(bytes, file_name, base_dir);
+  if (!loaded) return loaded.error();
+  const gltf::Model& m = loaded->model;
+  if (m.nodes.empty()) {
+    return MakeError(ErrorCode::kData, file_name, "nodes", "the target rig has no nodes");
+  }
+  Rig rig;
+  rig.file_name = file_name;
+  rig.format = RigFormat::kGltf;
+  rig.facing = "glTF: +Y up, the front faces +Z";
+  rig.joints.resize(m.nodes.size());
+  for (size_t i = 0; i < m.nodes.size(); ++i) {
+    const gltf::Node& node = m.nodes[i];
+    RigJoint& joint = rig.joints[i];
+    joint.name = NodeName(m, static_cast<int>(i));
+    const std::string at = "nodes[" + std::to_string(i) + "]";
+    auto bad = [&](const char* field, const std::string& why) {
+      return MakeError(ErrorCode::kFormat, file_name, at + "." + field, why);
+    };
+    auto finite = [](const std::vector<double>& v) {
+      return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+    };
+    if (!node.matrix.empty()) {
+      if (node.matrix.size() != 16 || !finite(node.matrix)) {
+        return bad("matrix", "must be 16 finite numbers");
+      }
+      Eigen::Matrix4d matrix;
+      for (int k = 0; k < 16; ++k) matrix(k % 4, k / 4) = node.matrix[static_cast<size_t>(k)];
+      const Eigen::Matrix3d linear = matrix.topLeftCorner<3, 3>();
+      Eigen::Vector3d scale(linear.col(0).norm(), linear.col(1).norm(), linear.col(2).norm());
+      if (!(scale.minCoeff() > 0.0) || linear.determinant() <= 0.0) {
+        return bad("matrix", "is not a rotation with positive scales");
+      }
+      const Eigen::Matrix3d rotation = linear * scale.cwiseInverse().asDiagonal();
+      if (!(rotation.transpose() * rotation).isIdentity(1e-5)) {
+        return bad("matrix", "holds a shear: a bone's rest needs rotation, translation, scale");
+      }
+      joint.rest_rotation = Eigen::Quaterniond(rotation).normalized();
+      joint.rest_translation = matrix.topRightCorner<3, 1>();
+      joint.rest_scale = scale;
+    } else {
+      if (!node.rotation.empty()) {
+        const std::vector<double>& r = node.rotation;
+        if (r.size() != 4 || !finite(r)) return bad("rotation", "must be 4 finite numbers");
+        Eigen::Quaterniond q(r[3], r[0], r[1], r[2]);
+        if (std::abs(q.norm() - 1.0) > 0.01) return bad("rotation", "is not a unit quaternion");
+        joint.rest_rotation = q.normalized();
+      }
+      if (!node.translation.empty()) {
+        const std::vector<double>& t = node.translation;
+        if (t.size() != 3 || !finite(t)) return bad("translation", "must be 3 finite numbers");
+        joint.rest_translation = Eigen::Vector3d(t[0], t[1], t[2]);
+      }
+      if (!node.scale.empty()) {
+        const std::vector<double>& s = node.scale;
+        if (s.size() != 3 || !finite(s)) return bad("scale", "must be 3 finite numbers");
+        joint.rest_scale = Eigen::Vector3d(s[0], s[1], s[2]);
+      }
+    }
+    for (int child : node.children)
+      rig.joints[static_cast<size_t>(child)].parent = static_cast<int>(i);
+  }
+  for (size_t s = 0; s < m.skins.size(); ++s) {
+    std::vector<int> joints;
+    for (int j : m.skins[s].joints) {
+      if (j < 0 || static_cast<size_t>(j) >= m.nodes.size()) {
+        return MakeError(ErrorCode::kFormat, file_name, "skins[" + std::to_string(s) + "].joints",
+                         "node " + std::to_string(j) + " does not exist");
+      }
+      joints.push_back(j);
+    }
+    rig.skins.push_back(std::move(joints));
+  }
+  const int scene = m.defaultScene >= 0 ? m.defaultScene : 0;
+  if (static_cast<size_t>(scene) < m.scenes.size()) {
+    for (int root : m.scenes[static_cast<size_t>(scene)].nodes) {
+      if (root >= 0 && static_cast<size_t>(root) < m.nodes.size() &&
+          rig.joints[static_cast<size_t>(root)].parent < 0) {
+        rig.roots.push_back(root);
+      }
+    }
+  }
+  if (rig.roots.empty()) {
+    for (size_t i = 0; i < rig.joints.size(); ++i) {
+      if (rig.joints[i].parent < 0) rig.roots.push_back(static_cast<int>(i));
+    }
+  }
+  return rig;
+}
+
+Result<Rig> ReadGltfRig(const std::string& path) {
+  Result<std::string> bytes = ReadFileBytes(path);
+  if (!bytes) return bytes.error();
+  std::string base_dir = fs::path(path).parent_path().string();
+  if (base_dir.empty()) base_dir = ".";
+  return ParseGltfRig(*bytes, path, base_dir);
+}
+
 Result<HeadTrack> ReadGltfHeadTrack(const std::string& path, GltfReadOptions options) {
   Result<std::string> bytes = ReadFileBytes(path);
   if (!bytes) return bytes.error();

@@ -150,21 +150,10 @@ void AddMesh(gltf::Model& model, ByteWriter& bytes, double head_length_m) {
   model.meshes.push_back(head);
 }
 
-}  // namespace
-
-Result<std::string> FormatGltf(const HeadTrack& track, const ExportOptions& options, bool binary) {
-  HM_RETURN_IF_ERROR(ValidateExportOptions(options));
-  HM_RETURN_IF_ERROR(internal::CheckExportable(track, "glTF", true));
-  const bool translation = options.translation && track.has_translation();
+// Keyframe times, seconds on the track's timeline as 32-bit floats (glTF's only choice):
+// the input accessor of every sampler.
+Result<int> AddKeyframeTimes(gltf::Model& model, ByteWriter& bytes, const HeadTrack& track) {
   const auto n = static_cast<size_t>(track.size());
-
-  gltf::Model model;
-  model.asset.version = "2.0";
-  model.asset.generator = "headmotion";
-  model.buffers.resize(1);
-  ByteWriter bytes(&model.buffers[0].data);
-
-  // Keyframe times: seconds on the track's timeline, as 32-bit floats (glTF's only choice).
   const size_t times_at = bytes.size();
   float previous_time = 0.0f;
   for (size_t i = 0; i < n; ++i) {
@@ -183,36 +172,96 @@ Result<std::string> FormatGltf(const HeadTrack& track, const ExportOptions& opti
     previous_time = t;
     bytes.Float(t);
   }
-  // Rotations x, y, z, w; neighbours kept on one hemisphere so that interpolating viewers
-  // take the short way between them.
-  const size_t rotations_at = bytes.size();
-  Eigen::Quaterniond previous = track.rotations[0];
-  std::vector<Eigen::Quaterniond> rotations(n);
-  for (size_t i = 0; i < n; ++i) {
-    Eigen::Quaterniond q = track.rotations[i].normalized();
+  return AddAccessor(model, AddView(model, times_at, bytes.size() - times_at, 0),
+                     TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, n,
+                     {static_cast<float>(track.time_s(0))}, {previous_time});
+}
+
+// Unit quaternions x, y, z, w as an accessor; neighbours kept on one hemisphere so that
+// interpolating viewers take the short way between them. Returns the accessor; `kept` (if
+// given) receives the quaternions as written.
+int AddRotations(gltf::Model& model, ByteWriter& bytes,
+                 const std::vector<Eigen::Quaterniond>& rotations,
+                 std::vector<Eigen::Quaterniond>* kept = nullptr) {
+  const size_t at = bytes.size();
+  Eigen::Quaterniond previous = rotations[0];
+  for (const Eigen::Quaterniond& r : rotations) {
+    Eigen::Quaterniond q = r.normalized();
     if (q.dot(previous) < 0.0) q.coeffs() = -q.coeffs();
     previous = q;
-    rotations[i] = q;
+    if (kept) kept->push_back(q);
     for (double v : {q.x(), q.y(), q.z(), q.w()}) bytes.Float(static_cast<float>(v));
   }
-  const size_t translations_at = bytes.size();
+  return AddAccessor(model, AddView(model, at, bytes.size() - at, 0), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                     TINYGLTF_TYPE_VEC4, rotations.size());
+}
+
+// A LINEAR sampler from the keyframe times to `output`, and its channel on `node`.
+void AddChannel(gltf::Animation& animation, int times, int output, int node, const char* path) {
+  gltf::AnimationSampler sampler;
+  sampler.input = times;
+  sampler.output = output;
+  sampler.interpolation = "LINEAR";
+  animation.samplers.push_back(sampler);
+  gltf::AnimationChannel channel;
+  channel.sampler = static_cast<int>(animation.samplers.size()) - 1;
+  channel.target_node = node;
+  channel.target_path = path;
+  animation.channels.push_back(channel);
+}
+
+// The exact timeline, which 32-bit keyframe times only approximate.
+gltf::Value TimelineExtras(const HeadTrack& track) {
+  gltf::Value::Object timeline;
+  timeline["version"] = gltf::Value(1);
+  timeline["fps"] = gltf::Value(track.fps);
+  timeline["start_time_s"] = gltf::Value(track.start_time_s);
+  timeline["frames"] = gltf::Value(static_cast<int>(std::min<int64_t>(track.size(), 0x7FFFFFFF)));
+  gltf::Value::Object extras;
+  extras["headmotion"] = gltf::Value(std::move(timeline));
+  return gltf::Value(std::move(extras));
+}
+
+Result<std::string> Serialize(gltf::Model& model, bool binary) {
+  try {
+    gltf::TinyGLTF writer;
+    std::ostringstream out;
+    if (!writer.WriteGltfSceneToStream(&model, out, /*prettyPrint=*/!binary, binary)) {
+      return MakeError(ErrorCode::kInternal, "glTF writer failed");
+    }
+    return out.str();
+  } catch (const std::exception& e) {
+    return MakeError(ErrorCode::kInternal, std::string("glTF writer failed: ") + e.what());
+  }
+}
+
+}  // namespace
+
+Result<std::string> FormatGltf(const HeadTrack& track, const ExportOptions& options, bool binary) {
+  HM_RETURN_IF_ERROR(ValidateExportOptions(options));
+  HM_RETURN_IF_ERROR(internal::CheckExportable(track, "glTF", true));
+  const bool translation = options.translation && track.has_translation();
+  const auto n = static_cast<size_t>(track.size());
+
+  gltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = "headmotion";
+  model.buffers.resize(1);
+  ByteWriter bytes(&model.buffers[0].data);
+
+  Result<int> times = AddKeyframeTimes(model, bytes, track);
+  if (!times) return times.error();
+  std::vector<Eigen::Quaterniond> rotations;
+  rotations.reserve(n);
+  const int rotation_values = AddRotations(model, bytes, track.rotations, &rotations);
+  int translation_values = -1;
   if (translation) {
+    const size_t translations_at = bytes.size();
     for (const Eigen::Vector3d& t : track.translations_m) {
       for (int k = 0; k < 3; ++k) bytes.Float(static_cast<float>(t[k]));
     }
-  }
-  const size_t motion_end = bytes.size();
-
-  const int times = AddAccessor(model, AddView(model, times_at, rotations_at - times_at, 0),
-                                TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, n,
-                                {static_cast<float>(track.time_s(0))}, {previous_time});
-  const int rotation_values =
-      AddAccessor(model, AddView(model, rotations_at, translations_at - rotations_at, 0),
-                  TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, n);
-  int translation_values = -1;
-  if (translation) {
     translation_values =
-        AddAccessor(model, AddView(model, translations_at, motion_end - translations_at, 0),
+        AddAccessor(model, AddView(model, translations_at, bytes.size() - translations_at, 0),
                     TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
   }
   if (options.gltf_mesh) AddMesh(model, bytes, options.head_length_m);
@@ -235,29 +284,9 @@ Result<std::string> FormatGltf(const HeadTrack& track, const ExportOptions& opti
 
   gltf::Animation animation;
   animation.name = options.animation_name;
-  auto add_channel = [&](int output, const char* path) {
-    gltf::AnimationSampler sampler;
-    sampler.input = times;
-    sampler.output = output;
-    sampler.interpolation = "LINEAR";
-    animation.samplers.push_back(sampler);
-    gltf::AnimationChannel channel;
-    channel.sampler = static_cast<int>(animation.samplers.size()) - 1;
-    channel.target_node = 1;
-    channel.target_path = path;
-    animation.channels.push_back(channel);
-  };
-  add_channel(rotation_values, "rotation");
-  if (translation) add_channel(translation_values, "translation");
-  // The exact timeline, which 32-bit keyframe times only approximate.
-  gltf::Value::Object timeline;
-  timeline["version"] = gltf::Value(1);
-  timeline["fps"] = gltf::Value(track.fps);
-  timeline["start_time_s"] = gltf::Value(track.start_time_s);
-  timeline["frames"] = gltf::Value(static_cast<int>(std::min<size_t>(n, 0x7FFFFFFF)));
-  gltf::Value::Object extras;
-  extras["headmotion"] = gltf::Value(std::move(timeline));
-  animation.extras = gltf::Value(std::move(extras));
+  AddChannel(animation, *times, rotation_values, 1, "rotation");
+  if (translation) AddChannel(animation, *times, translation_values, 1, "translation");
+  animation.extras = TimelineExtras(track);
   model.animations.push_back(animation);
 
   gltf::Scene scene;
@@ -266,16 +295,81 @@ Result<std::string> FormatGltf(const HeadTrack& track, const ExportOptions& opti
   model.scenes.push_back(scene);
   model.defaultScene = 0;
 
-  try {
-    gltf::TinyGLTF writer;
-    std::ostringstream out;
-    if (!writer.WriteGltfSceneToStream(&model, out, /*prettyPrint=*/!binary, binary)) {
-      return MakeError(ErrorCode::kInternal, "glTF writer failed");
-    }
-    return out.str();
-  } catch (const std::exception& e) {
-    return MakeError(ErrorCode::kInternal, std::string("glTF writer failed: ") + e.what());
+  return Serialize(model, binary);
+}
+
+Result<std::string> FormatGltfRigMotion(const HeadTrack& track, const Rig& rig,
+                                        const RetargetSetup& setup, const ExportOptions& options,
+                                        bool binary) {
+  HM_RETURN_IF_ERROR(ValidateExportOptions(options));
+  HM_RETURN_IF_ERROR(internal::CheckExportable(track, "glTF", true));
+  const auto n = static_cast<size_t>(track.size());
+  gltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = "headmotion";
+  model.buffers.resize(1);
+  ByteWriter bytes(&model.buffers[0].data);
+
+  Result<int> times = AddKeyframeTimes(model, bytes, track);
+  if (!times) return times.error();
+  std::vector<Eigen::Quaterniond> head(n), neck(n);
+  for (size_t i = 0; i < n; ++i) {
+    const RigPose pose = RetargetPose(setup, rig, track.rotations[i]);
+    head[i] = pose.head_local;
+    neck[i] = pose.neck_local;
   }
+  gltf::Animation animation;
+  animation.name = options.animation_name;
+  if (setup.neck >= 0 && setup.neck_share > 0.0) {
+    AddChannel(animation, *times, AddRotations(model, bytes, neck), setup.neck, "rotation");
+  }
+  AddChannel(animation, *times, AddRotations(model, bytes, head), setup.head, "rotation");
+  animation.extras = TimelineExtras(track);
+
+  // Inverse bind matrices from the rest pose, so that importers build the skins' armatures.
+  std::vector<int> skin_matrices;
+  for (const std::vector<int>& joints : rig.skins) {
+    bytes.Align4();
+    const size_t at = bytes.size();
+    for (int j : joints) {
+      const Eigen::Matrix4d inverse = rig.RestWorldTransform(j).inverse().matrix();
+      for (int k = 0; k < 16; ++k) bytes.Float(static_cast<float>(inverse(k % 4, k / 4)));
+    }
+    skin_matrices.push_back(AddAccessor(model, AddView(model, at, bytes.size() - at, 0),
+                                        TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4,
+                                        joints.size()));
+  }
+  for (size_t s = 0; s < rig.skins.size(); ++s) {
+    gltf::Skin skin;
+    skin.joints = rig.skins[s];
+    skin.inverseBindMatrices = skin_matrices[s];
+    model.skins.push_back(skin);
+  }
+
+  model.nodes.resize(rig.joints.size());
+  for (size_t i = 0; i < rig.joints.size(); ++i) {
+    const RigJoint& joint = rig.joints[i];
+    gltf::Node& node = model.nodes[i];
+    node.name = joint.name;
+    // The rig's own rest pose (its bind pose), which the animation replaces when it plays.
+    const Eigen::Quaterniond& q = joint.rest_rotation;
+    if (q.coeffs() != Eigen::Quaterniond::Identity().coeffs()) {
+      node.rotation = {q.x(), q.y(), q.z(), q.w()};
+    }
+    const Eigen::Vector3d& t = joint.rest_translation;
+    if (!t.isZero(0.0)) node.translation = {t.x(), t.y(), t.z()};
+    const Eigen::Vector3d& sc = joint.rest_scale;
+    if (sc != Eigen::Vector3d::Ones()) node.scale = {sc.x(), sc.y(), sc.z()};
+    if (joint.parent >= 0)
+      model.nodes[static_cast<size_t>(joint.parent)].children.push_back(static_cast<int>(i));
+  }
+  model.animations.push_back(animation);
+  gltf::Scene scene;
+  scene.name = options.animation_name;
+  scene.nodes = rig.roots;
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+  return Serialize(model, binary);
 }
 
 }  // namespace headmotion::motion

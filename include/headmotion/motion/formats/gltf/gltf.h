@@ -19,6 +19,7 @@
 #include "headmotion/core/result.h"
 #include "headmotion/motion/export_options.h"
 #include "headmotion/motion/head_track.h"
+#include "headmotion/motion/rig.h"
 
 namespace headmotion::motion {
 
@@ -54,5 +55,19 @@ Result<GltfSummary> SummarizeGltf(std::string_view bytes, const std::string& fil
                                   const std::string& base_dir = "");
 // Reads the file; external buffers next to a .gltf are allowed (base_dir is set from path).
 Result<HeadTrack> ReadGltfHeadTrack(const std::string& path, GltfReadOptions options = {});
+
+// The node hierarchy of a glTF file as a target rig (rig.h): every node with its rest
+// transform (translation, rotation, scale or a matrix without shear), the skins' joints and
+// the default scene's roots. Animations, meshes and images are not read.
+Result<Rig> ParseGltfRig(std::string_view bytes, const std::string& file_name = "",
+                         const std::string& base_dir = "");
+Result<Rig> ReadGltfRig(const std::string& path);
+
+// glTF bytes of `rig`'s nodes (rest transforms, its skins' joints with inverse bind matrices
+// from the rest pose; no meshes) with one animation: the head's (and, with a neck share, the
+// neck's) local rotation per frame, retargeted from `track` (RetargetPose).
+Result<std::string> FormatGltfRigMotion(const HeadTrack& track, const Rig& rig,
+                                        const RetargetSetup& setup, const ExportOptions& options,
+                                        bool binary);
 
 }  // namespace headmotion::motion

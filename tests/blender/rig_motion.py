@@ -1,0 +1,130 @@
+# The Blender side of the target-rig tests (tests/cli/blender_test.cc):
+#
+#   blender -b --factory-startup --python rig_motion.py -- make OUT_DIR
+#       builds a character armature whose neck and head bones are tilted and rolled (and a
+#       spine, arms and a head-top marker), at rest, and exports it as OUT_DIR/rig.glb and
+#       OUT_DIR/rig.bvh with Blender's own exporters;
+#   blender -b --factory-startup --python rig_motion.py -- read IN.glb|IN.bvh HEAD NECK OUT.json
+#       imports a file written with --target-rig and dumps, per frame, how far the head and
+#       neck bones turned from their rest orientation in world space, in the character's own
+#       frame (+X its left, +Y up, +Z its face) measured from the imported rest pose: the
+#       rotation the test compares with the synthesised one.
+#
+# Works around Debian 12's Blender 3.4 defects as read_head_motion.py does ('rU', numpy.bool).
+import builtins
+import json
+import math
+import os
+import sys
+
+import bpy
+from mathutils import Matrix, Vector
+
+args = sys.argv[sys.argv.index("--") + 1:]
+
+import numpy  # noqa: E402  (the glTF add-on needs it; NumPy 1.24 dropped numpy.bool)
+if "bool" not in numpy.__dict__:
+    numpy.bool = bool
+
+
+def clear():
+    for obj in list(bpy.data.objects):
+        bpy.data.objects.remove(obj)
+    for arm in list(bpy.data.armatures):
+        bpy.data.armatures.remove(arm)
+
+
+def make(out_dir):
+    clear()
+    data = bpy.data.armatures.new("character")
+    rig = bpy.data.objects.new("character", data)
+    bpy.context.scene.collection.objects.link(rig)
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode="EDIT")
+
+    def bone(name, head, tail, roll_deg, parent=None):
+        b = data.edit_bones.new(name)
+        b.head, b.tail, b.roll = Vector(head), Vector(tail), math.radians(roll_deg)
+        if parent:
+            b.parent = data.edit_bones[parent]
+            b.use_connect = False
+        return b
+
+    # Blender's character convention: Z up, the face toward -Y, its left at +X.
+    bone("hips", (0, 0, 1.0), (0, 0, 1.1), 0)
+    bone("spine", (0, 0, 1.1), (0, 0, 1.45), 0, "hips")
+    bone("LeftArm", (0.2, 0, 1.4), (0.5, 0, 1.4), 0, "spine")
+    bone("RightArm", (-0.2, 0, 1.4), (-0.5, 0, 1.4), 0, "spine")
+    # The neck leans 20 degrees forward and is rolled 90 degrees; the head is tilted back and
+    # to the side and rolled -90 degrees: the rest orientations that put naive copies of a
+    # rotation on the wrong axes.
+    t = math.radians(20)
+    bone("neck", (0, 0, 1.45), (0, -0.1 * math.sin(t), 1.45 + 0.1 * math.cos(t)), 90, "spine")
+    neck_tail = data.edit_bones["neck"].tail.copy()
+    bone("head", neck_tail, neck_tail + Vector((0.05, 0.06, 0.2)), -90, "neck")
+    bone("head_end", neck_tail + Vector((0.05, 0.06, 0.2)), neck_tail + Vector((0.05, 0.06, 0.3)),
+         0, "head")
+    bpy.ops.object.mode_set(mode="OBJECT")
+    bpy.ops.export_scene.gltf(filepath=os.path.join(out_dir, "rig.glb"), export_format="GLB",
+                              use_selection=False, export_animations=False)
+    rig.select_set(True)
+    bpy.ops.export_anim.bvh(filepath=os.path.join(out_dir, "rig.bvh"), frame_start=1,
+                            frame_end=1, root_transform_only=False)
+
+
+def import_file(path):
+    clear()
+    if path.lower().endswith(".bvh"):
+        real_open = builtins.open
+
+        def open_without_ru(file, mode="r", *rest, **options):
+            return real_open(file, "r" if mode == "rU" else mode, *rest, **options)
+
+        builtins.open = open_without_ru
+        try:
+            bpy.ops.import_anim.bvh(filepath=path, update_scene_fps=True,
+                                    update_scene_duration=True)
+        finally:
+            builtins.open = real_open
+    else:
+        bpy.ops.import_scene.gltf(filepath=path)
+    return next(o for o in bpy.data.objects if o.type == "ARMATURE")
+
+
+def read(path, head, neck, out_path):
+    scene = bpy.context.scene
+    scene.render.fps, scene.render.fps_base = 30, 1.0
+    armature = import_file(path)
+    bones = armature.data.bones
+
+    def rest(name):
+        return armature.matrix_world @ bones[name].matrix_local
+
+    def point(name):
+        return rest(name).translation
+
+    # The character's frame from its rest pose: left from the arms, up from the spine.
+    left = (point("LeftArm") - point("RightArm")).normalized()
+    up = point("neck") - point("spine")
+    up = (up - left * up.dot(left)).normalized()
+    face = left.cross(up)
+    basis = Matrix((left, up, face)).transposed()  # Columns: the character's axes in world.
+    result = {"file": path, "head": [], "neck": []}
+    action = armature.animation_data.action
+    first, last = (int(round(f)) for f in action.frame_range)
+    for frame in range(first, last + 1):
+        scene.frame_set(frame)
+        for name, key in ((head, "head"), (neck, "neck")):
+            pose = armature.matrix_world @ armature.pose.bones[name].matrix
+            turn = pose.to_3x3() @ rest(name).to_3x3().inverted()
+            q = (basis.transposed() @ turn @ basis).to_quaternion()
+            result[key].append([q.w, q.x, q.y, q.z])
+    result["first_frame"], result["last_frame"] = first, last
+    with open(out_path, "w") as out:
+        json.dump(result, out)
+
+
+if args[0] == "make":
+    make(args[1])
+else:
+    read(args[1], args[2], args[3], args[4])
