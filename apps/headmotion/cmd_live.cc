@@ -87,7 +87,11 @@ Result<std::unique_ptr<LiveInput>> OpenInput(const LiveArgs& args) {
 }
 
 live::Pose ToLivePose(const synthesis::StreamPose& p) {
-  return live::Pose{.time_s = p.time_s, .rotation = p.rotation, .translation_m = p.translation_m};
+  live::Pose pose;
+  pose.time_s = p.time_s;
+  pose.rotation = p.rotation;
+  pose.translation_m = p.translation_m;
+  return pose;
 }
 
 void PrintStats(const std::vector<live::SenderStats>& stats) {

@@ -4,9 +4,11 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli_args.h"
 #include "command.h"
+#include "export_options.h"
 #include "headmotion/core/text.h"
 #include "headmotion/live/player.h"
 #include "headmotion/live/sender.h"
@@ -23,6 +25,7 @@ struct PlayArgs {
   bool loop = false;
   double speed = 1.0;
   std::vector<std::string> send;
+  TargetRigArgs rig;
 };
 
 Status CheckAudio(const std::string& path) {
@@ -42,7 +45,20 @@ int Run(const PlayArgs& args) {
   Result<motion::ImportOptions> options = ToImportOptions(args.motion);
   if (!options) return ReportError(options.error());
   if (Status ok = CheckAudio(args.audio); !ok) return ReportError(ok.error());
+  std::shared_ptr<const motion::Rig> rig;
+  std::optional<motion::RetargetSetup> retarget;
+  if (!args.rig.path.empty()) {
+    motion::RetargetOptions retarget_options;
+    Result<std::shared_ptr<const motion::Rig>> read = ReadTargetRig(args.rig, &retarget_options);
+    if (!read) return ReportError(read.error());
+    rig = *read;
+    retarget = *motion::ResolveRetarget(*rig, retarget_options);  // Checked by ReadTargetRig.
+  } else if (!args.rig.head.empty() || !args.rig.neck.empty() || args.rig.neck_share != 0.0) {
+    return ReportError(MakeError(ErrorCode::kInvalidArgument, "", "",
+                                 "--joint, --parent and --neck-share need --target-rig"));
+  }
   std::vector<FileUse> files = {{args.motion.input, "the motion", false}};
+  if (rig) files.push_back({args.rig.path, "the target rig (--target-rig)", false});
   if (!args.audio.empty()) files.push_back({args.audio, "the audio (--audio)", false});
   AddSenderOutputs(urls, files);
   if (int refused = CheckFiles(files)) return refused;
@@ -72,6 +88,10 @@ int Run(const PlayArgs& args) {
   play.speed = args.speed;
   play.loop = args.loop;
   play.stop = StopFlag();
+  if (rig) {
+    play.rig = rig.get();
+    play.retarget = &*retarget;
+  }
   Result<live::PlayReport> report = live::PlayTrack(*track, *senders, play);
   RestoreSignalHandlers();
   const std::vector<live::SenderStats> stats = senders->Close();
@@ -115,6 +135,7 @@ HM_REGISTER_COMMAND(play, [](CLI::App& app) -> headmotion::cli::CommandRunner {
          "machine only; port 0 picks a free one), jsonl:- or jsonl:FILE. Default: jsonl:- (stdout)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  headmotion::cli::AddTargetRigOptions(sub, &args->rig);
   sub->footer(
       "Every server binds 127.0.0.1 unless another host is given explicitly; UDP receivers "
       "may be absent (nothing waits for them) and a stalled WebSocket client loses its oldest "

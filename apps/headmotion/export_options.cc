@@ -57,6 +57,21 @@ Result<motion::ExportOptions> ToExportOptions(const ExportArgs& args) {
   return options;
 }
 
+void AddTargetRigOptions(CLI::App* command, TargetRigArgs* args) {
+  command->add_option("--target-rig", args->path,
+                      "Also send the local rotations of this character's head (and neck) bone "
+                      "(.bvh, .gltf, .glb), in the bones' own rest frames, as \"bones\" in "
+                      "jsonl and WebSocket poses");
+  command->add_option("--joint", args->head,
+                      "With --target-rig: the rig's head bone (default: found by name)");
+  command->add_option("--parent", args->neck,
+                      "With --target-rig: the rig's neck bone (default: the head's parent)");
+  command
+      ->add_option("--neck-share", args->neck_share,
+                   "With --target-rig: part of the rotation the neck carries (0..1)")
+      ->check(CLI::Range(0.0, 1.0));
+}
+
 Result<std::shared_ptr<const motion::Rig>> ReadTargetRig(const TargetRigArgs& args,
                                                          motion::RetargetOptions* retarget) {
   Result<motion::Rig> rig = motion::ReadRig(args.path, args.head);

@@ -31,6 +31,8 @@ struct TargetRigArgs {
   double neck_share = 0.0;
   std::string head, neck;
 };
+// Adds --target-rig, --joint, --parent, --neck-share (for `play`, which writes no file).
+void AddTargetRigOptions(CLI::App* command, TargetRigArgs* args);
 Result<std::shared_ptr<const motion::Rig>> ReadTargetRig(const TargetRigArgs& args,
                                                          motion::RetargetOptions* retarget);
 

@@ -18,7 +18,8 @@ std::vector<char> Finish(const osc::OutboundPacketStream& stream) {
 }
 
 void AppendBigEndian32(std::vector<char>& out, uint32_t value) {
-  for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<char>((value >> shift) & 0xffu));
+  for (int shift = 24; shift >= 0; shift -= 8)
+    out.push_back(static_cast<char>((value >> shift) & 0xffu));
 }
 
 void AppendString(std::vector<char>& out, const std::string& text) {
@@ -44,6 +45,14 @@ std::string PoseJson(const Pose& pose) {
       {"roll_deg", e.roll + 0.0},
       {"translation_m", {pose.translation_m.x(), pose.translation_m.y(), pose.translation_m.z()}},
   };
+  if (pose.bone_count > 0) {
+    nlohmann::ordered_json bones = nlohmann::ordered_json::object();
+    for (int b = 0; b < pose.bone_count; ++b) {
+      const Eigen::Quaterniond& l = pose.bones[static_cast<size_t>(b)].local;
+      bones[std::string(pose.bones[static_cast<size_t>(b)].name)] = {l.w(), l.x(), l.y(), l.z()};
+    }
+    j["bones"] = std::move(bones);
+  }
   return j.dump();
 }
 
@@ -52,16 +61,14 @@ std::vector<char> EncodeVmc(const Pose& pose) {
   char buffer[kOscBufferBytes];
   osc::OutboundPacketStream stream(buffer, sizeof(buffer));
   stream << osc::BeginBundleImmediate;
-  stream << osc::BeginMessage("/VMC/Ext/Root/Pos") << "root" << 0.0f << 0.0f << 0.0f << 0.0f
-         << 0.0f << 0.0f << 1.0f << osc::EndMessage;
-  stream << osc::BeginMessage("/VMC/Ext/Bone/Pos") << "Head"
-         << static_cast<float>(u.position_m.x()) << static_cast<float>(u.position_m.y())
-         << static_cast<float>(u.position_m.z()) << static_cast<float>(u.qx)
-         << static_cast<float>(u.qy) << static_cast<float>(u.qz) << static_cast<float>(u.qw)
-         << osc::EndMessage;
+  stream << osc::BeginMessage("/VMC/Ext/Root/Pos") << "root" << 0.0f << 0.0f << 0.0f << 0.0f << 0.0f
+         << 0.0f << 1.0f << osc::EndMessage;
+  stream << osc::BeginMessage("/VMC/Ext/Bone/Pos") << "Head" << static_cast<float>(u.position_m.x())
+         << static_cast<float>(u.position_m.y()) << static_cast<float>(u.position_m.z())
+         << static_cast<float>(u.qx) << static_cast<float>(u.qy) << static_cast<float>(u.qz)
+         << static_cast<float>(u.qw) << osc::EndMessage;
   stream << osc::BeginMessage("/VMC/Ext/OK") << static_cast<osc::int32>(1) << osc::EndMessage;
-  stream << osc::BeginMessage("/VMC/Ext/T") << static_cast<float>(pose.time_s)
-         << osc::EndMessage;
+  stream << osc::BeginMessage("/VMC/Ext/T") << static_cast<float>(pose.time_s) << osc::EndMessage;
   stream << osc::EndBundle;
   return Finish(stream);
 }
@@ -90,7 +97,8 @@ std::vector<char> EncodeOpenTrack(const Pose& pose) {
   std::vector<char> out;
   for (double v : values) {
     const uint64_t bits = std::bit_cast<uint64_t>(v);
-    for (int shift = 0; shift < 64; shift += 8) out.push_back(static_cast<char>((bits >> shift) & 0xffu));
+    for (int shift = 0; shift < 64; shift += 8)
+      out.push_back(static_cast<char>((bits >> shift) & 0xffu));
   }
   return out;
 }

@@ -24,6 +24,17 @@ bool WaitUntil(Clock::time_point due, const PlayOptions& options) {
   }
 }
 
+// The rig's head (and sharing neck) rotations for the pose's head rotation.
+void AddBones(const motion::Rig& rig, const motion::RetargetSetup& setup, Pose* pose) {
+  const motion::RigPose bones = motion::RetargetPose(setup, rig, pose->rotation);
+  pose->bones[0] = {rig.joints[static_cast<size_t>(setup.head)].name, bones.head_local};
+  pose->bone_count = 1;
+  if (setup.neck >= 0 && setup.neck_share > 0.0) {
+    pose->bones[1] = {rig.joints[static_cast<size_t>(setup.neck)].name, bones.neck_local};
+    pose->bone_count = 2;
+  }
+}
+
 }  // namespace
 
 Result<PlayReport> PlayTrack(const motion::HeadTrack& track, SenderSet& senders,
@@ -48,7 +59,9 @@ Result<PlayReport> PlayTrack(const motion::HeadTrack& track, SenderSet& senders,
       }
       report.media_s = offset + static_cast<double>(i + 1) / track.fps;
       if (!track.is_valid(i)) continue;
-      senders.Send(PoseAt(track, i, offset));
+      Pose pose = PoseAt(track, i, offset);
+      if (options.rig && options.retarget) AddBones(*options.rig, *options.retarget, &pose);
+      senders.Send(pose);
       ++report.poses;
     }
   }

@@ -95,13 +95,14 @@ Result<Rig> RigFromBvh(const BvhFile& file, const std::string& head) {
     index[i] = static_cast<int>(rig.joints.size());
     rig.joints.push_back(joint);
   }
-  int found = head.empty() ? FindRigHead(rig) : rig.Find(head);
+  const int found = head.empty() ? FindRigHead(rig) : rig.Find(head);
   if (found < 0) {
     return MakeError(
         ErrorCode::kNotFound, file.file_name, "",
-        "no head bone " +
-            (head.empty() ? std::string("found by name") : internal::QuoteToken(head)) +
-            " in the target rig; name it with --joint (bones: " + RigJointList(rig) + ")");
+        (head.empty() ? std::string("no head bone found by name in the target rig; "
+                                    "name it with --joint")
+                      : "the target rig has no bone " + internal::QuoteToken(head) + " (--joint)") +
+            " (bones: " + RigJointList(rig) + ")");
   }
   BvhHeadOptions options;
   options.head = rig.joints[static_cast<size_t>(found)].name;

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "headmotion/motion/formats/head_track_csv/head_track_csv.h"
+#include "headmotion/motion/formats/bvh/bvh.h"
 #include "support/test_support.h"
 
 namespace headmotion {
@@ -163,6 +164,66 @@ TEST(ExportCliTest, BadOutputsFailWithOneLineAndLeaveNoFile) {
   // Nothing was created: no output, no temporary file.
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), before);
   EXPECT_FALSE(fs::exists(dir / "missing"));
+}
+
+
+// --target-rig: the capture's own skeleton as the character; the head read back relative to
+// the world is the imported rotation (every other joint stays at rest), and bad choices are
+// refused with one line before anything is written.
+TEST(ExportCliTest, TargetRigWritesOnTheCharactersHeadAndRefusesBadChoices) {
+  const fs::path dir = TempDir();
+  const std::string capture = (dir / "capture.bvh").string();
+  WriteFile(capture, kCapture);
+  const std::string direct = (dir / "direct.csv").string();
+  ASSERT_EQ(RunCli({"import", capture, "-o", direct}).exit_code, 0);
+  const std::string on_rig = (dir / "on_rig.bvh").string();
+  CommandResult r = RunCli({"import", direct, "--target-rig", capture, "--parent", "spine",
+                            "--neck-share", "0.5", "-o", on_rig});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string back = (dir / "back.csv").string();
+  r = RunCli({"import", on_rig, "--reference", "world", "-o", back});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto expected = Quaternions(direct), got = Quaternions(back);
+  ASSERT_EQ(got.size(), expected.size());
+  for (size_t i = 0; i < got.size(); ++i) {
+    for (size_t k = 1; k < 5; ++k) EXPECT_NEAR(got[i][k], expected[i][k], 1e-6) << i;
+  }
+  // The spine carries half: the head's local rotation is not the whole one.
+  Result<motion::BvhFile> bvh = motion::ReadBvh(on_rig);
+  ASSERT_TRUE(bvh.ok());
+  EXPECT_EQ(bvh->joints.size(), 8u);  // Hips, two hips with End Sites, Spine, Head, End Site.
+
+  struct Case {
+    std::vector<std::string> args;
+    const char* message;
+  };
+  const std::vector<Case> cases = {
+      {{"--target-rig", capture, "-o", (dir / "x.csv").string()},
+       "BVH target rig is written as .bvh, not .csv"},
+      {{"--target-rig", capture, "-o", (dir / "x.glb").string()}, "not .glb"},
+      {{"--neck-share", "0.3", "-o", (dir / "x.bvh").string()}, "needs --target-rig"},
+      {{"--target-rig", capture, "--neck-share", "1.5", "-o", (dir / "x.bvh").string()},
+       "--neck-share"},
+      {{"--target-rig", capture, "--joint", "Skull", "-o", (dir / "x.bvh").string()},
+       "no bone 'Skull' (--joint)"},
+      {{"--target-rig", capture, "--parent", "LeftHip", "-o", (dir / "x.bvh").string()},
+       "is not an ancestor"},
+      {{"--target-rig", (dir / "none.glb").string(), "-o", (dir / "x.glb").string()}, "none.glb"},
+      {{"--target-rig", (dir / "x.fbx").string(), "-o", (dir / "x.bvh").string()}, ".fbx"},
+      {{"--target-rig", capture, "-o", capture}, "the target rig"},
+  };
+  const auto before = std::distance(fs::directory_iterator(dir), fs::directory_iterator());
+  const std::string rig_bytes = ReadFile(capture);
+  for (const Case& c : cases) {
+    std::vector<std::string> args = {"import", direct};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    r = RunCli(args);
+    EXPECT_NE(r.exit_code, 0) << c.message;
+    EXPECT_EQ(Lines(r.err), 1) << c.message << ": " << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), before);
+  EXPECT_EQ(ReadFile(capture), rig_bytes);
 }
 
 }  // namespace

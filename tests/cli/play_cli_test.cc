@@ -1,10 +1,10 @@
 // `headmotion play`: a short track through the CLI to loopback receivers, bad URLs and ports,
 // WebSocket clients that stall or disconnect, and SIGINT.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
-#include <fcntl.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -13,6 +13,7 @@
 
 #include "headmotion/motion/export.h"
 #include "headmotion/motion/import.h"
+#include "headmotion/motion/rig.h"
 #include "live/receivers.h"
 #include "support/test_support.h"
 
@@ -50,7 +51,8 @@ TEST(PlayCli, StreamsToUdpAndJsonlFile) {
   UdpReceiver receiver;
   const std::string jsonl = (dir / "poses.jsonl").string();
   const std::string url = "opentrack://127.0.0.1:" + std::to_string(receiver.port());
-  CommandResult r = RunCli({"play", track, "--speed", "4", "--send", url, "--send", "jsonl:" + jsonl});
+  CommandResult r =
+      RunCli({"play", track, "--speed", "4", "--send", url, "--send", "jsonl:" + jsonl});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "");
   EXPECT_NE(r.err.find(url + ": sent 30, dropped 0"), std::string::npos) << r.err;
@@ -105,6 +107,42 @@ TEST(PlayCli, WithoutSendWritesJsonLinesToStdout) {
   const nlohmann::json last = nlohmann::json::parse(r.out.substr(r.out.rfind('{')));
   EXPECT_NEAR(last.at("yaw_deg").get<double>(), 4.0, 1e-9);
   EXPECT_NEAR(last.at("time_s").get<double>(), 0.04, 1e-12);
+}
+
+// --target-rig: each pose also carries the rig's head and neck bones' local rotations.
+TEST(PlayCli, TargetRigAddsTheBonesLocalRotations) {
+  const std::filesystem::path dir = TempDir();
+  const std::string track = WriteTrack(dir, "short.csv", 5, 100.0);
+  const std::string rig = (dir / "rig.gltf").string();
+  testing::WriteFile(rig, R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],
+    "nodes":[{"name":"Neck","children":[1],"rotation":[0,0,0.7071067811865476,0.7071067811865476]},
+             {"name":"Head","translation":[0,0.1,0],"rotation":[0.5,0.5,0.5,0.5]}]})");
+  CommandResult r = RunCli({"play", track, "--target-rig", rig, "--neck-share", "0.5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(Lines(r.out), 5);
+  Result<motion::Rig> read = motion::ReadRig(rig);
+  ASSERT_TRUE(read.ok()) << read.error().ToString();
+  motion::RetargetOptions options;
+  options.neck_share = 0.5;
+  Result<motion::RetargetSetup> setup = motion::ResolveRetarget(*read, options);
+  ASSERT_TRUE(setup.ok());
+  const nlohmann::json last =
+      nlohmann::json::parse(r.out.substr(r.out.rfind('\n', r.out.size() - 2) + 1));
+  const motion::RigPose pose = motion::RetargetPose(
+      *setup, *read, motion::FromYawPitchRoll({4 * 3.14159265358979 / 180, 0, 0}));
+  for (const auto& [name, expected] :
+       {std::pair{"Head", pose.head_local}, std::pair{"Neck", pose.neck_local}}) {
+    const nlohmann::json& q = last.at("bones").at(name);
+    EXPECT_LT(Eigen::Quaterniond(q[0].get<double>(), q[1].get<double>(), q[2].get<double>(),
+                                 q[3].get<double>())
+                  .angularDistance(expected),
+              1e-9)
+        << name;
+  }
+  CommandResult lone = RunCli({"play", track, "--neck-share", "0.5"});
+  EXPECT_NE(lone.exit_code, 0);
+  EXPECT_NE(lone.err.find("need --target-rig"), std::string::npos) << lone.err;
+  EXPECT_EQ(lone.out, "");
 }
 
 // One bad --send per case: one line on stderr, a non-zero exit, nothing sent or written.
@@ -190,7 +228,8 @@ TEST(PlayCli, SigintStopsCleanlyWithCounts) {
   argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
   pid_t pid = 0;
   ASSERT_EQ(posix_spawn(&pid, cli.c_str(), &actions, nullptr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&actions);

@@ -1,5 +1,6 @@
 // libFuzzer target for the glTF / GLB head-track reader (tinygltf underneath): parse from
-// memory (no external files), and for parsed input write .glb and read it back.
+// memory (no external files), and for parsed input write .glb and read it back; the same bytes
+// as a target rig (ParseGltfRig), retargeted onto and written.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -13,6 +14,21 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size > 0) __builtin_memcpy(bytes.data(), data, size);
   headmotion::Result<HeadTrack> track = ParseGltfHeadTrack(bytes, "fuzz.glb");
   (void)SummarizeGltf(bytes, "fuzz.glb");
+  // The same bytes as a target rig: nodes with any rest transforms, retargeted and written.
+  headmotion::Result<Rig> rig = ParseGltfRig(bytes, "fuzz.glb");
+  if (!rig.ok() && rig.error().location.empty()) std::abort();
+  if (rig.ok()) {
+    headmotion::Result<RetargetSetup> setup = ResolveRetarget(*rig, {});
+    if (setup.ok()) {
+      HeadTrack still;
+      still.fps = 30.0;
+      still.rotations = {Eigen::Quaterniond::Identity(), Eigen::Quaterniond(0.9, 0.1, 0.3, 0.3)};
+      still.rotations[1].normalize();
+      headmotion::Result<std::string> on_rig =
+          FormatGltfRigMotion(still, *rig, *setup, ExportOptions{}, /*binary=*/true);
+      if (!on_rig.ok()) std::abort();
+    }
+  }
   if (!track.ok()) {
     if (track.error().location.empty()) std::abort();  // Every error names where.
     return 0;

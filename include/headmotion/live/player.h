@@ -15,13 +15,18 @@
 #include "headmotion/core/result.h"
 #include "headmotion/live/sender.h"
 #include "headmotion/motion/head_track.h"
+#include "headmotion/motion/rig.h"
 
 namespace headmotion::live {
 
 struct PlayOptions {
-  double speed = 1.0;  // > 0: 2 plays twice as fast.
-  bool loop = false;   // Repeat until stopped.
+  double speed = 1.0;                       // > 0: 2 plays twice as fast.
+  bool loop = false;                        // Repeat until stopped.
   const std::atomic<bool>* stop = nullptr;  // Polled at least every 20 ms while waiting.
+  // A target rig and its resolved head and neck (both or neither): every pose also carries
+  // the bones' local rotations (Pose::bones), which the jsonl and WebSocket senders send.
+  const motion::Rig* rig = nullptr;
+  const motion::RetargetSetup* retarget = nullptr;
 };
 
 struct PlayReport {

@@ -10,16 +10,29 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
+#include <string_view>
 
 #include "headmotion/motion/head_track.h"
 
 namespace headmotion::live {
 
+// A bone of a target rig (motion/rig.h) with its local rotation: relative to its parent, in the
+// rig's axes, replacing its rest rotation (motion::RetargetPose).
+struct BoneRotation {
+  std::string_view name;  // Points into the rig, which outlives the pose.
+  Eigen::Quaterniond local = Eigen::Quaterniond::Identity();
+};
+
 struct Pose {
   double time_s = 0.0;  // Media time: the track's timeline (seconds), as the audio plays.
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // Unit, canonical frame.
   Eigen::Vector3d translation_m = Eigen::Vector3d::Zero();       // Canonical frame, metres.
+  // With a target rig (PlayOptions::rig): the head bone, then the neck bone when it carries a
+  // share; bone_count of them are set.
+  std::array<BoneRotation, 2> bones;
+  int bone_count = 0;
 };
 
 // Frame `frame` of `track` (0 <= frame < size), its time shifted by `media_offset_s` (a loop's

@@ -81,15 +81,13 @@ class PoseSender {
   virtual SenderStats Close() = 0;
 };
 
-Result<std::unique_ptr<PoseSender>> OpenSender(const SenderUrl& url,
-                                               const SenderOptions& options);
+Result<std::unique_ptr<PoseSender>> OpenSender(const SenderUrl& url, const SenderOptions& options);
 
 // Several senders fed the same poses.
 class SenderSet {
  public:
   // Parses every URL first, then opens them in order; on any failure those opened are closed.
-  static Result<SenderSet> Open(const std::vector<std::string>& urls,
-                                const SenderOptions& options);
+  static Result<SenderSet> Open(const std::vector<std::string>& urls, const SenderOptions& options);
   // Checks the URLs only (for a command that wants to fail before any work).
   static Status Check(const std::vector<std::string>& urls);
 
