@@ -45,6 +45,10 @@ endforeach()
 # run can leave out this check of file compatibility (the exporters run under the sanitizers in
 # motion_test, export_test.cc), which spends its minute and a half in Blender, not in headmotion.
 set_tests_properties(cli_blender_test PROPERTIES LABELS "cli;blender")
+# The add-on test installs the add-on from the zip the build makes.
+add_dependencies(cli_blender_test headmotion_blender_addon)
+target_compile_definitions(cli_blender_test PRIVATE
+                           HEADMOTION_BLENDER_ADDON_ZIP="${HEADMOTION_BLENDER_ADDON_ZIP}")
 set_tests_properties(cli_live_cli_test PROPERTIES LABELS "cli;live")
 
 # The browser viewer's end-to-end test (viewer/test/viewer.test.mjs): headless Chromium driven

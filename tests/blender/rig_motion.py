@@ -34,7 +34,8 @@ def clear():
         bpy.data.armatures.remove(arm)
 
 
-def make(out_dir):
+def build_character():
+    """The armature, at rest, active: tilted and rolled neck and head bones."""
     clear()
     data = bpy.data.armatures.new("character")
     rig = bpy.data.objects.new("character", data)
@@ -65,6 +66,39 @@ def make(out_dir):
     bone("head_end", neck_tail + Vector((0.05, 0.06, 0.2)), neck_tail + Vector((0.05, 0.06, 0.3)),
          0, "head")
     bpy.ops.object.mode_set(mode="OBJECT")
+    return rig
+
+
+def character_basis(armature):
+    """The character's frame (+X its left, +Y up, +Z its face) in world axes, from its rest
+    pose: left from the arms, up from the spine."""
+    def point(name):
+        return (armature.matrix_world @ armature.data.bones[name].matrix_local).translation
+
+    left = (point("LeftArm") - point("RightArm")).normalized()
+    up = point("neck") - point("spine")
+    up = (up - left * up.dot(left)).normalized()
+    return Matrix((left, up, left.cross(up))).transposed()  # Columns: the character's axes.
+
+
+def turns(armature, names, first, last):
+    """Per frame and bone, the world turn from rest in the character's frame (w, x, y, z)."""
+    scene = bpy.context.scene
+    basis = character_basis(armature)
+    result = {name: [] for name in names}
+    for frame in range(first, last + 1):
+        scene.frame_set(frame)
+        for name in names:
+            rest = armature.matrix_world @ armature.data.bones[name].matrix_local
+            pose = armature.matrix_world @ armature.pose.bones[name].matrix
+            turn = pose.to_3x3() @ rest.to_3x3().inverted()
+            q = (basis.transposed() @ turn @ basis).to_quaternion()
+            result[name].append([q.w, q.x, q.y, q.z])
+    return result
+
+
+def make(out_dir):
+    rig = build_character()
     bpy.ops.export_scene.gltf(filepath=os.path.join(out_dir, "rig.glb"), export_format="GLB",
                               use_selection=False, export_animations=False)
     rig.select_set(True)
@@ -95,36 +129,17 @@ def read(path, head, neck, out_path):
     scene = bpy.context.scene
     scene.render.fps, scene.render.fps_base = 30, 1.0
     armature = import_file(path)
-    bones = armature.data.bones
-
-    def rest(name):
-        return armature.matrix_world @ bones[name].matrix_local
-
-    def point(name):
-        return rest(name).translation
-
-    # The character's frame from its rest pose: left from the arms, up from the spine.
-    left = (point("LeftArm") - point("RightArm")).normalized()
-    up = point("neck") - point("spine")
-    up = (up - left * up.dot(left)).normalized()
-    face = left.cross(up)
-    basis = Matrix((left, up, face)).transposed()  # Columns: the character's axes in world.
-    result = {"file": path, "head": [], "neck": []}
     action = armature.animation_data.action
     first, last = (int(round(f)) for f in action.frame_range)
-    for frame in range(first, last + 1):
-        scene.frame_set(frame)
-        for name, key in ((head, "head"), (neck, "neck")):
-            pose = armature.matrix_world @ armature.pose.bones[name].matrix
-            turn = pose.to_3x3() @ rest(name).to_3x3().inverted()
-            q = (basis.transposed() @ turn @ basis).to_quaternion()
-            result[key].append([q.w, q.x, q.y, q.z])
+    got = turns(armature, (head, neck), first, last)
+    result = {"file": path, "head": got[head], "neck": got[neck]}
     result["first_frame"], result["last_frame"] = first, last
     with open(out_path, "w") as out:
         json.dump(result, out)
 
 
-if args[0] == "make":
-    make(args[1])
-else:
-    read(args[1], args[2], args[3], args[4])
+if __name__ == "__main__":
+    if args[0] == "make":
+        make(args[1])
+    else:
+        read(args[1], args[2], args[3], args[4])

@@ -303,5 +303,54 @@ TEST_F(BlenderRig, SynthesisedMotionOnTheRigsHeadMatchesTheSynthesisedTrack) {
   }
 }
 
+// The add-on (integrations/blender), installed from its zip into a temporary user-scripts
+// folder, run on the generated character: its head's world turn is the synthesised rotation
+// at every frame, the neck carries its share, the speech is in the sequencer where the motion
+// starts and the scene's range covers the motion.
+TEST_F(BlenderRig, AddonKeysTheSelectedArmaturesHeadFromSpeech) {
+  if (!fs::exists(testing::kLibriVoxClip)) GTEST_SKIP() << "pocketsphinx-testdata not installed";
+  const fs::path dir = TempDir();
+  const fs::path reference = dir / "speech.csv";
+  testing::CommandResult r =
+      testing::RunCli({"synth", testing::kLibriVoxClip, "-o", reference.string(), "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  Result<HeadTrack> track = ImportHeadTrack(reference.string(), ImportOptions{});
+  ASSERT_TRUE(track.ok()) << track.error().ToString();
+  const std::string script = std::string(HEADMOTION_SOURCE_DIR) + "/tests/blender/addon_test.py";
+  const fs::path scripts = dir / "user_scripts";
+  fs::create_directories(scripts);
+  ASSERT_EQ(::setenv("BLENDER_USER_SCRIPTS", scripts.c_str(), 1), 0);
+  struct Mode {
+    const char* name;
+    int start_frame;
+    double neck_share;
+  };
+  for (const Mode& mode : {Mode{"file", 10, 0.3}, Mode{"strip", 25, 0.0}}) {
+    const fs::path out = dir / (std::string(mode.name) + ".json");
+    const fs::path log = dir / (std::string(mode.name) + ".log");
+    const int code = RunChild({blender_->string(), "-b", "--factory-startup", "--python-exit-code",
+                               "1", "--python", script, "--", HEADMOTION_BLENDER_ADDON_ZIP,
+                               testing::CliPath(), testing::kLibriVoxClip, mode.name, out.string()},
+                              log, std::chrono::seconds(240));
+    ASSERT_EQ(code, 0) << ReadFile(log);
+    const nlohmann::json got = nlohmann::json::parse(ReadFile(out));
+    EXPECT_EQ(got.at("frame_start").get<int>(), mode.start_frame) << mode.name;
+    EXPECT_EQ(got.at("frame_end").get<int64_t>(), mode.start_frame + track->size() - 1);
+    ASSERT_EQ(got.at("strips").size(), 1u) << mode.name;  // Added once, or the user's own.
+    EXPECT_EQ(got.at("strips")[0].at("frame_start").get<double>(), mode.start_frame);
+    EXPECT_EQ(got.at("strips")[0].at("file"), testing::kLibriVoxClip);
+    EXPECT_EQ(got.at("rotation_mode"), "QUATERNION");
+    const double head = WorstDegrees(got, "head", track->rotations);
+    const double neck = WorstDegrees(got, "neck", Share(*track, mode.neck_share));
+    std::cout << "add-on, " << mode.name << ": worst head error " << head << " deg, neck " << neck
+              << " deg" << std::endl;
+    EXPECT_LE(head, kRigToleranceDeg) << mode.name;
+    EXPECT_LE(neck, kRigToleranceDeg) << mode.name;
+  }
+  // Installed where BLENDER_USER_SCRIPTS points, nowhere else.
+  EXPECT_TRUE(fs::exists(scripts / "addons" / "headmotion_blender" / "__init__.py"));
+  ::unsetenv("BLENDER_USER_SCRIPTS");
+}
+
 }  // namespace
 }  // namespace headmotion::motion
