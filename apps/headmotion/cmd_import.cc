@@ -23,6 +23,7 @@ struct ImportArgs {
   ExportArgs output_options;
   std::string take;
   std::string output;
+  std::string output_format;  // Empty: by -o's extension.
 };
 
 std::string TakeIds(const corpus::Manifest& manifest) {
@@ -64,7 +65,11 @@ int Run(const ImportArgs& args) {
   if (!export_options) return ReportError(export_options.error());
   // The output's format is checked before the (possibly long) import.
   motion::OutputFormat format = motion::OutputFormat::kCsv;
-  if (args.output != "-") {
+  if (!args.output_format.empty()) {
+    Result<motion::OutputFormat> named = motion::ParseOutputFormat(args.output_format);
+    if (!named) return ReportError(named.error());
+    format = *named;
+  } else if (args.output != "-") {
     Result<motion::OutputFormat> by_extension = motion::OutputFormatFromPath(args.output);
     if (!by_extension) return ReportError(by_extension.error());
     format = *by_extension;
@@ -118,6 +123,9 @@ HM_REGISTER_COMMAND(import, [](CLI::App& app) -> headmotion::cli::CommandRunner 
   sub->add_option("-o,--output", args->output,
                   "Output: .csv, .bvh, .json, .gltf or .glb ('-' writes CSV to stdout)")
       ->required();
+  sub->add_option("--output-format", args->output_format,
+                  "Output format whatever -o's extension: csv, bvh, json, gltf, glb, "
+                  "livelink-csv (Epic's Live Link Face CSV for Unreal's MetaHuman tools)");
   headmotion::cli::AddExportOptions(sub, &args->output_options);
   return [args] { return headmotion::cli::Run(*args); };
 });

@@ -38,6 +38,9 @@ struct SynthArgs {
   std::string database;
   std::string explain;
   std::string format = "bvh";
+  // --format livelink-csv: Live Link Face CSV, whatever -o's extension (files get .csv).
+  bool livelink() const { return ToLower(format) == "livelink-csv"; }
+  std::string extension() const { return livelink() ? "csv" : format; }
   // --fps, --seed, --intensity, --still; the translation follows --no-translation.
   synthesis::OutputParams params;
   int variants = 1;
@@ -86,8 +89,8 @@ Result<std::vector<Job>> PlanJobs(const SynthArgs& args) {
   if (!batch) {
     Job j;
     j.audio = audio.front();
-    j.output =
-        args.output.empty() ? fs::path(j.audio).stem().string() + "." + args.format : args.output;
+    j.output = args.output.empty() ? fs::path(j.audio).stem().string() + "." + args.extension()
+                                   : args.output;
     j.explain = args.explain;
     j.seed = args.params.seed;
     jobs.push_back(j);
@@ -105,12 +108,13 @@ Result<std::vector<Job>> PlanJobs(const SynthArgs& args) {
       const std::string stem =
           fs::path(a).stem().string() + (args.variants > 1 ? "-" + std::to_string(v + 1) : "");
       if (!names.insert(stem).second) {
-        return MakeError(ErrorCode::kInvalidArgument, a, "",
-                         "two inputs would write " + stem + "." + args.format + "; rename one");
+        return MakeError(
+            ErrorCode::kInvalidArgument, a, "",
+            "two inputs would write " + stem + "." + args.extension() + "; rename one");
       }
       Job j;
       j.audio = a;
-      j.output = (out_dir / (stem + "." + args.format)).string();
+      j.output = (out_dir / (stem + "." + args.extension())).string();
       if (!args.explain.empty())
         j.explain = (fs::path(args.explain) / (stem + ".explain.json")).string();
       j.seed = args.params.seed + static_cast<uint64_t>(v);
@@ -127,7 +131,8 @@ int Run(const SynthArgs& args) {
   Result<motion::ExportOptions> export_options = cli::ToExportOptions(args.export_args);
   if (!export_options) return cli::ReportError(export_options.error());
   for (const Job& j : *jobs) {
-    Status ok = cli::CheckMotionOutput(j.output, *export_options);
+    Status ok = args.livelink() ? cli::CheckLiveLinkOutput(j.output, *export_options)
+                                : cli::CheckMotionOutput(j.output, *export_options);
     if (!ok) return cli::ReportError(ok.error());
   }
   std::string db_path = args.database;
@@ -208,6 +213,7 @@ int Run(const SynthArgs& args) {
           return;
         }
         synthesis::SynthesisOptions o = options;
+        if (args.livelink()) o.output_format = motion::OutputFormat::kLiveLinkCsv;
         o.parts.keep_explanation = !job.explain.empty();
         Result<synthesis::Explanation> r =
             synthesis::SynthesizeToFile(audio->path(), *db, p, job.output, *export_options, o);
@@ -284,7 +290,8 @@ HM_REGISTER_COMMAND(synth, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   sub->add_option("--explain", args->explain,
                   "Write the chosen path with every cost term (JSON; a folder in batch mode)");
   sub->add_option("--format", args->format,
-                  "Output format in batch mode: bvh, csv, json, gltf, glb")
+                  "Output format in batch mode: bvh, csv, json, gltf, glb; livelink-csv (Epic's "
+                  "Live Link Face CSV for Unreal's MetaHuman tools, written as .csv) in any mode")
       ->capture_default_str();
   sub->add_option("-j,--jobs", args->jobs, "Parallel files (0 = one per core)")
       ->check(headmotion::cli::WholeNumber(0, 4096));

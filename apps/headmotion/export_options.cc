@@ -95,4 +95,14 @@ Status CheckMotionOutput(const std::string& path, const motion::ExportOptions& o
   return Status::Ok();
 }
 
+Status CheckLiveLinkOutput(const std::string& path, const motion::ExportOptions& options) {
+  if (options.target_rig) {
+    Result<motion::RetargetSetup> setup =
+        motion::CheckRigOutput(options, motion::OutputFormat::kLiveLinkCsv);
+    if (!setup) return setup.error();
+  }
+  if (path.empty()) return MakeError(ErrorCode::kInvalidArgument, "", "-o", "empty output path");
+  return Status::Ok();
+}
+
 }  // namespace headmotion::cli

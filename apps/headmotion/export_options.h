@@ -44,5 +44,7 @@ Result<motion::ExportOptions> ToExportOptions(const ExportArgs& args);
 // Fails when the extension names no supported format, or one the target rig (if any) is not
 // written in.
 Status CheckMotionOutput(const std::string& path, const motion::ExportOptions& options = {});
+// For --format livelink-csv: any path ("-" too), but no target rig.
+Status CheckLiveLinkOutput(const std::string& path, const motion::ExportOptions& options);
 
 }  // namespace headmotion::cli

@@ -9,6 +9,7 @@
 
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
+#include "headmotion/motion/formats/face_csv/face_csv.h"
 #include "headmotion/motion/formats/gltf/gltf.h"
 #include "headmotion/motion/formats/head_track_csv/head_track_csv.h"
 #include "headmotion/motion/formats/motion_json/motion_json.h"
@@ -90,6 +91,8 @@ const char* OutputFormatName(OutputFormat format) {
       return "gltf";
     case OutputFormat::kGlb:
       return "glb";
+    case OutputFormat::kLiveLinkCsv:
+      return "livelink-csv";
   }
   return "unknown";
 }
@@ -111,6 +114,18 @@ Result<OutputFormat> OutputFormatFromPath(const std::string& path) {
 }
 
 bool IsTextFormat(OutputFormat format) { return format != OutputFormat::kGlb; }
+
+Result<OutputFormat> ParseOutputFormat(const std::string& name) {
+  const std::string lower = ToLower(name);
+  std::string names;
+  for (OutputFormat f : {OutputFormat::kCsv, OutputFormat::kBvh, OutputFormat::kJson,
+                         OutputFormat::kGltf, OutputFormat::kGlb, OutputFormat::kLiveLinkCsv}) {
+    if (lower == OutputFormatName(f)) return f;
+    names += std::string(names.empty() ? "" : ", ") + OutputFormatName(f);
+  }
+  return MakeError(ErrorCode::kInvalidArgument, "", "",
+                   "unknown output format '" + name + "' (formats: " + names + ")");
+}
 
 Result<RetargetSetup> CheckRigOutput(const ExportOptions& options, OutputFormat format) {
   const Rig& rig = *options.target_rig;
@@ -193,6 +208,8 @@ Result<std::string> FormatHeadTrack(const HeadTrack& track, OutputFormat format,
       return FormatGltf(track, options, /*binary=*/false);
     case OutputFormat::kGlb:
       return FormatGltf(track, options, /*binary=*/true);
+    case OutputFormat::kLiveLinkCsv:
+      return FormatLiveLinkCsv(track);
   }
   return MakeError(ErrorCode::kInternal, "no writer for the output format");
 }

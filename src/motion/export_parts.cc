@@ -5,6 +5,7 @@
 
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/motion/export.h"
+#include "headmotion/motion/formats/face_csv/face_csv.h"
 #include "headmotion/motion/formats/head_track_csv/head_track_csv.h"
 #include "headmotion/motion/frame_rate.h"
 
@@ -37,7 +38,7 @@ Result<std::unique_ptr<HeadTrackWriter>> HeadTrackWriter::Open(const std::string
     return MakeError(ErrorCode::kInvalidArgument, path, "", "a track needs at least one frame");
   }
   HM_RETURN_IF_ERROR(CheckFrameRate(fps, ErrorCode::kInvalidArgument, path, "fps"));
-  if (path == "-" && format != OutputFormat::kCsv) {
+  if (path == "-" && format != OutputFormat::kCsv && format != OutputFormat::kLiveLinkCsv) {
     return MakeError(ErrorCode::kInvalidArgument, path, "",
                      std::string("only CSV is written to standard output in parts, not .") +
                          OutputFormatName(format));
@@ -57,7 +58,8 @@ Result<std::unique_ptr<HeadTrackWriter>> HeadTrackWriter::Open(const std::string
   s.fps = fps;
   s.translation = translation && options.translation;
   s.rig = rig;
-  s.streamed = format == OutputFormat::kCsv || format == OutputFormat::kBvh;
+  s.streamed = format == OutputFormat::kCsv || format == OutputFormat::kBvh ||
+               format == OutputFormat::kLiveLinkCsv;
   // Opened now so that an unwritable path fails before any work.
   HM_RETURN_IF_ERROR(s.file.Open(path, /*binary=*/!IsTextFormat(format)));
   s.gathered.fps = fps;
@@ -95,7 +97,11 @@ Status HeadTrackWriter::Append(const HeadTrack& part) {
     return Status::Ok();
   }
   std::string text;
-  if (s.format == OutputFormat::kCsv) {
+  if (s.format == OutputFormat::kLiveLinkCsv) {
+    Result<std::string> csv = FormatLiveLinkCsv(*track, /*header=*/s.written == 0);
+    if (!csv) return csv.error().InFile(s.path);
+    text = std::move(*csv);
+  } else if (s.format == OutputFormat::kCsv) {
     Result<std::string> csv = FormatHeadTrackCsv(*track);
     if (!csv) return csv.error().InFile(s.path);
     text = std::move(*csv);

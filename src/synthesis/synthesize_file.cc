@@ -68,8 +68,7 @@ class WriterSink : public TrackSink {
 };
 
 // A file up to options.file.whole_below_s, in one piece.
-Result<SynthesisResult> SynthesizeWhole(const std::string& audio_path,
-                                        const database::Database& db,
+Result<SynthesisResult> SynthesizeWhole(const std::string& audio_path, const database::Database& db,
                                         const SynthesisParams& params,
                                         const SynthesisOptions& options) {
   Result<InputAnalysis> input = AnalyzeInputFile(audio_path, db, options.file);
@@ -91,7 +90,8 @@ Result<SynthesisResult> SynthesizeFile(const std::string& audio_path, const data
   HM_RETURN_IF_ERROR(params.Validate());
   if (!InParts(audio_path, options)) return SynthesizeWhole(audio_path, db, params, options);
   GatheringSink sink;
-  Result<Explanation> ex = SynthesizeFileInParts(audio_path, db, params, options.parts, sink, options);
+  Result<Explanation> ex =
+      SynthesizeFileInParts(audio_path, db, params, options.parts, sink, options);
   if (!ex) return ex.error();
   return SynthesisResult{.motion = sink.Take(), .explanation = std::move(*ex)};
 }
@@ -101,7 +101,9 @@ Result<Explanation> SynthesizeToFile(const std::string& audio_path, const databa
                                      const motion::ExportOptions& export_options,
                                      const SynthesisOptions& options) {
   HM_RETURN_IF_ERROR(params.Validate());
-  Result<motion::OutputFormat> format = motion::OutputFormatFromPath(output_path);
+  Result<motion::OutputFormat> format = options.output_format
+                                            ? Result<motion::OutputFormat>(*options.output_format)
+                                            : motion::OutputFormatFromPath(output_path);
   if (!format) return format.error();
   HM_RETURN_IF_ERROR(motion::ValidateExportOptions(export_options));
   if (!InParts(audio_path, options)) {

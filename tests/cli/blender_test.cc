@@ -239,6 +239,15 @@ class BlenderRig : public ::testing::Test {
     return worst;
   }
 
+  // `headmotion synth` of the LibriVox clip as a head-track CSV in `dir`, read back.
+  static Result<HeadTrack> SynthesiseSpeech(const fs::path& dir) {
+    const fs::path reference = dir / "speech.csv";
+    testing::CommandResult r =
+        testing::RunCli({"synth", testing::kLibriVoxClip, "-o", reference.string(), "-q"});
+    if (r.exit_code != 0) return MakeError(ErrorCode::kInternal, "synth failed: " + r.err);
+    return ImportHeadTrack(reference.string(), ImportOptions{});
+  }
+
   static std::vector<Eigen::Quaterniond> Share(const HeadTrack& track, double share) {
     std::vector<Eigen::Quaterniond> out;
     for (const Eigen::Quaterniond& q : track.rotations) out.push_back(PartialRotation(q, share));
@@ -281,15 +290,11 @@ TEST_F(BlenderRig, ImportedMotionOnTheRigsHeadMatchesTheTrackInWorldSpace) {
 TEST_F(BlenderRig, SynthesisedMotionOnTheRigsHeadMatchesTheSynthesisedTrack) {
   if (!fs::exists(testing::kLibriVoxClip)) GTEST_SKIP() << "pocketsphinx-testdata not installed";
   const fs::path dir = TempDir();
-  const fs::path reference = dir / "speech.csv";
-  testing::CommandResult r =
-      testing::RunCli({"synth", testing::kLibriVoxClip, "-o", reference.string(), "-q"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  Result<HeadTrack> track = ImportHeadTrack(reference.string(), ImportOptions{});
+  Result<HeadTrack> track = SynthesiseSpeech(dir);
   ASSERT_TRUE(track.ok()) << track.error().ToString();
   for (const char* rig : {"rig.glb", "rig.bvh"}) {
     const fs::path out = dir / (std::string("speech_on_") + rig);
-    r = testing::RunCli({"synth", testing::kLibriVoxClip, "--target-rig", (*dir_ / rig).string(),
+    testing::CommandResult r = testing::RunCli({"synth", testing::kLibriVoxClip, "--target-rig", (*dir_ / rig).string(),
                          "--joint", "HEAD", "--parent", "Neck", "--neck-share", "0.3", "-o",
                          out.string(), "-q"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -310,11 +315,7 @@ TEST_F(BlenderRig, SynthesisedMotionOnTheRigsHeadMatchesTheSynthesisedTrack) {
 TEST_F(BlenderRig, AddonKeysTheSelectedArmaturesHeadFromSpeech) {
   if (!fs::exists(testing::kLibriVoxClip)) GTEST_SKIP() << "pocketsphinx-testdata not installed";
   const fs::path dir = TempDir();
-  const fs::path reference = dir / "speech.csv";
-  testing::CommandResult r =
-      testing::RunCli({"synth", testing::kLibriVoxClip, "-o", reference.string(), "-q"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  Result<HeadTrack> track = ImportHeadTrack(reference.string(), ImportOptions{});
+  Result<HeadTrack> track = SynthesiseSpeech(dir);
   ASSERT_TRUE(track.ok()) << track.error().ToString();
   const std::string script = std::string(HEADMOTION_SOURCE_DIR) + "/tests/blender/addon_test.py";
   const fs::path scripts = dir / "user_scripts";

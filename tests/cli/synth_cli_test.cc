@@ -265,5 +265,36 @@ TEST_F(SynthCliTest, BadOutputsAndDatabasesGiveOneLineAndNoFile) {
   EXPECT_FALSE(fs::exists(dir_ / "x.mp3"));
 }
 
+// --format livelink-csv: Live Link Face's CSV, whatever the extension, read back by the ARKit
+// importer as the motion `synth` writes as a head-track CSV; in batch mode named STEM.csv.
+TEST_F(SynthCliTest, LiveLinkCsvCarriesTheSynthesisedHeadRotation) {
+  const fs::path dir = dir_;
+  const std::string reference = (dir / "speech.csv").string();
+  ASSERT_EQ(RunCli({"synth", kLibriVox, "-o", reference}).exit_code, 0);
+  const std::string livelink = (dir / "speech.txt").string();
+  testing::CommandResult r =
+      RunCli({"synth", kLibriVox, "--format", "livelink-csv", "-o", livelink});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(ReadFile(livelink).rfind("Timecode,BlendShapeCount,EyeBlinkLeft,", 0), 0u);
+  motion::ImportOptions arkit;
+  arkit.format = motion::MotionFormat::kArkitCsv;
+  Result<motion::HeadTrack> back = motion::ImportHeadTrack(livelink, arkit);
+  ASSERT_TRUE(back.ok()) << back.error().ToString();
+  Result<motion::HeadTrack> expected = motion::ImportHeadTrack(reference, motion::ImportOptions{});
+  ASSERT_TRUE(expected.ok());
+  ASSERT_EQ(back->size(), expected->size());
+  EXPECT_DOUBLE_EQ(back->fps, 30.0);
+  for (int64_t i = 0; i < back->size(); ++i) {
+    EXPECT_LT(back->rotations[i].angularDistance(expected->rotations[i]), 1e-7) << i;
+  }
+  const fs::path batch = dir / "batch";
+  r = RunCli({"synth", kLibriVox, "--variants", "2", "--format", "livelink-csv", "-o",
+              batch.string(), "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string stem = fs::path(kLibriVox).stem().string();
+  EXPECT_EQ(ReadFile(batch / (stem + "-1.csv")).rfind("Timecode,", 0), 0u);
+  EXPECT_TRUE(fs::exists(batch / (stem + "-2.csv")));
+}
+
 }  // namespace
 }  // namespace headmotion

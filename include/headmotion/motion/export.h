@@ -29,10 +29,14 @@
 
 namespace headmotion::motion {
 
-enum class OutputFormat { kCsv, kBvh, kJson, kGltf, kGlb };
+// kLiveLinkCsv: the CSV of Epic's Live Link Face app (face_csv.h, FormatLiveLinkCsv), chosen
+// by name only (its files end in .csv, which is the head-track CSV).
+enum class OutputFormat { kCsv, kBvh, kJson, kGltf, kGlb, kLiveLinkCsv };
 
-// "csv", "bvh", "json", "gltf", "glb" (the extension without its dot).
+// "csv", "bvh", "json", "gltf", "glb" (the extension without its dot), "livelink-csv".
 const char* OutputFormatName(OutputFormat format);
+// By name, case-insensitive: the names above; fails listing them.
+Result<OutputFormat> ParseOutputFormat(const std::string& name);
 // From the extension of `path`, case-insensitive; fails with the supported extensions listed.
 // "-" (standard output) has no extension: it is refused here; callers choose a format.
 Result<OutputFormat> OutputFormatFromPath(const std::string& path);

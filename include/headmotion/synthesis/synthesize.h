@@ -19,14 +19,15 @@
 //   // or in memory: Result<SynthesisResult> r = SynthesizeFile("speech.wav", *db, params);
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "headmotion/audio/decode.h"
-#include "headmotion/pitch/tracker.h"
 #include "headmotion/database/database.h"
 #include "headmotion/motion/export.h"
 #include "headmotion/motion/head_track.h"
+#include "headmotion/pitch/tracker.h"
 #include "headmotion/synthesis/matching.h"
 #include "headmotion/synthesis/params.h"
 #include "headmotion/synthesis/path.h"
@@ -107,6 +108,8 @@ struct SynthesisOptions {
   // how the file is synthesised: a file up to that long whole, a longer one in `parts`.
   pitch::FileTrackOptions file = {};
   PartParams parts = {};
+  // SynthesizeToFile's output format; empty: by the output path's extension.
+  std::optional<motion::OutputFormat> output_format;
 };
 
 // Fails on invalid parameters; an input without voiced speech gives idle motion of the right
@@ -126,7 +129,8 @@ Result<SynthesisResult> SynthesizeFile(const std::string& audio_path, const data
                                        const SynthesisOptions& options = {});
 
 // What `headmotion synth` writes: the motion of SynthesizeFile, with the neck offset added
-// (AddNeckOffset), in the format of `output_path`'s extension (motion/export.h), written
+// (AddNeckOffset), in options.output_format or else the format of `output_path`'s extension
+// (motion/export.h), written
 // atomically. A file longer than options.file.whole_below_s is synthesised and written part
 // by part (memory independent of its length); then the explanation holds warnings only unless
 // options.parts.keep_explanation. Fails before any analysis on an output path without a
@@ -154,8 +158,9 @@ class TrackSink {
 // Synthesises a recording of any length part by part (cut by `parts`; options.parts is not
 // used) into `sink`: pitch is tracked as a stream (pitch::PitchFileStream, read with
 // options.file), so that memory holds one part's samples, frames and motion, independent of
-// the duration. A recording no longer than one part gives the motion of a whole synthesis. Returns the explanation of every part, segment and phrase
-// numbers counted over the whole recording. Errors name the file.
+// the duration. A recording no longer than one part gives the motion of a whole synthesis. Returns
+// the explanation of every part, segment and phrase numbers counted over the whole recording.
+// Errors name the file.
 Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
                                           const database::Database& db,
                                           const SynthesisParams& params, const PartParams& parts,

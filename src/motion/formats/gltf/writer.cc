@@ -150,6 +150,16 @@ void AddMesh(gltf::Model& model, ByteWriter& bytes, double head_length_m) {
   model.meshes.push_back(head);
 }
 
+// Checks the options and the track, and starts the model: its asset and its one buffer.
+Status StartModel(const HeadTrack& track, const ExportOptions& options, gltf::Model& model) {
+  HM_RETURN_IF_ERROR(ValidateExportOptions(options));
+  HM_RETURN_IF_ERROR(internal::CheckExportable(track, "glTF", true));
+  model.asset.version = "2.0";
+  model.asset.generator = "headmotion";
+  model.buffers.resize(1);
+  return Status::Ok();
+}
+
 // Keyframe times, seconds on the track's timeline as 32-bit floats (glTF's only choice):
 // the input accessor of every sampler.
 Result<int> AddKeyframeTimes(gltf::Model& model, ByteWriter& bytes, const HeadTrack& track) {
@@ -238,15 +248,10 @@ Result<std::string> Serialize(gltf::Model& model, bool binary) {
 }  // namespace
 
 Result<std::string> FormatGltf(const HeadTrack& track, const ExportOptions& options, bool binary) {
-  HM_RETURN_IF_ERROR(ValidateExportOptions(options));
-  HM_RETURN_IF_ERROR(internal::CheckExportable(track, "glTF", true));
+  gltf::Model model;
+  HM_RETURN_IF_ERROR(StartModel(track, options, model));
   const bool translation = options.translation && track.has_translation();
   const auto n = static_cast<size_t>(track.size());
-
-  gltf::Model model;
-  model.asset.version = "2.0";
-  model.asset.generator = "headmotion";
-  model.buffers.resize(1);
   ByteWriter bytes(&model.buffers[0].data);
 
   Result<int> times = AddKeyframeTimes(model, bytes, track);
@@ -301,13 +306,9 @@ Result<std::string> FormatGltf(const HeadTrack& track, const ExportOptions& opti
 Result<std::string> FormatGltfRigMotion(const HeadTrack& track, const Rig& rig,
                                         const RetargetSetup& setup, const ExportOptions& options,
                                         bool binary) {
-  HM_RETURN_IF_ERROR(ValidateExportOptions(options));
-  HM_RETURN_IF_ERROR(internal::CheckExportable(track, "glTF", true));
-  const auto n = static_cast<size_t>(track.size());
   gltf::Model model;
-  model.asset.version = "2.0";
-  model.asset.generator = "headmotion";
-  model.buffers.resize(1);
+  HM_RETURN_IF_ERROR(StartModel(track, options, model));
+  const auto n = static_cast<size_t>(track.size());
   ByteWriter bytes(&model.buffers[0].data);
 
   Result<int> times = AddKeyframeTimes(model, bytes, track);

@@ -44,4 +44,14 @@ struct ArkitTimecode {
 };
 std::optional<ArkitTimecode> ParseArkitTimecode(std::string_view text);
 
+// The CSV of Epic's Live Link Face app for a head track (`--format livelink-csv`): the
+// header row (when `header`), then per valid frame its timecode, BlendShapeCount 61, the 52
+// ARKit blendshapes at 0, HeadYaw, HeadPitch, HeadRoll (radians, the inverse of
+// ArkitHeadRotation) and the six eye angles at 0. Frames without a sample are left out, as
+// the app leaves out frames it did not track. Timecodes count from 0 at start_time_s 0 at
+// LiveLinkTimecodeRate(fps) frames per second, sub-frames as thousandths (FF.fff).
+Result<std::string> FormatLiveLinkCsv(const HeadTrack& track, bool header = true);
+// 24 or 25 for tracks at 24, 48, 25 or 50 fps; 30 (the app's default) otherwise.
+int LiveLinkTimecodeRate(double fps);
+
 }  // namespace headmotion::motion
