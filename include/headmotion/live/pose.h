@@ -31,7 +31,7 @@ struct Pose {
   Eigen::Vector3d translation_m = Eigen::Vector3d::Zero();       // Canonical frame, metres.
   // With a target rig (PlayOptions::rig): the head bone, then the neck bone when it carries a
   // share; bone_count of them are set.
-  std::array<BoneRotation, 2> bones;
+  std::array<BoneRotation, 2> bones = {};
   int bone_count = 0;
 };
 

@@ -109,7 +109,7 @@ struct SynthesisOptions {
   pitch::FileTrackOptions file = {};
   PartParams parts = {};
   // SynthesizeToFile's output format; empty: by the output path's extension.
-  std::optional<motion::OutputFormat> output_format;
+  std::optional<motion::OutputFormat> output_format = std::nullopt;
 };
 
 // Fails on invalid parameters; an input without voiced speech gives idle motion of the right
