@@ -7,8 +7,8 @@
 
 #include "cli_args.h"
 #include "command.h"
-#include "headmotion/core/atomic_file.h"
 #include "export_options.h"
+#include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
 #include "headmotion/corpus/manifest.h"
 #include "headmotion/motion/export.h"
@@ -23,6 +23,7 @@ struct ImportArgs {
   ExportArgs output_options;
   std::string take;
   std::string output;
+  std::string output_format;  // Empty: by -o's extension.
 };
 
 std::string TakeIds(const corpus::Manifest& manifest) {
@@ -64,15 +65,25 @@ int Run(const ImportArgs& args) {
   if (!export_options) return ReportError(export_options.error());
   // The output's format is checked before the (possibly long) import.
   motion::OutputFormat format = motion::OutputFormat::kCsv;
-  if (args.output != "-") {
+  if (!args.output_format.empty()) {
+    Result<motion::OutputFormat> named = motion::ParseOutputFormat(args.output_format);
+    if (!named) return ReportError(named.error());
+    format = *named;
+  } else if (args.output != "-") {
     Result<motion::OutputFormat> by_extension = motion::OutputFormatFromPath(args.output);
     if (!by_extension) return ReportError(by_extension.error());
     format = *by_extension;
   }
-  if (int refused = CheckFiles({{args.motion.input, "the input", false},
-                                 {args.output, "the output (-o)", true}})) {
-    return refused;
+  if (export_options->target_rig) {
+    Result<motion::RetargetSetup> setup = motion::CheckRigOutput(*export_options, format);
+    if (!setup) return ReportError(setup.error());
   }
+  std::vector<FileUse> files = {{args.motion.input, "the input", false},
+                                {args.output, "the output (-o)", true}};
+  if (!args.output_options.target_rig.empty()) {
+    files.push_back({args.output_options.target_rig, "the target rig (--target-rig)", false});
+  }
+  if (int refused = CheckFiles(files)) return refused;
   if (args.take.empty()) {
     if (Status ok = CheckWritable(args.output); !ok) return ReportError(ok.error());
     if (Status ok = RefuseManifestWithoutTake(args.motion.input); !ok) {
@@ -91,9 +102,9 @@ int Run(const ImportArgs& args) {
     std::cout << "imported " << track->size() << " frames (" << FormatDouble(track->fps, 6)
               << " fps, " << FormatDouble(track->duration_s(), 6) << " s) of " << track->info.format
               << " head motion, head " << EscapeForTerminal(track->info.head) << " relative to "
-              << EscapeForTerminal(track->info.reference) << " -> " << EscapeForTerminal(args.output)
-              << " ("
-              << motion::OutputFormatName(format) << ")\n";
+              << EscapeForTerminal(track->info.reference) << " -> "
+              << EscapeForTerminal(args.output) << " (" << motion::OutputFormatName(format)
+              << ")\n";
   }
   return 0;
 }
@@ -112,6 +123,9 @@ HM_REGISTER_COMMAND(import, [](CLI::App& app) -> headmotion::cli::CommandRunner 
   sub->add_option("-o,--output", args->output,
                   "Output: .csv, .bvh, .json, .gltf or .glb ('-' writes CSV to stdout)")
       ->required();
+  sub->add_option("--output-format", args->output_format,
+                  "Output format whatever -o's extension: csv, bvh, json, gltf, glb, "
+                  "livelink-csv (Epic's Live Link Face CSV for Unreal's MetaHuman tools)");
   headmotion::cli::AddExportOptions(sub, &args->output_options);
   return [args] { return headmotion::cli::Run(*args); };
 });

@@ -40,6 +40,9 @@ struct SynthArgs {
   std::string database;
   std::string explain;
   std::string format = "bvh";
+  // --format livelink-csv: Live Link Face CSV, whatever -o's extension (files get .csv).
+  bool livelink() const { return ToLower(format) == "livelink-csv"; }
+  std::string extension() const { return livelink() ? "csv" : format; }
   // --fps, --seed, --intensity, --still; the translation follows --no-translation.
   synthesis::OutputParams params;
   synthesis::DirectionParams direction;  // --style, --style-weight, --activity.
@@ -89,8 +92,8 @@ Result<std::vector<Job>> PlanJobs(const SynthArgs& args) {
   if (!batch) {
     Job j;
     j.audio = audio.front();
-    j.output =
-        args.output.empty() ? fs::path(j.audio).stem().string() + "." + args.format : args.output;
+    j.output = args.output.empty() ? fs::path(j.audio).stem().string() + "." + args.extension()
+                                   : args.output;
     j.explain = args.explain;
     j.seed = args.params.seed;
     jobs.push_back(j);
@@ -108,12 +111,13 @@ Result<std::vector<Job>> PlanJobs(const SynthArgs& args) {
       const std::string stem =
           fs::path(a).stem().string() + (args.variants > 1 ? "-" + std::to_string(v + 1) : "");
       if (!names.insert(stem).second) {
-        return MakeError(ErrorCode::kInvalidArgument, a, "",
-                         "two inputs would write " + stem + "." + args.format + "; rename one");
+        return MakeError(
+            ErrorCode::kInvalidArgument, a, "",
+            "two inputs would write " + stem + "." + args.extension() + "; rename one");
       }
       Job j;
       j.audio = a;
-      j.output = (out_dir / (stem + "." + args.format)).string();
+      j.output = (out_dir / (stem + "." + args.extension())).string();
       if (!args.explain.empty())
         j.explain = (fs::path(args.explain) / (stem + ".explain.json")).string();
       j.seed = args.params.seed + static_cast<uint64_t>(v);
@@ -127,8 +131,11 @@ int Run(const SynthArgs& args) {
   // The output format is checked before any work.
   Result<std::vector<Job>> jobs = PlanJobs(args);
   if (!jobs) return cli::ReportError(jobs.error());
+  Result<motion::ExportOptions> export_options = cli::ToExportOptions(args.export_args);
+  if (!export_options) return cli::ReportError(export_options.error());
   for (const Job& j : *jobs) {
-    Status ok = cli::CheckMotionOutput(j.output);
+    Status ok = args.livelink() ? cli::CheckLiveLinkOutput(j.output, *export_options)
+                                : cli::CheckMotionOutput(j.output, *export_options);
     if (!ok) return cli::ReportError(ok.error());
   }
   std::string db_path = args.database;
@@ -139,6 +146,9 @@ int Run(const SynthArgs& args) {
   }
   // No output may be an input or another output (before the database is even opened).
   std::vector<FileUse> files = {{db_path, "the database", false}};
+  if (!args.export_args.target_rig.empty()) {
+    files.push_back({args.export_args.target_rig, "the target rig (--target-rig)", false});
+  }
   for (const Job& j : *jobs) files.push_back({j.audio, "the audio input", false});
   for (const Job& j : *jobs) {
     files.push_back({j.output, "the motion output", true});
@@ -174,8 +184,6 @@ int Run(const SynthArgs& args) {
   params.output = args.params;
   params.direction = args.direction;
   params.output.translation = !args.export_args.no_translation;
-  Result<motion::ExportOptions> export_options = cli::ToExportOptions(args.export_args);
-  if (!export_options) return cli::ReportError(export_options.error());
   if (Status valid = params.Validate(); !valid) return cli::ReportError(valid.error());
 
   // Stage 1's index depends on the database only: built once here rather than once per input.
@@ -210,6 +218,7 @@ int Run(const SynthArgs& args) {
           return;
         }
         synthesis::SynthesisOptions o = options;
+        if (args.livelink()) o.output_format = motion::OutputFormat::kLiveLinkCsv;
         o.parts.keep_explanation = !job.explain.empty();
         Result<synthesis::Explanation> r =
             synthesis::SynthesizeToFile(audio->path(), *db, p, job.output, *export_options, o);
@@ -278,8 +287,7 @@ HM_REGISTER_COMMAND(synth, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   sub->add_option("--variants", args->variants, "Write this many variants (seeds S, S+1, ...)")
       ->check(headmotion::cli::WholeNumber(1, 1000))
       ->capture_default_str();
-  sub->add_option("--intensity", args->params.intensity,
-                  "Scale the motion around the neutral pose")
+  sub->add_option("--intensity", args->params.intensity, "Scale the motion around the neutral pose")
       ->check(headmotion::cli::Number(0, 10))
       ->capture_default_str();
   sub->add_flag("--still", args->params.still, "Write a still head");
@@ -288,7 +296,8 @@ HM_REGISTER_COMMAND(synth, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   sub->add_option("--explain", args->explain,
                   "Write the chosen path with every cost term (JSON; a folder in batch mode)");
   sub->add_option("--format", args->format,
-                  "Output format in batch mode: bvh, csv, json, gltf, glb")
+                  "Output format in batch mode: bvh, csv, json, gltf, glb; livelink-csv (Epic's "
+                  "Live Link Face CSV for Unreal's MetaHuman tools, written as .csv) in any mode")
       ->capture_default_str();
   sub->add_option("-j,--jobs", args->jobs,
                   "Threads (0 = one per core): inputs in parallel, and a single input's pitch "

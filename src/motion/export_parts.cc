@@ -1,11 +1,13 @@
 // HeadTrackWriter: a head track written part by part (export.h).
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/motion/export.h"
-#include "headmotion/motion/frame_rate.h"
+#include "headmotion/motion/formats/face_csv/face_csv.h"
 #include "headmotion/motion/formats/head_track_csv/head_track_csv.h"
+#include "headmotion/motion/frame_rate.h"
 
 namespace headmotion::motion {
 
@@ -20,6 +22,7 @@ struct HeadTrackWriter::State {
   bool streamed = false;  // CSV and BVH; the other formats gather into `gathered`.
   AtomicFile file;
   HeadTrack gathered;
+  std::optional<RetargetSetup> rig;  // With options.target_rig.
 };
 
 HeadTrackWriter::HeadTrackWriter() : state_(std::make_unique<State>()) {}
@@ -35,10 +38,16 @@ Result<std::unique_ptr<HeadTrackWriter>> HeadTrackWriter::Open(const std::string
     return MakeError(ErrorCode::kInvalidArgument, path, "", "a track needs at least one frame");
   }
   HM_RETURN_IF_ERROR(CheckFrameRate(fps, ErrorCode::kInvalidArgument, path, "fps"));
-  if (path == "-" && format != OutputFormat::kCsv) {
+  if (path == "-" && format != OutputFormat::kCsv && format != OutputFormat::kLiveLinkCsv) {
     return MakeError(ErrorCode::kInvalidArgument, path, "",
                      std::string("only CSV is written to standard output in parts, not .") +
                          OutputFormatName(format));
+  }
+  std::optional<RetargetSetup> rig;
+  if (options.target_rig) {
+    Result<RetargetSetup> setup = CheckRigOutput(options, format);
+    if (!setup) return setup.error();
+    rig = *setup;
   }
   std::unique_ptr<HeadTrackWriter> w(new HeadTrackWriter());
   State& s = *w->state_;
@@ -48,7 +57,9 @@ Result<std::unique_ptr<HeadTrackWriter>> HeadTrackWriter::Open(const std::string
   s.frames = frames;
   s.fps = fps;
   s.translation = translation && options.translation;
-  s.streamed = format == OutputFormat::kCsv || format == OutputFormat::kBvh;
+  s.rig = rig;
+  s.streamed = format == OutputFormat::kCsv || format == OutputFormat::kBvh ||
+               format == OutputFormat::kLiveLinkCsv;
   // Opened now so that an unwritable path fails before any work.
   HM_RETURN_IF_ERROR(s.file.Open(path, /*binary=*/!IsTextFormat(format)));
   s.gathered.fps = fps;
@@ -86,7 +97,11 @@ Status HeadTrackWriter::Append(const HeadTrack& part) {
     return Status::Ok();
   }
   std::string text;
-  if (s.format == OutputFormat::kCsv) {
+  if (s.format == OutputFormat::kLiveLinkCsv) {
+    Result<std::string> csv = FormatLiveLinkCsv(*track, /*header=*/s.written == 0);
+    if (!csv) return csv.error().InFile(s.path);
+    text = std::move(*csv);
+  } else if (s.format == OutputFormat::kCsv) {
     Result<std::string> csv = FormatHeadTrackCsv(*track);
     if (!csv) return csv.error().InFile(s.path);
     text = std::move(*csv);
@@ -94,7 +109,8 @@ Status HeadTrackWriter::Append(const HeadTrack& part) {
   } else {
     // Euler angles are unwrapped within a part; a head never turns near 180 degrees, where
     // parts would differ from the whole.
-    Result<BvhFile> bvh = HeadTrackToBvh(*track, s.options);
+    Result<BvhFile> bvh = s.rig ? RigMotionToBvh(*track, *s.options.target_rig, *s.rig, s.options)
+                                : HeadTrackToBvh(*track, s.options);
     if (!bvh) return bvh.error().InFile(s.path);
     BvhWriteOptions write;
     write.decimals = s.options.bvh_decimals;
