@@ -188,9 +188,43 @@ Status CheckPath(const std::string& path) {
   return Status::Ok();
 }
 
-Result<SndfilePtr> OpenFile(const std::string& path, SF_INFO& info) {
+// libsndfile's description of headerless PCM; fails on a layout out of range or a file
+// that ends inside a frame.
+Status DescribeRawPcm(const std::string& path, uint64_t size, const RawPcm& raw, SF_INFO& info) {
+  const bool f32 = raw.encoding == RawPcm::Encoding::kF32le;
+  const char* name = f32 ? "raw 32-bit float PCM" : "raw 16-bit PCM";
+  if (raw.channels < 1 || raw.channels > kMaxChannels) {
+    return AudioError(
+        ErrorCode::kInvalidArgument, path,
+        std::string(name) + ": unsupported channel count " + std::to_string(raw.channels));
+  }
+  if (raw.sample_rate < 1 || raw.sample_rate > kMaxSampleRate) {
+    return AudioError(
+        ErrorCode::kInvalidArgument, path,
+        std::string(name) + ": implausible sample rate " + std::to_string(raw.sample_rate) + " Hz");
+  }
+  const uint64_t frame_bytes = static_cast<uint64_t>(f32 ? 4 : 2) * raw.channels;
+  if (size % frame_bytes != 0) {
+    return AudioError(ErrorCode::kFormat, path,
+                      std::string(name) + ": " + std::to_string(size) +
+                          " bytes are not a whole number of " + std::to_string(frame_bytes) +
+                          "-byte frames (wrong --sample-format, or a cut stream?)");
+  }
+  info.samplerate = raw.sample_rate;
+  info.channels = raw.channels;
+  info.format = SF_FORMAT_RAW | SF_ENDIAN_LITTLE | (f32 ? SF_FORMAT_FLOAT : SF_FORMAT_PCM_16);
+  return Status::Ok();
+}
+
+Result<SndfilePtr> OpenFile(const std::string& path, SF_INFO& info,
+                            const std::optional<RawPcm>& raw) {
   HM_RETURN_IF_ERROR(CheckPath(path));
   info = SF_INFO{};
+  if (raw) {
+    std::error_code ec;
+    const uint64_t size = fs::file_size(path, ec);
+    HM_RETURN_IF_ERROR(DescribeRawPcm(path, ec ? 0 : size, *raw, info));
+  }
   SNDFILE* f = sf_open(path.c_str(), SFM_READ, &info);
   if (!f) {
     std::string why = sf_strerror(nullptr);
@@ -249,7 +283,7 @@ Result<MonoStream> MonoStream::Start(std::unique_ptr<State> state, const DecodeO
 
 Result<MonoStream> MonoStream::Open(const std::string& path, const DecodeOptions& options) {
   auto state = std::make_unique<State>();
-  auto file = OpenFile(path, state->info);
+  auto file = OpenFile(path, state->info, options.raw);
   if (!file) return file.error();
   state->file = std::move(*file);
   state->source.path = path;
@@ -260,6 +294,8 @@ Result<MonoStream> MonoStream::OpenMemory(std::span<const uint8_t> bytes, const 
                                           const DecodeOptions& options) {
   auto state = std::make_unique<State>();
   state->memory = MemoryFile{bytes, 0};
+  if (options.raw)
+    HM_RETURN_IF_ERROR(DescribeRawPcm(name, bytes.size(), *options.raw, state->info));
   SF_VIRTUAL_IO io{MemLength, MemSeek, MemRead, MemWrite, MemTell};
   SNDFILE* f = sf_open_virtual(&io, SFM_READ, &state->info, &state->memory);
   if (!f) {
@@ -309,9 +345,9 @@ Result<bool> MonoStream::Read(std::vector<float>& out) {
   return true;
 }
 
-Result<AudioInfo> Probe(const std::string& path) {
+Result<AudioInfo> Probe(const std::string& path, const DecodeOptions& options) {
   SF_INFO info{};
-  auto file = OpenFile(path, info);
+  auto file = OpenFile(path, info, options.raw);
   if (!file) return file.error();
   HM_RETURN_IF_ERROR(CheckInfo(info, path));
   return MakeInfo(info, path);

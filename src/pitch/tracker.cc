@@ -867,7 +867,7 @@ Result<bool> PitchFileStream::Next(std::vector<PitchFrame>& out) {
 
 Result<PitchTrack> TrackPitchFile(const std::string& path, const PitchParams& params,
                                   const FileTrackOptions& options) {
-  Result<audio::AudioInfo> info = audio::Probe(path);
+  Result<audio::AudioInfo> info = audio::Probe(path, options.decode);
   if (!info) return info.error();
   if (info->duration_s() <= options.whole_below_s) {
     Result<audio::Signal> signal = audio::DecodeMono(path, options.decode);

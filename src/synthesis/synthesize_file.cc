@@ -11,7 +11,7 @@ namespace {
 // Whether `audio_path` is synthesised in parts. A file that cannot be probed is not: the
 // whole path then reports the error as the pitch tracker gives it.
 bool InParts(const std::string& audio_path, const SynthesisOptions& options) {
-  Result<audio::AudioInfo> info = audio::Probe(audio_path);
+  Result<audio::AudioInfo> info = audio::Probe(audio_path, options.file.decode);
   return info && info->duration_s() > options.file.whole_below_s;
 }
 

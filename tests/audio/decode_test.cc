@@ -86,6 +86,75 @@ INSTANTIATE_TEST_SUITE_P(
       return n;
     });
 
+// Headerless PCM (DecodeOptions::raw) decodes to the samples of the same data in a WAV file;
+// a size that ends inside a frame and an impossible layout are refused, naming the file.
+TEST(DecodeTest, RawPcmDecodesAsTheSameSamplesInAWav) {
+  const fs::path dir = TempDir();
+  std::vector<int16_t> s16(4000);
+  std::vector<float> f32(4000);
+  for (size_t i = 0; i < s16.size(); ++i) {
+    f32[i] = 0.5F * static_cast<float>(std::sin(0.05 * static_cast<double>(i)));
+    s16[i] = static_cast<int16_t>(std::lround(f32[i] * 32767.0F));
+  }
+  WriteFile(dir / "s16.raw", std::string(reinterpret_cast<const char*>(s16.data()), 8000));
+  WriteFile(dir / "f32.raw", std::string(reinterpret_cast<const char*>(f32.data()), 16000));
+  SF_INFO wav_info{};
+  wav_info.samplerate = 8000;
+  wav_info.channels = 1;
+  wav_info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
+  SNDFILE* wav = sf_open((dir / "s16.wav").string().c_str(), SFM_WRITE, &wav_info);
+  ASSERT_NE(wav, nullptr);
+  ASSERT_EQ(sf_writef_short(wav, s16.data(), 4000), 4000);
+  sf_close(wav);
+  ASSERT_TRUE(
+      WriteAudio((dir / "f32.wav").string(), f32, 8000, 1, SF_FORMAT_WAV | SF_FORMAT_FLOAT));
+  for (const auto& [name, encoding] :
+       {std::pair{"s16", RawPcm::Encoding::kS16le}, std::pair{"f32", RawPcm::Encoding::kF32le}}) {
+    DecodeOptions raw;
+    raw.raw = RawPcm{.encoding = encoding, .sample_rate = 8000, .channels = 1};
+    const std::string path = (dir / (std::string(name) + ".raw")).string();
+    Result<AudioInfo> info = Probe(path, raw);
+    ASSERT_TRUE(info.ok()) << info.error().ToString();
+    EXPECT_EQ(info->sample_rate, 8000);
+    EXPECT_EQ(info->frames, 4000);
+    EXPECT_EQ(info->container.rfind("RAW", 0), 0u) << info->container;
+    Result<Signal> got = DecodeMono(path, raw);
+    ASSERT_TRUE(got.ok()) << got.error().ToString();
+    Result<Signal> want = DecodeMono((dir / (std::string(name) + ".wav")).string());
+    ASSERT_TRUE(want.ok()) << want.error().ToString();
+    EXPECT_EQ(got->samples, want->samples) << name;
+    // Two channels of the same bytes: half the frames, each the mean of a pair.
+    raw.raw->channels = 2;
+    Result<Signal> stereo = DecodeMono(path, raw);
+    ASSERT_TRUE(stereo.ok()) << stereo.error().ToString();
+    EXPECT_EQ(stereo->samples.size(), 2000u);
+    EXPECT_FLOAT_EQ(stereo->samples[10], 0.5F * (want->samples[20] + want->samples[21]));
+  }
+  WriteFile(dir / "odd.raw", std::string(4001, '\0'));
+  DecodeOptions raw;
+  raw.raw = RawPcm{.encoding = RawPcm::Encoding::kS16le, .sample_rate = 8000, .channels = 1};
+  Result<AudioInfo> odd = Probe((dir / "odd.raw").string(), raw);
+  ASSERT_FALSE(odd.ok());
+  EXPECT_NE(odd.error().ToString().find("odd.raw"), std::string::npos);
+  EXPECT_NE(odd.error().ToString().find("4001 bytes are not a whole number of 2-byte frames"),
+            std::string::npos)
+      << odd.error().ToString();
+  raw.raw->sample_rate = 0;
+  Result<Signal> no_rate = DecodeMono((dir / "s16.raw").string(), raw);
+  ASSERT_FALSE(no_rate.ok());
+  EXPECT_NE(no_rate.error().ToString().find("sample rate"), std::string::npos);
+  raw.raw->sample_rate = 8000;
+  raw.raw->channels = 0;
+  EXPECT_FALSE(DecodeMono((dir / "s16.raw").string(), raw).ok());
+  // The same from memory.
+  const std::string bytes = ReadFile(dir / "s16.raw");
+  raw.raw->channels = 1;
+  Result<Signal> memory = DecodeMonoFromMemory(
+      std::span(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()), "memory", raw);
+  ASSERT_TRUE(memory.ok()) << memory.error().ToString();
+  EXPECT_EQ(memory->samples.size(), 4000u);
+}
+
 TEST(DecodeTest, MixesChannelsToMono) {
   auto path = (TempDir() / "stereo.wav").string();
   std::vector<float> left = Tone(200, 8000, 0.5, 0.4), interleaved;

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -44,15 +45,27 @@ struct Signal {
   }
 };
 
+// Headerless PCM (what `arecord -t raw` or `ffmpeg -f s16le -` write): the layout that a file
+// without a header cannot state. Little-endian, channels interleaved.
+struct RawPcm {
+  enum class Encoding { kS16le, kF32le };
+  Encoding encoding = Encoding::kS16le;
+  int sample_rate = 16000;  // Hz, 1 to 1 MHz.
+  int channels = 1;         // 1 to 256.
+};
+
 struct DecodeOptions {
   // Resample to this rate (Hz) while decoding; 0 keeps the file's rate.
   double target_rate_hz = 0.0;
   // Frames decoded per block while streaming (memory use stays one block plus the output).
   int64_t block_frames = 1 << 16;
+  // Set: the file is headerless PCM in this layout (its size must be a whole number of
+  // frames); unset: the format is read from the file's header.
+  std::optional<RawPcm> raw = std::nullopt;
 };
 
-// Reads the header only.
-Result<AudioInfo> Probe(const std::string& path);
+// Reads the header only (with options.raw: checks the file's size against the layout).
+Result<AudioInfo> Probe(const std::string& path, const DecodeOptions& options = {});
 
 // A file decoded block by block: mixed to mono and optionally resampled, so that a recording
 // of any length can be analysed with memory for one block (DecodeOptions::block_frames).
