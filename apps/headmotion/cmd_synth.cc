@@ -1,10 +1,14 @@
 // `headmotion synth AUDIO... [-o OUT] [--db DB] [--fps F] [--seed S] [--variants K]
 //  [--intensity X] [--still] [--style TAG,...] [--style-weight W] [--activity X]
-//  [--no-translation] [--explain FILE.json] [--format EXT] [--jobs N]`
-// Speech in, head motion out. One input: OUT is the motion file (default <stem>.bvh). Several
-// inputs, a directory, or --variants > 1: OUT is a folder (default .) receiving
-// <stem>[-<k>].<format> per input and variant. Inputs are processed in parallel; a file that
-// fails is reported and skipped, the others are still written.
+//  [--no-translation] [--explain FILE.json] [--format EXT] [--jobs N] [--rate HZ]
+//  [--sample-format s16le|f32le] [-q]`
+// Speech in, head motion out. One input: OUT is the motion file (default <stem>.bvh in the
+// current folder; "-" is standard output in --format). Several inputs, a directory, or
+// --variants > 1: OUT is a folder (default .) receiving <stem>[-<k>].<format> per input and
+// variant. Inputs are processed in parallel; a file that fails is reported and skipped, the
+// others are still written. AUDIO "-" is standard input: any format libsndfile reads, or raw
+// PCM with --rate (and --sample-format). Each file written gets one line on standard output
+// (frames, duration, path) unless --quiet or the motion goes there.
 #include <unistd.h>
 
 #include <algorithm>
@@ -50,7 +54,48 @@ struct SynthArgs {
   cli::ExportArgs export_args;
   bool quiet = false;
   int jobs = 0;
+  // --rate / --sample-format: standard input is headerless PCM in this layout.
+  std::optional<int> raw_rate;
+  std::string sample_format = "s16le";
+  bool sample_format_given = false;
+  bool to_stdout() const { return output == "-"; }
 };
+
+// One line naming the argument error, with the usage exit code of the other commands.
+int UsageError(const std::string& what) {
+  return cli::ReportError(MakeError(ErrorCode::kInvalidArgument, "", "", what));
+}
+
+// What is refused before any file is opened: raw PCM only on standard input, standard input
+// once, and a named output for it; standard output for one text-format motion.
+int CheckStreams(const SynthArgs& args) {
+  const size_t stdin_inputs =
+      static_cast<size_t>(std::count(args.inputs.begin(), args.inputs.end(), std::string("-")));
+  if ((args.raw_rate || args.sample_format_given) && stdin_inputs == 0) {
+    return UsageError("--rate and --sample-format describe raw PCM on standard input (audio -)");
+  }
+  if (stdin_inputs > 1) return UsageError("standard input (-) can be read only once");
+  if (stdin_inputs == 1 && args.output.empty() && args.inputs.size() == 1 && args.variants == 1) {
+    return UsageError(
+        "audio from standard input: name the output with -o (a file, or - with --format for "
+        "standard output)");
+  }
+  if (args.to_stdout()) {
+    if (args.inputs.size() > 1 || args.variants > 1) {
+      return UsageError("-o - (standard output) takes the motion of one input and one variant");
+    }
+    Result<motion::OutputFormat> format = motion::ParseOutputFormat(args.format);
+    if (!format) return cli::ReportError(format.error());
+    if (!motion::IsTextFormat(*format)) {
+      return UsageError(std::string("-o -: the binary .") + motion::OutputFormatName(*format) +
+                        " format is not written to standard output; give a file name");
+    }
+    if (!args.explain.empty() && args.explain == "-") {
+      return UsageError("--explain - and -o - would share standard output");
+    }
+  }
+  return 0;
+}
 
 bool IsAudioFile(const fs::path& p) {
   static const std::set<std::string> kExtensions = {".wav", ".flac", ".ogg",  ".oga", ".opus",
@@ -59,6 +104,14 @@ bool IsAudioFile(const fs::path& p) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
   return kExtensions.count(ext) > 0;
+}
+
+// "speech.wav -> speech.bvh: 1234 frames, 41.1 s at 30 fps".
+std::string Summary(const std::string& audio, const synthesis::Explanation& ex,
+                    const std::string& output) {
+  return EscapeForTerminal(audio) + " -> " + EscapeForTerminal(output) + ": " +
+         std::to_string(ex.frames) + " frames, " + FormatDouble(ex.duration_s, 4) + " s at " +
+         FormatDouble(ex.params.output.fps, 6) + " fps";
 }
 
 struct Job {
@@ -108,8 +161,9 @@ Result<std::vector<Job>> PlanJobs(const SynthArgs& args) {
   std::set<std::string> names;
   for (const std::string& a : audio) {
     for (int v = 0; v < args.variants; ++v) {
-      const std::string stem =
-          fs::path(a).stem().string() + (args.variants > 1 ? "-" + std::to_string(v + 1) : "");
+      // Standard input's files are called stdin[-k].<format>.
+      const std::string stem = (a == "-" ? std::string("stdin") : fs::path(a).stem().string()) +
+                               (args.variants > 1 ? "-" + std::to_string(v + 1) : "");
       if (!names.insert(stem).second) {
         return MakeError(
             ErrorCode::kInvalidArgument, a, "",
@@ -128,14 +182,16 @@ Result<std::vector<Job>> PlanJobs(const SynthArgs& args) {
 }
 
 int Run(const SynthArgs& args) {
+  if (int refused = CheckStreams(args)) return refused;
   // The output format is checked before any work.
   Result<std::vector<Job>> jobs = PlanJobs(args);
   if (!jobs) return cli::ReportError(jobs.error());
   Result<motion::ExportOptions> export_options = cli::ToExportOptions(args.export_args);
   if (!export_options) return cli::ReportError(export_options.error());
   for (const Job& j : *jobs) {
-    Status ok = args.livelink() ? cli::CheckLiveLinkOutput(j.output, *export_options)
-                                : cli::CheckMotionOutput(j.output, *export_options);
+    Status ok = args.livelink() || args.to_stdout()
+                    ? cli::CheckNamedFormatOutput(j.output, args.format, *export_options)
+                    : cli::CheckMotionOutput(j.output, *export_options);
     if (!ok) return cli::ReportError(ok.error());
   }
   std::string db_path = args.database;
@@ -204,6 +260,7 @@ int Run(const SynthArgs& args) {
 
   std::vector<std::optional<Error>> errors(jobs->size());
   std::vector<std::vector<std::string>> warnings(jobs->size());
+  std::vector<std::string> summaries(jobs->size());
   const bool terminal = isatty(STDERR_FILENO) != 0 && !args.quiet && batch;
   size_t done = 0;
   ParallelFor(
@@ -218,7 +275,16 @@ int Run(const SynthArgs& args) {
           return;
         }
         synthesis::SynthesisOptions o = options;
-        if (args.livelink()) o.output_format = motion::OutputFormat::kLiveLinkCsv;
+        if (args.livelink() || args.to_stdout()) {
+          o.output_format = motion::ParseOutputFormat(args.format).value();  // Checked above.
+        }
+        if (args.raw_rate && job.audio == "-") {
+          o.file.decode.raw = audio::RawPcm{.encoding = args.sample_format == "f32le"
+                                                            ? audio::RawPcm::Encoding::kF32le
+                                                            : audio::RawPcm::Encoding::kS16le,
+                                            .sample_rate = *args.raw_rate,
+                                            .channels = 1};
+        }
         o.parts.keep_explanation = !job.explain.empty();
         Result<synthesis::Explanation> r =
             synthesis::SynthesizeToFile(audio->path(), *db, p, job.output, *export_options, o);
@@ -239,6 +305,7 @@ int Run(const SynthArgs& args) {
           return;
         }
         warnings[i] = r->warnings;
+        summaries[i] = Summary(job.audio, *r, job.output);
       },
       [&](size_t i) {
         ++done;
@@ -250,11 +317,14 @@ int Run(const SynthArgs& args) {
         }
       });
   size_t failed = 0;
+  const bool summarise = !args.quiet && !args.to_stdout();
   for (size_t i = 0; i < jobs->size(); ++i) {
     for (const std::string& w : warnings[i]) cli::ReportWarning((*jobs)[i].audio + ": " + w);
     if (errors[i]) {
       ++failed;
       cli::ReportError(*errors[i]);
+    } else if (summarise) {
+      std::cout << summaries[i] << "\n";
     }
   }
   if (!args.quiet && batch) {
@@ -270,12 +340,14 @@ HM_REGISTER_COMMAND(synth, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   auto args = std::make_shared<SynthArgs>();
   auto* sub = app.add_subcommand("synth", "Synthesise head motion for speech recordings");
   sub->add_option("audio", args->inputs,
-                  "Speech recordings or folders of them (a pipe or /dev/stdin works too)")
+                  "Speech recordings or folders of them; - reads standard input (any format "
+                  "libsndfile reads, or raw PCM with --rate)")
       ->required();
   sub->add_option("-o,--output", args->output,
                   "Motion file to write (.bvh, .csv, .json, .gltf, .glb; default STEM.bvh in the "
-                  "current folder); a folder with several inputs or variants. An existing file "
-                  "is replaced atomically, a read-only one never");
+                  "current folder); - writes standard output in --format (default bvh); a "
+                  "folder with several inputs or variants. An existing file is replaced "
+                  "atomically, a read-only one never");
   sub->add_option("--db", args->database, "Motion database (default: the built-in one)");
   sub->add_option("--fps", args->params.fps, "Output frame rate")
       ->check(headmotion::cli::Number(1, 1000))
@@ -296,13 +368,24 @@ HM_REGISTER_COMMAND(synth, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   sub->add_option("--explain", args->explain,
                   "Write the chosen path with every cost term (JSON; a folder in batch mode)");
   sub->add_option("--format", args->format,
-                  "Output format in batch mode: bvh, csv, json, gltf, glb; livelink-csv (Epic's "
-                  "Live Link Face CSV for Unreal's MetaHuman tools, written as .csv) in any mode")
+                  "Output format in batch mode and for -o -: bvh, csv, json, gltf, glb (not to "
+                  "standard output); livelink-csv (Epic's Live Link Face CSV for Unreal's "
+                  "MetaHuman tools, written as .csv) in any mode")
       ->capture_default_str();
+  sub->add_option("--rate", args->raw_rate,
+                  "Standard input (-) is headerless mono PCM at this sample rate (Hz)")
+      ->check(headmotion::cli::WholeNumber(1000, 384000));
+  sub->add_option("--sample-format", args->sample_format,
+                  "Encoding of raw PCM on standard input: s16le or f32le")
+      ->check(CLI::IsMember({"s16le", "f32le"}))
+      ->capture_default_str()
+      ->each([args](const std::string&) { args->sample_format_given = true; });
   sub->add_option("-j,--jobs", args->jobs,
                   "Threads (0 = one per core): inputs in parallel, and a single input's pitch "
                   "analysis across them; the output is the same for every value")
       ->check(headmotion::cli::WholeNumber(0, 4096));
-  sub->add_flag("-q,--quiet", args->quiet, "No progress and no summary line");
+  sub->add_flag("-q,--quiet", args->quiet,
+                "No progress and no summary lines (one per file written: frames, duration, "
+                "output)");
   return [args] { return Run(*args); };
 });

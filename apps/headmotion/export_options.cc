@@ -95,10 +95,12 @@ Status CheckMotionOutput(const std::string& path, const motion::ExportOptions& o
   return Status::Ok();
 }
 
-Status CheckLiveLinkOutput(const std::string& path, const motion::ExportOptions& options) {
+Status CheckNamedFormatOutput(const std::string& path, const std::string& format_name,
+                              const motion::ExportOptions& options) {
+  Result<motion::OutputFormat> format = motion::ParseOutputFormat(format_name);
+  if (!format) return format.error();
   if (options.target_rig) {
-    Result<motion::RetargetSetup> setup =
-        motion::CheckRigOutput(options, motion::OutputFormat::kLiveLinkCsv);
+    Result<motion::RetargetSetup> setup = motion::CheckRigOutput(options, *format);
     if (!setup) return setup.error();
   }
   if (path.empty()) return MakeError(ErrorCode::kInvalidArgument, "", "-o", "empty output path");

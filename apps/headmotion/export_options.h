@@ -44,7 +44,10 @@ Result<motion::ExportOptions> ToExportOptions(const ExportArgs& args);
 // Fails when the extension names no supported format, or one the target rig (if any) is not
 // written in.
 Status CheckMotionOutput(const std::string& path, const motion::ExportOptions& options = {});
-// For --format livelink-csv: any path ("-" too), but no target rig.
-Status CheckLiveLinkOutput(const std::string& path, const motion::ExportOptions& options);
+// For an output whose format is named (--format livelink-csv for any path, or -o - for
+// standard output): fails on an unknown name, or one the target rig (if any) is not written
+// in (livelink-csv takes no rig).
+Status CheckNamedFormatOutput(const std::string& path, const std::string& format_name,
+                              const motion::ExportOptions& options);
 
 }  // namespace headmotion::cli

@@ -38,10 +38,10 @@ Result<std::unique_ptr<HeadTrackWriter>> HeadTrackWriter::Open(const std::string
     return MakeError(ErrorCode::kInvalidArgument, path, "", "a track needs at least one frame");
   }
   HM_RETURN_IF_ERROR(CheckFrameRate(fps, ErrorCode::kInvalidArgument, path, "fps"));
-  if (path == "-" && format != OutputFormat::kCsv && format != OutputFormat::kLiveLinkCsv) {
+  if (path == "-" && !IsTextFormat(format)) {
     return MakeError(ErrorCode::kInvalidArgument, path, "",
-                     std::string("only CSV is written to standard output in parts, not .") +
-                         OutputFormatName(format));
+                     std::string("the binary .") + OutputFormatName(format) +
+                         " format is not written to standard output; give a file name");
   }
   std::optional<RetargetSetup> rig;
   if (options.target_rig) {

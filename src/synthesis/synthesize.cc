@@ -366,6 +366,7 @@ Result<SynthesisResult> Synthesize(const InputAnalysis& input, const database::D
   if (!prepared) return prepared.error();
   const MotionCurve curve = SynthesizeCurve(input, db, params, *prepared, options, nullptr, ex);
   result.motion = ToOutput(curve, input.duration_s, params.output);
+  ex.frames = result.motion.size();
   return result;
 }
 
@@ -435,6 +436,7 @@ Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
   all.database = db.path();
   all.params = params;
   all.duration_s = duration_s;
+  all.frames = out_frames;
   Result<Prepared> prepared = Prepare(db, params, options);
   if (!prepared) return prepared.error();
   const int64_t nominal = std::max<int64_t>(1, std::llround(parts.part_s / step));

@@ -287,6 +287,95 @@ TEST_F(SynthCliTest, BadOutputsAndDatabasesGiveOneLineAndNoFile) {
   EXPECT_FALSE(fs::exists(dir_ / "x.mp3"));
 }
 
+// Pipes: audio from standard input ("-": a file in any format libsndfile reads, or raw PCM
+// with --rate and --sample-format), motion to standard output ("-o -" in --format), the same
+// bytes as from and to files.
+TEST_F(SynthCliTest, StandardInputAndOutputGiveTheBytesOfFiles) {
+  // One set of 16-bit samples, as a WAV file and as headerless little-endian PCM.
+  SF_INFO info{};
+  SNDFILE* in = sf_open(kLibriVox, SFM_READ, &info);
+  ASSERT_NE(in, nullptr);
+  std::vector<int16_t> pcm(static_cast<size_t>(info.frames * info.channels));
+  ASSERT_EQ(sf_readf_short(in, pcm.data(), info.frames), info.frames);
+  sf_close(in);
+  std::vector<int16_t> mono(static_cast<size_t>(info.frames));
+  for (size_t i = 0; i < mono.size(); ++i) mono[i] = pcm[i * static_cast<size_t>(info.channels)];
+  const std::string wav = (dir_ / "speech.wav").string();
+  SF_INFO out_info{};
+  out_info.samplerate = info.samplerate;
+  out_info.channels = 1;
+  out_info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
+  SNDFILE* out = sf_open(wav.c_str(), SFM_WRITE, &out_info);
+  ASSERT_NE(out, nullptr);
+  ASSERT_EQ(sf_writef_short(out, mono.data(), info.frames), info.frames);
+  sf_close(out);
+  const fs::path raw = dir_ / "speech.s16le";
+  testing::WriteFile(
+      raw, std::string(reinterpret_cast<const char*>(mono.data()), mono.size() * sizeof(int16_t)));
+  const std::string rate = std::to_string(info.samplerate);
+
+  const std::string reference = (dir_ / "reference.csv").string();
+  testing::CommandResult r = RunCli({"synth", wav, "-o", reference});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // One summary line per file written; none with --quiet.
+  EXPECT_NE(r.out.find(" -> " + reference + ": "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" frames, "), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_TRUE(RunCli({"synth", wav, "-o", reference, "-q"}).out.empty());
+
+  // The WAV through a pipe, the motion to standard output: no summary line mixed in.
+  r = testing::RunCliWithInput({"synth", "-", "-o", "-", "--format", "csv"}, wav);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, ReadFile(reference));
+  // Raw PCM from standard input into a file.
+  const std::string from_raw = (dir_ / "raw.csv").string();
+  r = testing::RunCliWithInput({"synth", "-", "--rate", rate, "-o", from_raw}, raw.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(ReadFile(from_raw), ReadFile(reference));
+  // BVH to standard output as it is written to a file.
+  const std::string bvh = (dir_ / "reference.bvh").string();
+  ASSERT_EQ(RunCli({"synth", wav, "-o", bvh}).exit_code, 0);
+  r = testing::RunCliWithInput(
+      {"synth", "-", "--rate", rate, "--sample-format", "s16le", "-o", "-"}, raw.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, ReadFile(bvh));
+  // Variants of standard input are called stdin-<k>.
+  r = testing::RunCliWithInput(
+      {"synth", "-", "--rate", rate, "--variants", "2", "-o", (dir_ / "variants").string()},
+      raw.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "variants" / "stdin-1.bvh"));
+  EXPECT_TRUE(fs::exists(dir_ / "variants" / "stdin-2.bvh"));
+
+  // What cannot work is refused with one line before any output.
+  testing::WriteFile(dir_ / "odd.s16le", std::string(1001, '\0'));
+  struct Case {
+    std::vector<std::string> args;
+    std::string input;
+    const char* expected;
+  };
+  const std::vector<Case> cases = {
+      {{"synth", "-"}, wav, "name the output with -o"},
+      {{"synth", wav, "--rate", "16000", "-o", (dir_ / "x.bvh").string()},
+       wav,
+       "raw PCM on standard input"},
+      {{"synth", "-", "-o", "-", "--format", "glb"}, wav, "binary .glb"},
+      {{"synth", wav, wav, "-o", "-"}, wav, "one input"},
+      {{"synth", "-", "--rate", "16000", "-o", (dir_ / "x.bvh").string()},
+       (dir_ / "odd.s16le").string(),
+       "not a whole number of 2-byte frames"},
+      {{"synth", "-", "--sample-format", "u8", "-o", (dir_ / "x.bvh").string()}, wav, "u8"},
+  };
+  for (const Case& c : cases) {
+    r = testing::RunCliWithInput(c.args, c.input);
+    EXPECT_NE(r.exit_code, 0) << c.expected;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << c.expected << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_TRUE(r.out.empty()) << c.expected << ": " << r.out;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "x.bvh"));
+}
+
 // --format livelink-csv: Live Link Face's CSV, whatever the extension, read back by the ARKit
 // importer as the motion `synth` writes as a head-track CSV; in batch mode named STEM.csv.
 TEST_F(SynthCliTest, LiveLinkCsvCarriesTheSynthesisedHeadRotation) {

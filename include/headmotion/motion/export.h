@@ -67,8 +67,9 @@ Status WriteHeadTrack(const HeadTrack& track, const std::string& path, OutputFor
 class HeadTrackWriter {
  public:
   // `frames` at `fps` will follow, with translation when `translation` (and the options
-  // write it). Fails on an unwritable path or invalid options; standard output ("-") only
-  // for CSV.
+  // write it). Fails on an unwritable path or invalid options. Standard output ("-") takes
+  // the text formats; CSV and BVH rows reach it part by part, so a failure in a later part
+  // leaves the earlier rows there (a file is never left partial).
   static Result<std::unique_ptr<HeadTrackWriter>> Open(const std::string& path, OutputFormat format,
                                                        const ExportOptions& options, int64_t frames,
                                                        double fps, bool translation);

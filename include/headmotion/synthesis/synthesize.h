@@ -69,6 +69,7 @@ struct Explanation {
   std::string database;
   SynthesisParams params;
   double duration_s = 0.0;
+  int64_t frames = 0;  // Of the motion (at params.output.fps).
   std::vector<PhraseChoice> phrases;
   std::vector<SegmentChoice> segments;
   std::vector<std::string> warnings;
