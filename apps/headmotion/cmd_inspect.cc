@@ -1,4 +1,4 @@
-// `headmotion inspect FILE`: what a capture file holds, before importing it.
+// `headmotion inspect FILE [--json]`: what a capture file holds, before importing it.
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -39,12 +39,22 @@ void PrintItems(const motion::InspectReport& report) {
   if (line.size() > 2) std::cout << line << "\n";
 }
 
-int Run(const MotionArgs& args) {
+struct InspectArgs {
+  MotionArgs motion;
+  bool json = false;
+};
+
+int Run(const InspectArgs& inspect) {
+  const MotionArgs& args = inspect.motion;
   Result<motion::ImportOptions> options = ToImportOptions(args);
   if (!options) return ReportError(options.error());
   Result<motion::InspectReport> report = motion::InspectMotionFile(args.input, *options);
   if (!report) return ReportError(report.error());
   const motion::InspectReport& r = *report;
+  if (inspect.json) {
+    std::cout << motion::InspectReportToJson(r, args.input);
+    return 0;
+  }
   std::cout << "file:     " << EscapeForTerminal(args.input) << "\n";
   std::cout << "format:   " << r.format << "\n";
   std::cout << "frames:   " << r.frames << "\n";
@@ -82,10 +92,12 @@ int Run(const MotionArgs& args) {
 }  // namespace headmotion::cli
 
 HM_REGISTER_COMMAND(inspect, [](CLI::App& app) -> headmotion::cli::CommandRunner {
-  auto args = std::make_shared<headmotion::cli::MotionArgs>();
+  auto args = std::make_shared<headmotion::cli::InspectArgs>();
   auto* sub = app.add_subcommand("inspect",
                                  "Show what a capture file holds: frames, rate, "
                                  "joints or markers, gaps, head rotation ranges");
-  headmotion::cli::AddMotionOptions(sub, args.get());
+  headmotion::cli::AddMotionOptions(sub, &args->motion);
+  sub->add_flag("--json", args->json,
+                "Print the report as one JSON object (docs/formats/import.md)");
   return [args] { return headmotion::cli::Run(*args); };
 });

@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 
 #include "headmotion/core/text.h"
+#include "headmotion/motion/rotation.h"
 
 namespace headmotion::motion {
 namespace {
@@ -356,6 +358,47 @@ Result<InspectReport> InspectMotionFile(const std::string& path, const ImportOpt
     report->notes.push_back(std::to_string(report->gap_frames) + " frames without a head sample");
   }
   return report;
+}
+
+}  // namespace headmotion::motion
+
+namespace headmotion::motion {
+
+std::string InspectReportToJson(const InspectReport& report, const std::string& path) {
+  nlohmann::json items = nlohmann::json::array();
+  for (const std::string& item : report.items) {
+    const bool head = std::find(report.head_items.begin(), report.head_items.end(), item) !=
+                      report.head_items.end();
+    items.push_back({{"name", item}, {"head", head}});
+  }
+  nlohmann::json doc = {{"file", path},
+                        {"format", report.format},
+                        {"frames", report.frames},
+                        {"fps", nullptr},
+                        {"duration_s", nullptr},
+                        {"items", items},
+                        {"head_candidates", report.head_items},
+                        {"gap_frames", nullptr},
+                        {"head_rotation_deg", nullptr},
+                        {"notes", report.notes}};
+  if (report.fps > 0.0) {
+    doc["fps"] = report.fps;
+    doc["duration_s"] = static_cast<double>(report.frames) / report.fps;
+  }
+  if (report.has_angles) {
+    auto axis = [](double lo, double hi, double sd) {
+      return nlohmann::json{{"min", lo * kDegreesPerRadian},
+                            {"max", hi * kDegreesPerRadian},
+                            {"std", sd * kDegreesPerRadian}};
+    };
+    doc["gap_frames"] = report.gap_frames;
+    doc["head_rotation_deg"] = {
+        {"yaw", axis(report.min_angles.yaw, report.max_angles.yaw, report.std_angles.yaw)},
+        {"pitch", axis(report.min_angles.pitch, report.max_angles.pitch, report.std_angles.pitch)},
+        {"roll", axis(report.min_angles.roll, report.max_angles.roll, report.std_angles.roll)}};
+  }
+  // Names from a file may hold any bytes: invalid UTF-8 is replaced, never a thrown error.
+  return doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace headmotion::motion

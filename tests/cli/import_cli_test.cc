@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -104,6 +105,48 @@ TEST(ImportCliTest, InspectBeatShowsTheMismatchNoteAndTheRanges) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("fps:      15"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("duration: 63.8"), std::string::npos) << r.out;
+}
+
+TEST(ImportCliTest, InspectJsonHoldsWhatTheTextShows) {
+  if (!HaveShared()) {
+    GTEST_SKIP() << "no shared data";
+  }
+  const std::string take = SharedPath("corpus/beat/2_scott_0_1_1.bvh");
+  CommandResult r = RunCli({"inspect", take, "--frame-time", "0.0666667", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["file"], take);
+  EXPECT_EQ(doc["format"], "bvh");
+  EXPECT_EQ(doc["frames"], 957);
+  EXPECT_NEAR(doc["fps"].get<double>(), 15.0, 1e-3);
+  EXPECT_NEAR(doc["duration_s"].get<double>(), 63.8, 0.05);
+  // Every joint is listed once, Head among the head candidates and marked so.
+  bool head = false;
+  for (const nlohmann::json& item : doc["items"]) {
+    if (item["name"] == "Head") head = item["head"].get<bool>();
+  }
+  EXPECT_TRUE(head) << doc["items"].dump();
+  EXPECT_NE(std::find(doc["head_candidates"].begin(), doc["head_candidates"].end(), "Head"),
+            doc["head_candidates"].end());
+  // The ranges are the text report's, in degrees, min <= max, a positive spread.
+  CommandResult text = RunCli({"inspect", take, "--frame-time", "0.0666667"});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  for (const char* axis : {"yaw", "pitch", "roll"}) {
+    const nlohmann::json& a = doc["head_rotation_deg"][axis];
+    EXPECT_LE(a["min"].get<double>(), a["max"].get<double>()) << axis;
+    EXPECT_GT(a["std"].get<double>(), 0.0) << axis;
+    char row[64];
+    std::snprintf(row, sizeof row, "%.2f", a["max"].get<double>());
+    EXPECT_NE(text.out.find(row), std::string::npos) << axis << " max " << row << "\n" << text.out;
+  }
+  EXPECT_EQ(doc["gap_frames"], 0);
+  EXPECT_TRUE(doc["notes"].is_array());
+
+  // A file that cannot be inspected gives the one error line and no JSON.
+  r = RunCli({"inspect", "/nonexistent/take.bvh", "--json"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("/nonexistent/take.bvh"), std::string::npos) << r.err;
 }
 
 TEST(ImportCliTest, WritesToStdout) {

@@ -100,6 +100,13 @@ struct InspectReport {
 
 Result<InspectReport> InspectMotionFile(const std::string& path, const ImportOptions& options);
 
+// The report as one JSON object (`headmotion inspect --json`, docs/formats/import.md): file,
+// format, frames, fps and duration_s (null when the file states no rate), items as
+// {"name", "head"} pairs, head_candidates, gap_frames, head_rotation_deg ({"yaw": {"min",
+// "max", "std"}, ...} or null when the import failed) and notes. Names from the file are kept
+// as they are (JSON escapes them).
+std::string InspectReportToJson(const InspectReport& report, const std::string& path);
+
 // Per-format inspection (InspectMotionFile dispatches to these). Each lists the file's items
 // and marks head candidates; the angle ranges are filled by InspectMotionFile from the import.
 Result<InspectReport> InspectBvh(const std::string& path, const ImportOptions& options);
