@@ -14,6 +14,25 @@ if(HEADMOTION_PCH)
                             <Eigen/Geometry> <nlohmann/json.hpp>)
 endif()
 
+include(GNUInstallDirs)
+
+# The manual page and the bash completion script, written by the CLI from its own option
+# definitions (cmd_generate.cc) and installed with it.
+set(HEADMOTION_MAN_PAGE "${CMAKE_CURRENT_BINARY_DIR}/headmotion.1")
+set(HEADMOTION_BASH_COMPLETION "${CMAKE_CURRENT_BINARY_DIR}/completion/headmotion")
+add_custom_command(
+  OUTPUT "${HEADMOTION_MAN_PAGE}" "${HEADMOTION_BASH_COMPLETION}"
+  COMMAND ${CMAKE_COMMAND} -E make_directory "${CMAKE_CURRENT_BINARY_DIR}/completion"
+  COMMAND headmotion_cli generate man > "${HEADMOTION_MAN_PAGE}"
+  COMMAND headmotion_cli generate bash-completion > "${HEADMOTION_BASH_COMPLETION}"
+  DEPENDS headmotion_cli
+  COMMENT "Writing the headmotion manual page and bash completion"
+  VERBATIM)
+add_custom_target(headmotion_manual ALL DEPENDS "${HEADMOTION_MAN_PAGE}" "${HEADMOTION_BASH_COMPLETION}")
+install(FILES "${HEADMOTION_MAN_PAGE}" DESTINATION "${CMAKE_INSTALL_MANDIR}/man1")
+install(FILES "${HEADMOTION_BASH_COMPLETION}"
+        DESTINATION "${CMAKE_INSTALL_DATADIR}/bash-completion/completions")
+
 # The built-in default database, built from the shared corpus beside the binary, where
 # `headmotion synth` and `headmotion db info` find it without --db (database/database.h,
 # FindDefaultDatabase).
@@ -40,7 +59,6 @@ elseif(HEADMOTION_DEFAULT_DB)
     COMMENT "Building the default motion database from ${HEADMOTION_CORPUS_MANIFEST}"
     VERBATIM)
   add_custom_target(headmotion_default_db ALL DEPENDS "${HEADMOTION_DEFAULT_DB_FILE}")
-  include(GNUInstallDirs)
   install(FILES "${HEADMOTION_DEFAULT_DB_FILE}" DESTINATION "${CMAKE_INSTALL_DATADIR}/headmotion")
 endif()
 
