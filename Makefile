@@ -33,6 +33,8 @@ build: configure
 demo: configure
 	cmake --build --preset release -j $(JOBS) --target headmotion_demo
 	@mkdir -p $(DEMO_OUT)
+	@# The speech beside its motion, for the viewer link of the README.
+	ln -sfn $(DEMO_WAV) $(DEMO_OUT)/librivox.wav
 	build/release/apps/headmotion/headmotion synth $(DEMO_WAV) -o $(DEMO_OUT)/librivox.bvh \
 	  --explain $(DEMO_OUT)/librivox.explain.json
 	build/release/apps/headmotion/headmotion synth $(DEMO_WAV) -o $(DEMO_OUT)/librivox.glb
@@ -42,6 +44,7 @@ demo: configure
 	@echo "  $(DEMO_OUT)/librivox.bvh (Blender, MotionBuilder), $(DEMO_OUT)/librivox.glb (engines, viewer),"
 	@echo "  $(DEMO_OUT)/librivox.png (yaw, pitch and roll over the segmented pitch contour),"
 	@echo "  $(DEMO_OUT)/librivox.explain.json (the database segment and every cost behind each segment)"
+	@echo "  $(DEMO_OUT)/librivox.wav (a link to the speech)"
 	@echo "  play them with the audio in the browser: make viewer-deps && node viewer/serve.mjs (docs/viewer.md)"
 
 # The Python module for the system python3 (docs/embedding.md): built in the release tree and

@@ -22,6 +22,8 @@ const dom = {
   roll: document.getElementById('roll'),
   motionFile: document.getElementById('motion-file'),
   audioFile: document.getElementById('audio-file'),
+  motionName: document.getElementById('motion-name'),
+  audioName: document.getElementById('audio-name'),
   play: document.getElementById('play'),
   scrub: document.getElementById('scrub'),
   time: document.getElementById('time'),
@@ -300,7 +302,17 @@ async function loadMotion(name, fetchBody, basePath = '') {
   describe();
 }
 
+// The last part of a path or URL: what the picker beside the button shows.
+function baseName(name) {
+  const clean = String(name).split(/[?#]/)[0];
+  return clean.slice(clean.lastIndexOf('/') + 1) || clean;
+}
+
 function describe() {
+  dom.motionName.textContent = state.ready && state.motionName ? baseName(state.motionName) : 'none';
+  dom.motionName.title = state.ready && state.motionName ? state.motionName : '';
+  dom.audioName.textContent = state.audioName ? baseName(state.audioName) : 'none';
+  dom.audioName.title = state.audioName || '';
   const parts = [];
   if (state.motionName) {
     parts.push(`${state.motionName}: ${state.frames} frames at ${state.fps.toFixed(2)} fps ` +

@@ -157,6 +157,11 @@ async function checkFormat(kind, motionFile) {
     return { error: v.error, format: v.format, frames: v.frames, fps: v.fps, duration: v.duration };
   });
   check(!info.error, `${label}: viewer error ${info.error}`);
+  // Loaded from the link, the pickers still name the files.
+  const names = await page.evaluate(() => [document.getElementById('motion-name').textContent,
+                                           document.getElementById('audio-name').textContent]);
+  check(names[0] === path.basename(motionFile) && names[1] === 'audio.wav',
+        `${label}: the pickers show ${JSON.stringify(names)} after loading from the link`);
   check(info.frames === reference.length,
         `${label}: ${info.frames} frames in the viewer, ${reference.length} in the CSV`);
   check(Math.abs(info.fps - fps) < 1e-3, `${label}: ${info.fps} fps in the viewer, ${fps} in the CSV`);
@@ -283,6 +288,10 @@ async function checkFilePickers() {
   }, i / fps);
   check(!s.error, `file pickers: viewer error ${s.error}`);
   check(s.frames === reference.length, `file pickers: ${s.frames} frames`);
+  const names = await page.evaluate(() => [document.getElementById('motion-name').textContent,
+                                           document.getElementById('audio-name').textContent]);
+  check(names[0] === path.basename(files.bvh) && names[1] === path.basename(audioPath),
+        `file pickers: they show ${JSON.stringify(names)}`);
   const error = angleDeg(s.quaternion, referenceAt(s.time + startTime));
   check(error < SEEK_TOLERANCE_DEG, `file pickers: frame ${i} ${error.toFixed(4)} deg from the file`);
   console.log(`file pickers: ${s.frames} frames, ${s.duration.toFixed(2)} s, frame ${i} ` +
