@@ -135,3 +135,22 @@ if(HEADMOTION_BUILD_PYTHON)
         "PYTHONPATH=${HEADMOTION_PYTHON_PACKAGE_PARENT};PYTHONDONTWRITEBYTECODE=1;HEADMOTION_DB=;HEADMOTION_CLI=$<TARGET_FILE:headmotion_cli>;HEADMOTION_SHARED_DIR=${HEADMOTION_SHARED_DIR};HEADMOTION_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endforeach()
 endif()
+
+# The longest tests start first, so that the run does not end with one core waiting for a
+# test started last. CTest orders by COST until it has timings of its own (a clean clone has
+# none); the values are seconds measured on the 2-core machine, release and sanitizer build.
+if(HEADMOTION_SANITIZE)
+  set(headmotion_test_costs cli_file_safety_cli_test 72 pitch_test 38 cli_synth_cli_test 35
+      cli_render_cli_test 32 motion_test 25 render_test 23 cli_direction_cli_test 14
+      synthesis_test 13)
+else()
+  set(headmotion_test_costs cli_file_safety_cli_test 43 cli_blender_test 28 viewer_e2e 24
+      viewer_live_e2e 7 cli_play_cli_test 6 cli_synth_cli_test 6 cli_render_cli_test 5
+      render_test 5)
+endif()
+while(headmotion_test_costs)
+  list(POP_FRONT headmotion_test_costs test cost)
+  if(TEST ${test})
+    set_tests_properties(${test} PROPERTIES COST ${cost})
+  endif()
+endwhile()
