@@ -50,33 +50,37 @@ ForwardPass RunForward(const PathLattice& lattice) {
   pass.frames = lattice.frames;
   pass.width = lattice.width;
   const size_t w = lattice.width;
-  headmotion::internal::AssignLarge(pass.score, lattice.local_score.size(),
-                                    -std::numeric_limits<double>::infinity());
-  headmotion::internal::AssignLarge(pass.back, lattice.local_score.size(), -1);
+  HM_ASSERT(lattice.width <= std::numeric_limits<int8_t>::max());
+  constexpr double kNone = -std::numeric_limits<double>::infinity();
+  headmotion::internal::AssignLarge(pass.back, lattice.local_score.size(), int8_t{-1});
   if (lattice.frames == 0) return pass;
+  std::vector<double> prev(w, kNone), cur(w, kNone);
   for (size_t j = 0; j < w; ++j) {
-    if (lattice.frequency_hz[j] >= 0.0f) pass.score[j] = lattice.local_score[j];
+    if (lattice.frequency_hz[j] >= 0.0f) prev[j] = lattice.local_score[j];
   }
   for (int64_t k = 1; k < lattice.frames; ++k) {
-    const size_t prev = (k - 1) * w, cur = k * w;
+    const size_t before = (k - 1) * w, at = k * w;
     for (size_t j2 = 0; j2 < w; ++j2) {
-      float f2 = lattice.frequency_hz[cur + j2];
+      cur[j2] = kNone;
+      float f2 = lattice.frequency_hz[at + j2];
       if (f2 < 0.0f) continue;
-      double best = -std::numeric_limits<double>::infinity();
+      double best = kNone;
       int best_j1 = -1;
       for (size_t j1 = 0; j1 < w; ++j1) {
-        float f1 = lattice.frequency_hz[prev + j1];
+        float f1 = lattice.frequency_hz[before + j1];
         if (f1 < 0.0f) continue;
-        double value = pass.score[prev + j1] - TransitionCost(lattice, f1, f2);
+        double value = prev[j1] - TransitionCost(lattice, f1, f2);
         if (value > best) {  // Strict: ties keep the lowest index.
           best = value;
           best_j1 = static_cast<int>(j1);
         }
       }
-      pass.score[cur + j2] = best + lattice.local_score[cur + j2];
-      pass.back[cur + j2] = best_j1;
+      cur[j2] = best + lattice.local_score[at + j2];
+      pass.back[at + j2] = static_cast<int8_t>(best_j1);
     }
+    prev.swap(cur);
   }
+  pass.last_score = std::move(prev);
   return pass;
 }
 
@@ -84,10 +88,9 @@ std::vector<int> Backtrack(const ForwardPass& pass) {
   std::vector<int> path(static_cast<size_t>(pass.frames), 0);
   if (pass.frames == 0) return path;
   const size_t w = pass.width;
-  const size_t last = (pass.frames - 1) * w;
   int best = 0;
   for (size_t j = 1; j < w; ++j) {
-    if (pass.score[last + j] > pass.score[last + best]) best = static_cast<int>(j);
+    if (pass.last_score[j] > pass.last_score[best]) best = static_cast<int>(j);
   }
   for (int64_t k = pass.frames - 1; k >= 0; --k) {
     path[k] = best;

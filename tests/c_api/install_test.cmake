@@ -1,6 +1,7 @@
 # The C API as a program outside the project uses it (run by CTest as c_api_install_test,
 # cmake -P): the build installed into an empty prefix (the library, its header, the
-# pkg-config file, the built-in database under share/headmotion), the C example of
+# pkg-config file, the built-in database under share/headmotion, the CLI's manual page and
+# bash completion), the C example of
 # docs/embedding.md compiled as strict C11 with the flags pkg-config gives, then run on a real
 # recording with no HEADMOTION_DB, so that the installed library finds its database itself.
 # Variables: BUILD_DIR, SOURCE_DIR, WORK_DIR, C_COMPILER, AUDIO.
@@ -59,6 +60,20 @@ endif()
 file(READ ${WORK_DIR}/speech.bvh bvh LIMIT 200)
 if(NOT bvh MATCHES "^HIERARCHY")
   message(FATAL_ERROR "${WORK_DIR}/speech.bvh is not a BVH file")
+endif()
+# The CLI's manual page and bash completion are installed with it, and are its own.
+foreach(file share/man/man1/headmotion.1 share/bash-completion/completions/headmotion)
+  if(NOT EXISTS ${prefix}/${file})
+    message(FATAL_ERROR "cmake --install wrote no ${prefix}/${file}")
+  endif()
+endforeach()
+file(READ ${prefix}/share/man/man1/headmotion.1 man)
+if(NOT man MATCHES "\\.TH HEADMOTION 1" OR NOT man MATCHES "headmotion synth")
+  message(FATAL_ERROR "${prefix}/share/man/man1/headmotion.1 is not the headmotion manual page")
+endif()
+file(READ ${prefix}/share/bash-completion/completions/headmotion completion)
+if(NOT completion MATCHES "complete -o bashdefault -o default -F _headmotion headmotion")
+  message(FATAL_ERROR "${prefix}/share/bash-completion/completions/headmotion is no completion")
 endif()
 message(STATUS "installed C API: example built with `pkg-config headmotion-c` and run:\n"
                "${run_output}")

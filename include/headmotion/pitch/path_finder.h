@@ -31,11 +31,15 @@ struct PathLattice {
   float voiced_unvoiced_cost = 0.0f;  // Already scaled by the time step.
 };
 
+// What the backtrack needs: the best predecessor of every node (frames x width; -1 in frame 0
+// and for unused nodes; width is at most 100, PitchParams::Validate) and the best path score
+// ending in each node of the last frame. The scores of earlier frames live only while the
+// pass runs (two rows), so that the pass takes one byte per node.
 struct ForwardPass {
   int64_t frames = 0;
   int width = 0;
-  std::vector<double> score;  // Best path score ending in each node.
-  std::vector<int> back;      // Best predecessor of each node (-1 in frame 0).
+  std::vector<double> last_score;  // width entries: the last frame's nodes.
+  std::vector<int8_t> back;
 };
 
 // The local score of a candidate (above).
