@@ -8,61 +8,64 @@
 #include "motion/export_internal.h"
 
 namespace headmotion::motion {
+
+const std::array<const char*, 52> kArkitBlendshapes = {
+    "EyeBlinkLeft",
+    "EyeLookDownLeft",
+    "EyeLookInLeft",
+    "EyeLookOutLeft",
+    "EyeLookUpLeft",
+    "EyeSquintLeft",
+    "EyeWideLeft",
+    "EyeBlinkRight",
+    "EyeLookDownRight",
+    "EyeLookInRight",
+    "EyeLookOutRight",
+    "EyeLookUpRight",
+    "EyeSquintRight",
+    "EyeWideRight",
+    "JawForward",
+    "JawRight",
+    "JawLeft",
+    "JawOpen",
+    "MouthClose",
+    "MouthFunnel",
+    "MouthPucker",
+    "MouthRight",
+    "MouthLeft",
+    "MouthSmileLeft",
+    "MouthSmileRight",
+    "MouthFrownLeft",
+    "MouthFrownRight",
+    "MouthDimpleLeft",
+    "MouthDimpleRight",
+    "MouthStretchLeft",
+    "MouthStretchRight",
+    "MouthRollLower",
+    "MouthRollUpper",
+    "MouthShrugLower",
+    "MouthShrugUpper",
+    "MouthPressLeft",
+    "MouthPressRight",
+    "MouthLowerDownLeft",
+    "MouthLowerDownRight",
+    "MouthUpperUpLeft",
+    "MouthUpperUpRight",
+    "BrowDownLeft",
+    "BrowDownRight",
+    "BrowInnerUp",
+    "BrowOuterUpLeft",
+    "BrowOuterUpRight",
+    "CheekPuff",
+    "CheekSquintLeft",
+    "CheekSquintRight",
+    "NoseSneerLeft",
+    "NoseSneerRight",
+    "TongueOut",
+};
+
 namespace {
 
-// ARKit's 52 blendshapes in the app's column order.
-constexpr const char* kLiveLinkBlendshapes[] = {"EyeBlinkLeft",
-                                                "EyeLookDownLeft",
-                                                "EyeLookInLeft",
-                                                "EyeLookOutLeft",
-                                                "EyeLookUpLeft",
-                                                "EyeSquintLeft",
-                                                "EyeWideLeft",
-                                                "EyeBlinkRight",
-                                                "EyeLookDownRight",
-                                                "EyeLookInRight",
-                                                "EyeLookOutRight",
-                                                "EyeLookUpRight",
-                                                "EyeSquintRight",
-                                                "EyeWideRight",
-                                                "JawForward",
-                                                "JawRight",
-                                                "JawLeft",
-                                                "JawOpen",
-                                                "MouthClose",
-                                                "MouthFunnel",
-                                                "MouthPucker",
-                                                "MouthRight",
-                                                "MouthLeft",
-                                                "MouthSmileLeft",
-                                                "MouthSmileRight",
-                                                "MouthFrownLeft",
-                                                "MouthFrownRight",
-                                                "MouthDimpleLeft",
-                                                "MouthDimpleRight",
-                                                "MouthStretchLeft",
-                                                "MouthStretchRight",
-                                                "MouthRollLower",
-                                                "MouthRollUpper",
-                                                "MouthShrugLower",
-                                                "MouthShrugUpper",
-                                                "MouthPressLeft",
-                                                "MouthPressRight",
-                                                "MouthLowerDownLeft",
-                                                "MouthLowerDownRight",
-                                                "MouthUpperUpLeft",
-                                                "MouthUpperUpRight",
-                                                "BrowDownLeft",
-                                                "BrowDownRight",
-                                                "BrowInnerUp",
-                                                "BrowOuterUpLeft",
-                                                "BrowOuterUpRight",
-                                                "CheekPuff",
-                                                "CheekSquintLeft",
-                                                "CheekSquintRight",
-                                                "NoseSneerLeft",
-                                                "NoseSneerRight",
-                                                "TongueOut"};
 constexpr const char* kLiveLinkAngles[] = {"HeadYaw",     "HeadPitch",     "HeadRoll",
                                            "LeftEyeYaw",  "LeftEyePitch",  "LeftEyeRoll",
                                            "RightEyeYaw", "RightEyePitch", "RightEyeRoll"};
@@ -101,12 +104,12 @@ Result<std::string> FormatLiveLinkCsv(const HeadTrack& track, bool header) {
   std::string out;
   if (header) {
     out = "Timecode,BlendShapeCount";
-    for (const char* name : kLiveLinkBlendshapes) out += std::string(",") + name;
+    for (const char* name : kArkitBlendshapes) out += std::string(",") + name;
     for (const char* name : kLiveLinkAngles) out += std::string(",") + name;
     out += "\n";
   }
   std::string zeros;
-  for (size_t k = 0; k < std::size(kLiveLinkBlendshapes); ++k) zeros += ",0";
+  for (size_t k = 0; k < kArkitBlendshapes.size(); ++k) zeros += ",0";
   for (int64_t i = 0; i < track.size(); ++i) {
     if (!track.is_valid(i)) continue;  // The app skips frames it did not track.
     const YawPitchRoll a = ToYawPitchRoll(track.rotations[i]);

@@ -13,6 +13,7 @@
 //   Result<HeadTrack> u = ParseArkitCsv(text, "take.csv", options);      // from memory
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -43,6 +44,9 @@ struct ArkitTimecode {
   }
 };
 std::optional<ArkitTimecode> ParseArkitTimecode(std::string_view text);
+
+// ARKit's 52 blendshape names in the column order of the Live Link Face app's CSV.
+extern const std::array<const char*, 52> kArkitBlendshapes;
 
 // The CSV of Epic's Live Link Face app for a head track (`--format livelink-csv`): the
 // header row (when `header`), then per valid frame its timecode, BlendShapeCount 61, the 52
