@@ -208,7 +208,7 @@ Status DescribeRawPcm(const std::string& path, uint64_t size, const RawPcm& raw,
     return AudioError(ErrorCode::kFormat, path,
                       std::string(name) + ": " + std::to_string(size) +
                           " bytes are not a whole number of " + std::to_string(frame_bytes) +
-                          "-byte frames (wrong --sample-format, or a cut stream?)");
+                          "-byte frames (another encoding, or a cut stream?)");
   }
   info.samplerate = raw.sample_rate;
   info.channels = raw.channels;

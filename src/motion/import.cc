@@ -360,10 +360,6 @@ Result<InspectReport> InspectMotionFile(const std::string& path, const ImportOpt
   return report;
 }
 
-}  // namespace headmotion::motion
-
-namespace headmotion::motion {
-
 std::string InspectReportToJson(const InspectReport& report, const std::string& path) {
   nlohmann::json items = nlohmann::json::array();
   for (const std::string& item : report.items) {
