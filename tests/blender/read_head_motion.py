@@ -4,15 +4,16 @@
 #
 #   blender -b --factory-startup --python read_head_motion.py -- IN.bvh|IN.glb JOINT OUT.json FPS
 #
-# Works around two defects of Debian 12's Blender 3.4 with its Python 3.11 and NumPy 1.24:
-# the BVH importer opens files with mode 'rU' (gone since Python 3.11), and the glTF mesh
-# importer uses numpy.bool (gone since NumPy 1.24).
-import builtins
+# Imports through debian_import.py, which works around Debian 12's Blender 3.4 defects.
 import json
+import os
 import sys
 
 import bpy
 from mathutils import Matrix
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from debian_import import import_motion_file  # noqa: E402
 
 args = sys.argv[sys.argv.index("--") + 1:]
 path, joint, out_path, fps = args[0], args[1], args[2], int(args[3])
@@ -35,18 +36,8 @@ def dump(matrix):
     result["rotations_wxyz"].append([q.w, q.x, q.y, q.z])
 
 
+import_motion_file(path)
 if path.lower().endswith(".bvh"):
-    real_open = builtins.open
-
-    def open_without_ru(file, mode="r", *rest, **options):
-        return real_open(file, "r" if mode == "rU" else mode, *rest, **options)
-
-    builtins.open = open_without_ru
-    try:
-        bpy.ops.import_anim.bvh(filepath=path, update_scene_fps=True,
-                                update_scene_duration=True)
-    finally:
-        builtins.open = real_open
     armature = next(o for o in bpy.data.objects if o.type == "ARMATURE")
     bone = armature.pose.bones[joint]
     rest = (armature.matrix_world @ armature.data.bones[joint].matrix_local).to_3x3()
@@ -58,10 +49,6 @@ if path.lower().endswith(".bvh"):
         dump(TO_FILE @ (pose @ rest.inverted()) @ FILE_TO_BLENDER)
         result["translations"].append(list(TO_FILE @ bone.head))
 else:
-    import numpy
-    if "bool" not in numpy.__dict__:
-        numpy.bool = bool
-    bpy.ops.import_scene.gltf(filepath=path)
     head = bpy.data.objects[joint]
     first, last = (int(round(f)) for f in head.animation_data.action.frame_range)
     result["importer"] = "gltf"

@@ -10,8 +10,8 @@
 #       frame (+X its left, +Y up, +Z its face) measured from the imported rest pose: the
 #       rotation the test compares with the synthesised one.
 #
-# Works around Debian 12's Blender 3.4 defects as read_head_motion.py does ('rU', numpy.bool).
-import builtins
+# Works around Debian 12's Blender 3.4 defects: imports through debian_import.py, and NumPy's
+# numpy.bool is restored for the glTF exporter too.
 import json
 import math
 import os
@@ -19,6 +19,9 @@ import sys
 
 import bpy
 from mathutils import Matrix, Vector
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from debian_import import import_motion_file  # noqa: E402
 
 args = sys.argv[sys.argv.index("--") + 1:]
 
@@ -108,20 +111,7 @@ def make(out_dir):
 
 def import_file(path):
     clear()
-    if path.lower().endswith(".bvh"):
-        real_open = builtins.open
-
-        def open_without_ru(file, mode="r", *rest, **options):
-            return real_open(file, "r" if mode == "rU" else mode, *rest, **options)
-
-        builtins.open = open_without_ru
-        try:
-            bpy.ops.import_anim.bvh(filepath=path, update_scene_fps=True,
-                                    update_scene_duration=True)
-        finally:
-            builtins.open = real_open
-    else:
-        bpy.ops.import_scene.gltf(filepath=path)
+    import_motion_file(path)
     return next(o for o in bpy.data.objects if o.type == "ARMATURE")
 
 
