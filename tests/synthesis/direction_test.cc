@@ -13,6 +13,7 @@
 #include "headmotion/synthesis/join.h"
 #include "headmotion/synthesis/stream.h"
 #include "support/test_support.h"
+#include "synthesis/default_database.h"
 #include "synthesis/synthetic_input.h"
 
 namespace headmotion::synthesis {
@@ -252,15 +253,11 @@ TEST(Activity, IdleSwayPlaysAtTheRate) {
 class DefaultDatabaseStyles : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(HEADMOTION_DEFAULT_DB_FILE)) {
-      GTEST_SKIP() << "default database not built";
-    }
+    db_ = DefaultDatabaseOrNull();
+    if (db_ == nullptr) GTEST_SKIP() << "default database not built";
     if (!testing::HaveShared()) GTEST_SKIP() << "../shared not found";
-    Result<database::Database> db = database::Database::Open(HEADMOTION_DEFAULT_DB_FILE);
-    ASSERT_TRUE(db.ok()) << db.error().ToString();
-    db_ = std::make_unique<database::Database>(std::move(*db));
   }
-  std::unique_ptr<database::Database> db_;
+  const database::Database* db_ = nullptr;
 };
 
 TEST_F(DefaultDatabaseStyles, EverySpeakerIsAStyleAndDrawsOnlyOnItsTakes) {

@@ -13,6 +13,7 @@
 
 #include "headmotion/audio/decode.h"
 #include "support/test_support.h"
+#include "synthesis/default_database.h"
 #include "synthesis/real_motion.h"
 
 namespace headmotion::synthesis {
@@ -21,13 +22,9 @@ namespace {
 class StreamSynthesis : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(HEADMOTION_DEFAULT_DB_FILE)) {
-      GTEST_SKIP() << "default database not built";
-    }
+    db_ = DefaultDatabaseOrNull();
+    if (db_ == nullptr) GTEST_SKIP() << "default database not built";
     if (!testing::HaveShared()) GTEST_SKIP() << "../shared not found";
-    Result<database::Database> db = database::Database::Open(HEADMOTION_DEFAULT_DB_FILE);
-    ASSERT_TRUE(db.ok()) << db.error().ToString();
-    db_ = std::make_unique<database::Database>(std::move(*db));
     Result<audio::Signal> speech =
         audio::DecodeMono(testing::SharedPath("corpus/styletalk/feifeili_clip1.wav"));
     ASSERT_TRUE(speech.ok()) << speech.error().ToString();
@@ -64,7 +61,7 @@ class StreamSynthesis : public ::testing::Test {
     }
   }
 
-  std::unique_ptr<database::Database> db_;
+  const database::Database* db_ = nullptr;
   audio::Signal speech_;
 };
 

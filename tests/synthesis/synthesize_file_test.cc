@@ -7,25 +7,17 @@
 #include "headmotion/motion/export.h"
 #include "headmotion/synthesis/synthesize.h"
 #include "support/test_support.h"
+#include "synthesis/default_database.h"
 
 namespace headmotion::synthesis {
 namespace {
 
-// The default database, or null when it was not built.
-const database::Database* DefaultDb() {
-  static const database::Database* db = []() -> const database::Database* {
-    if (!std::filesystem::exists(HEADMOTION_DEFAULT_DB_FILE)) return nullptr;
-    Result<database::Database> r = database::Database::Open(HEADMOTION_DEFAULT_DB_FILE);
-    HM_ASSERT(r.ok());
-    return new database::Database(std::move(*r));
-  }();
-  return db;
-}
+const database::Database* DefaultDb() { return DefaultDatabaseOrNull(); }
 
-#define REQUIRE_DEFAULT_DB_AND_CLIP()                                                       \
-  if (DefaultDb() == nullptr) GTEST_SKIP() << "default database not built";                 \
-  if (!std::filesystem::exists(headmotion::testing::kLibriVoxClip)) {                       \
-    GTEST_SKIP() << "pocketsphinx-testdata not installed";                                  \
+#define REQUIRE_DEFAULT_DB_AND_CLIP()                                       \
+  if (DefaultDb() == nullptr) GTEST_SKIP() << "default database not built"; \
+  if (!std::filesystem::exists(headmotion::testing::kLibriVoxClip)) {       \
+    GTEST_SKIP() << "pocketsphinx-testdata not installed";                  \
   }
 
 // SynthesisOptions that make the 7.1 s LibriVox clip a "long" file, cut in parts of ~3 s.
@@ -92,8 +84,8 @@ TEST(SynthesizeToFile, LongFilesGoInPartsThroughEitherEntry) {
   ASSERT_TRUE(parts.ok()) << parts.error().ToString();
   ASSERT_FALSE(parts->part_cuts_s.empty());
 
-  Result<SynthesisResult> memory = SynthesizeFile(testing::kLibriVoxClip, *DefaultDb(), params,
-                                                  options);
+  Result<SynthesisResult> memory =
+      SynthesizeFile(testing::kLibriVoxClip, *DefaultDb(), params, options);
   ASSERT_TRUE(memory.ok()) << memory.error().ToString();
   EXPECT_EQ(memory->explanation.part_cuts_s, parts->part_cuts_s);
   ASSERT_EQ(memory->motion.size(), sink.track.size());
@@ -130,12 +122,11 @@ TEST(SynthesizeToFile, RefusesAnOutputWithoutAFormatAndNamesTheAudio) {
   EXPECT_FALSE(std::filesystem::exists(odd));
   motion::ExportOptions same_names;
   same_names.parent_name = same_names.joint_name;
-  EXPECT_FALSE(SynthesizeToFile(testing::kLibriVoxClip, *DefaultDb(), {},
-                                (dir / "m.bvh").string(), same_names)
+  EXPECT_FALSE(SynthesizeToFile(testing::kLibriVoxClip, *DefaultDb(), {}, (dir / "m.bvh").string(),
+                                same_names)
                    .ok());
   const std::string missing = (dir / "missing.wav").string();
-  Result<Explanation> none =
-      SynthesizeToFile(missing, *DefaultDb(), {}, (dir / "m.bvh").string());
+  Result<Explanation> none = SynthesizeToFile(missing, *DefaultDb(), {}, (dir / "m.bvh").string());
   ASSERT_FALSE(none.ok());
   EXPECT_EQ(none.error().file, missing);
   EXPECT_FALSE(std::filesystem::exists(dir / "m.bvh"));

@@ -14,8 +14,9 @@
 #include "headmotion/synthesis/path.h"
 #include "support/test_audio.h"
 #include "support/test_support.h"
-#include "synthesis/rotation.h"
+#include "synthesis/default_database.h"
 #include "synthesis/real_motion.h"
+#include "synthesis/rotation.h"
 #include "synthesis/synthetic_input.h"
 
 namespace headmotion::synthesis {
@@ -245,14 +246,10 @@ TEST(Synthesize, ExplanationNamesEveryTerm) {
 class DefaultDatabase : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(HEADMOTION_DEFAULT_DB_FILE)) {
-      GTEST_SKIP() << "default database not built";
-    }
-    Result<database::Database> db = database::Database::Open(HEADMOTION_DEFAULT_DB_FILE);
-    ASSERT_TRUE(db.ok()) << db.error().ToString();
-    db_ = std::make_unique<database::Database>(std::move(*db));
+    db_ = DefaultDatabaseOrNull();
+    if (db_ == nullptr) GTEST_SKIP() << "default database not built";
   }
-  std::unique_ptr<database::Database> db_;
+  const database::Database* db_ = nullptr;
 };
 
 TEST_F(DefaultDatabase, LibriVoxMotionIsSmoothAndWithinTheRealRange) {
