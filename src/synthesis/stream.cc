@@ -117,7 +117,8 @@ class WindowCleaner {
     back_ = prosody::FramesOf(params.outlier_window_s, step_s) +
             prosody::FramesOf(params.max_gap_s, step_s) +
             prosody::FramesOf(params.min_voiced_s, step_s) + 2;
-    pad_ = static_cast<size_t>(std::max<int64_t>(1, prosody::FramesOf(params.min_voiced_s, step_s)));
+    pad_ =
+        static_cast<size_t>(std::max<int64_t>(1, prosody::FramesOf(params.min_voiced_s, step_s)));
   }
 
   void Add(const pitch::PitchFrame& frame) { raw_.push_back(frame); }
@@ -214,8 +215,10 @@ constexpr int kSlopeFrames = 4;
 
 // The recent values of a motion channel, newest first.
 struct History {
-  std::array<Vector3d, kSlopeFrames + 1> v{};
+  std::array<Vector3d, kSlopeFrames + 1> v{};  // Eigen leaves these uninitialised; see count.
   int count = 0;
+  // The newest value, zero before any.
+  Vector3d newest() const { return count > 0 ? v[0] : Vector3d::Zero(); }
   void Push(const Vector3d& x) {
     for (size_t i = v.size() - 1; i > 0; --i) v[i] = v[i - 1];
     v[0] = x;
@@ -257,11 +260,10 @@ bool RecordedAt(const database::Database& db, int64_t take, double frame, Vector
   const Eigen::Quaterniond q =
       a.rotation.cast<double>().slerp(u, b.rotation.cast<double>()).normalized();
   phi = RelativeTo(q, info.neutral.rotation.cast<double>());
-  position = info.has_translation
-                 ? Vector3d((1.0 - u) * a.translation.cast<double>() +
-                            u * b.translation.cast<double>() -
-                            info.neutral.translation.cast<double>())
-                 : Vector3d::Zero();
+  position = info.has_translation ? Vector3d((1.0 - u) * a.translation.cast<double>() +
+                                             u * b.translation.cast<double>() -
+                                             info.neutral.translation.cast<double>())
+                                  : Vector3d::Zero();
   return true;
 }
 
@@ -356,7 +358,7 @@ struct StreamSynthesizer::State {
   bool voiced = false;           // Frame frames_final - 1 was voiced.
   int64_t last_voiced_end = -1;  // One past the last voiced final frame; -1 before any.
   int64_t phrases = 0, segments = 0;
-  std::deque<HeardSegment> heard;  // Within the stage-1 context.
+  std::deque<HeardSegment> heard;                   // Within the stage-1 context.
   std::deque<std::pair<int64_t, double>> measured;  // Measured voiced frames: frame, semitones.
 
   // Path.
@@ -366,15 +368,15 @@ struct StreamSynthesizer::State {
 
   // Motion.
   bool playing = false;
-  int64_t take = 0;                // The recording playing,
-  double source = 0.0;             // its (fractional) frame for the next frame,
-  double rate = 1.0;               // the frames it advances per frame,
+  int64_t take = 0;                         // The recording playing,
+  double source = 0.0;                      // its (fractional) frame for the next frame,
+  double rate = 1.0;                        // the frames it advances per frame,
   database::SegmentRecord playing_segment;  // and the segment chosen there.
-  int64_t idle_after = -1;       // Frame from which a finished phrase fades to idle.
+  int64_t idle_after = -1;                  // Frame from which a finished phrase fades to idle.
   Blend blend_phi, blend_pos;
   History hist_phi, hist_pos;
   std::deque<std::pair<Vector3d, Vector3d>> curve;  // Final frames not yet needed by poses.
-  int64_t curve_first = 0;                           // Frame index of curve.front().
+  int64_t curve_first = 0;                          // Frame index of curve.front().
 
   // Output.
   int64_t poses_done = 0;
@@ -469,8 +471,8 @@ std::vector<Candidate> StreamSynthesizer::State::MatchPrefix(
   std::vector<Candidate> all;
   for (size_t r = 0; r < near.size(); ++r) {
     const database::PhraseRecord ph = db->phrase(static_cast<size_t>(near[r].phrase));
-    const double db_mean = db->phrase_features(static_cast<size_t>(near[r].phrase))
-                               [prosody::kF0Mean];
+    const double db_mean =
+        db->phrase_features(static_cast<size_t>(near[r].phrase))[prosody::kF0Mean];
     for (int64_t s = ph.first_segment; s < ph.first_segment + ph.segment_count; ++s) {
       const database::SegmentRecord rec = db->segment(static_cast<size_t>(s));
       if (!rec.usable() || !direction.allows(rec.take)) continue;
@@ -479,8 +481,7 @@ std::vector<Candidate> StreamSynthesizer::State::MatchPrefix(
       double sq = 0.0;
       for (int64_t k = 0; k < overlap; ++k) {
         const double st =
-            prosody::SemitonesOf(db->f0_hz(static_cast<size_t>(rec.take), rec.begin + k)) -
-            db_mean;
+            prosody::SemitonesOf(db->f0_hz(static_cast<size_t>(rec.take), rec.begin + k)) - db_mean;
         const double d = st - prefix[static_cast<size_t>(k)];
         sq += d * d;
       }
@@ -522,7 +523,7 @@ std::optional<Candidate> StreamSynthesizer::State::Choose(
   SegmentEnds from;
   from.segment = -2;
   from.source = -2;
-  from.end_phi = hist_phi.v[0];
+  from.end_phi = hist_phi.newest();
   from.end_w = hist_phi.velocity() / step;
   double best = INFINITY;
   std::optional<Candidate> chosen;
@@ -676,8 +677,8 @@ void StreamSynthesizer::State::MotionFrame(int64_t j) {
   sway.Next(idle_phi, idle_pos);
   Vector3d phi = idle_phi, pos = idle_pos;
   if (playing) {
-    const bool stop = (idle_after >= 0 && j >= idle_after) ||
-                      !RecordedAt(*db, take, source, phi, pos);
+    const bool stop =
+        (idle_after >= 0 && j >= idle_after) || !RecordedAt(*db, take, source, phi, pos);
     if (stop) {
       if (log != nullptr && !log->empty() && log->back().end_s < log->back().begin_s) {
         log->back().end_s = first_frame_s + static_cast<double>(j) * step;
@@ -706,8 +707,8 @@ void StreamSynthesizer::State::MotionFrame(int64_t j) {
 
 void StreamSynthesizer::State::EmitPoses(bool all) {
   const OutputParams& out = params.output;
-  const int64_t total = std::max<int64_t>(
-      1, std::llround(static_cast<double>(samples) / sample_rate * out.fps));
+  const int64_t total =
+      std::max<int64_t>(1, std::llround(static_cast<double>(samples) / sample_rate * out.fps));
   const int64_t n = frames_final;
   for (;;) {
     if (all && poses_done >= total) break;
@@ -825,11 +826,11 @@ size_t StreamSynthesizer::memory_bytes() const {
          s.heard.size() * sizeof(HeardSegment) +
          s.measured.size() * sizeof(std::pair<int64_t, double>) +
          s.used.size() * (sizeof(int64_t) + sizeof(double) + 2 * sizeof(void*)) +
-         s.pending.capacity() * sizeof(StreamPose) + s.scratch.capacity() * sizeof(pitch::PitchFrame);
+         s.pending.capacity() * sizeof(StreamPose) +
+         s.scratch.capacity() * sizeof(pitch::PitchFrame);
 }
 
-motion::HeadTrack PosesToTrack(const std::vector<StreamPose>& poses, double fps,
-                               bool translation) {
+motion::HeadTrack PosesToTrack(const std::vector<StreamPose>& poses, double fps, bool translation) {
   motion::HeadTrack track;
   track.fps = fps;
   track.info.format = "headmotion";

@@ -162,8 +162,8 @@ double RecordChoices(const database::Database& db, const prosody::Segmentation& 
     sc.take_begin_s = db.time_s(static_cast<size_t>(rec.take), rec.begin);
     sc.take_end_s = db.time_s(static_cast<size_t>(rec.take), rec.end);
     if (k > 0) {
-      sc.transition = Transition(pl.ends[k - 1][static_cast<size_t>(path[k - 1])], pl.ends[k][i],
-                                 params);
+      sc.transition =
+          Transition(pl.ends[k - 1][static_cast<size_t>(path[k - 1])], pl.ends[k][i], params);
     }
     sc.extra_cost = pl.extra[k][i];
     cost += params.alpha * c.cost + params.beta * sc.transition.total() + sc.extra_cost;
@@ -188,12 +188,15 @@ void AddLeads(const database::Database& db, const JoinParams& params, double ste
       RecordedRun(db, last.take, last.source_end, +1,
                   std::min<int64_t>(room_after, std::llround(params.lead_out_s / step)));
   if (lead_in > 0) {
-    placements.insert(placements.begin(), Placement{.begin = first.begin - lead_in,
-                                                    .end = first.begin,
-                                                    .segment = -1,
-                                                    .take = first.take,
-                                                    .source_begin = first.source_begin - lead_in,
-                                                    .source_end = first.source_begin});
+    // Appended and rotated to the front (an insert at begin() trips GCC 12's
+    // -Wnull-dereference inside the vector's reallocation).
+    placements.push_back({.begin = first.begin - lead_in,
+                          .end = first.begin,
+                          .segment = -1,
+                          .take = first.take,
+                          .source_begin = first.source_begin - lead_in,
+                          .source_end = first.source_begin});
+    std::rotate(placements.begin(), placements.end() - 1, placements.end());
   }
   if (lead_out > 0) {
     placements.push_back({.begin = last.end,
@@ -424,7 +427,8 @@ Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
                      "parts must be >= 1 s long, searched within less than half a part");
   }
   const pitch::PitchParams& pitch_params = db.build().params.pitch;
-  Result<pitch::PitchFileStream> stream = pitch::PitchFileStream::Open(audio_path, pitch_params, options.file);
+  Result<pitch::PitchFileStream> stream =
+      pitch::PitchFileStream::Open(audio_path, pitch_params, options.file);
   if (!stream) return stream.error().InFile(audio_path);
   const pitch::FrameGrid& grid = stream->grid();
   const double step = grid.step_s;

@@ -118,6 +118,29 @@ TEST_F(StreamSynthesis, SeedsGiveVariantsAndTheSameSeedTheSamePoses) {
   EXPECT_GT(differ / static_cast<double>(a.size()) * 180.0 / M_PI, 0.2);
 }
 
+// Speech voiced from the first frame: the first segment is chosen before any pose exists.
+// The poses must not depend on what the heap held before (memory the synthesiser reads
+// before writing it): once after freeing blocks full of NaN bytes, once after zeroed ones.
+TEST_F(StreamSynthesis, SpeechFromTheFirstFrameDoesNotDependOnFormerHeapContents) {
+  Result<audio::Signal> speech =
+      audio::DecodeMono(testing::SharedPath("corpus/styletalk/KristiNoem.wav"));
+  ASSERT_TRUE(speech.ok()) << speech.error().ToString();
+  ASSERT_EQ(speech->sample_rate, speech_.sample_rate);
+  const std::vector<float> head(speech->samples.begin(),
+                                speech->samples.begin() + 4 * static_cast<int64_t>(16000));
+  auto after_heap_of = [&](unsigned char byte) {
+    {
+      std::vector<std::unique_ptr<unsigned char[]>> blocks;
+      for (size_t size = 64; size <= (size_t{1} << 20); size += size / 4) {
+        blocks.emplace_back(new unsigned char[size]);
+        std::fill_n(blocks.back().get(), size, byte);
+      }
+    }
+    return Run(head, SynthesisParams{}, LiveParams{}, [] { return size_t{160}; });
+  };
+  ExpectSame(after_heap_of(0xff), after_heap_of(0x00));
+}
+
 TEST_F(StreamSynthesis, PosesBecomeFinalWithinTheLatency) {
   for (double lookahead : {0.05, 0.1, 0.2}) {
     SCOPED_TRACE(lookahead);
