@@ -4,7 +4,7 @@
 //   build/release/bench/live_latency [--db FILE] [--audio WAV] [--lookahead S ...]
 //                                    [--hours H] [--fast]
 //
-// For every lookahead (default 0.05, 0.1, 0.2, 0.4 s) the clip is pushed at its real speed
+// For every lookahead (default 0.05, 0.1, 0.12, 0.2, 0.4 s) the clip is pushed at its real speed
 // (each chunk when its last sample would have been recorded). A pose's latency is the wall
 // time from the push of the chunk holding the sample at the pose's time to the pose's Pull,
 // so it includes the chunk (10 ms), the algorithmic latency and the computation. Printed:
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
       return Fail("unknown argument '" + a + "'");
     }
   }
-  if (lookaheads.empty()) lookaheads = {0.05, 0.1, 0.2, 0.4};
+  if (lookaheads.empty()) lookaheads = {0.05, 0.1, 0.12, 0.2, 0.4};
   Result<database::Database> db = database::Database::Open(db_path);
   if (!db) return Fail(db.error().ToString());
   Result<audio::Signal> speech = audio::DecodeMono(audio_path);
@@ -91,8 +91,8 @@ int main(int argc, char** argv) {
   const auto chunk = static_cast<size_t>(rate / 100.0);
   std::printf("audio %s (%.1f s, %.0f Hz), chunks of %zu samples, %s\n", audio_path.c_str(),
               speech->duration_s(), rate, chunk, fast ? "unpaced" : "real-time pace");
-  std::printf("%-10s %-12s %-9s %-9s %-9s %-8s\n", "lookahead", "algorithmic", "p50", "p95",
-              "max", "cpu");
+  std::printf("%-10s %-12s %-9s %-9s %-9s %-8s\n", "lookahead", "algorithmic", "p50", "p95", "max",
+              "cpu");
   for (double lookahead : lookaheads) {
     synthesis::LiveParams live;
     live.lookahead_s = lookahead;
@@ -125,9 +125,9 @@ int main(int argc, char** argv) {
     }
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
     const double cpu = CpuSeconds() - cpu0;
-    std::printf("%-10.3f %-12.3f %-9.3f %-9.3f %-9.3f %.2f %%\n", s->lookahead_s(),
-                s->latency_s(), Percentile(latency, 50), Percentile(latency, 95),
-                Percentile(latency, 100), 100.0 * cpu / wall);
+    std::printf("%-10.3f %-12.3f %-9.3f %-9.3f %-9.3f %.2f %%\n", s->lookahead_s(), s->latency_s(),
+                Percentile(latency, 50), Percentile(latency, 95), Percentile(latency, 100),
+                100.0 * cpu / wall);
   }
   if (hours > 0.0) {
     Result<synthesis::StreamSynthesizer> s =

@@ -31,7 +31,7 @@ end=$(date +%s%N)
   --synthesis-param join.lead_out_s=0
 
 # The live system's lookahead sweep: its coupling gain and seam jerk per lookahead.
-lookaheads="0.05 0.1 0.2 0.4"
+lookaheads="0.05 0.1 0.12 0.2 0.4"
 for la in $lookaheads; do
   "$bin" eval "$manifest" --leave-one-out --seeds "$seeds" -q --live-lookahead "$la" \
     -o "$work/live-$la"

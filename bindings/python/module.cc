@@ -822,7 +822,7 @@ relative to the neck joint, or None when the stream has no translation.)")
       mod, "Stream",
       R"(Head motion for speech still arriving (a microphone, a TTS stream), with a fixed latency.
 
-    stream = headmotion.Stream(16000, lookahead_s=0.1)
+    stream = headmotion.Stream(16000, lookahead_s=0.12)
     for chunk in chunks:                  # float32 arrays, any length
         stream.push(chunk)
         poses = stream.pull()             # the poses that became final

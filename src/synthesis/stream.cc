@@ -246,6 +246,108 @@ Blend ContinueInto(const History& h, const Vector3d& m0, const Vector3d& m1, int
   return b;
 }
 
+// How the lookahead is shared: the pitch (cleaning, and the contour matched at an onset) gets
+// the first kPitchLookaheadS of it, the joins (smoothed with the frames after them) the rest,
+// up to kSeamDelayMaxS; what is left over goes to the pitch again. Measured on the
+// leave-one-out evaluation, docs/streaming.md, "Quality": below 0.05 s of pitch lookahead
+// the coupling falls steeply, and more than 1/15 s of smoothing delay gains little.
+constexpr double kPitchLookaheadS = 0.05;
+constexpr double kSeamDelayMaxS = 1.0 / 15.0;
+
+// The motion's frames, delayed by `delay` frames so that each join can be smoothed with the
+// frames that follow it, as the batch synthesis smooths its seams (JoinParams::seam_smooth_s).
+// A frame within reach of a join (`delay` frames before it, 3 x `delay` after it) is blended
+// with a Gaussian average (sigma 0.75 x `delay`) of the frames from 2.25 x `delay` before it
+// to `delay` after it; the blend weight is 1 at the join and falls linearly to 0 at the reach.
+// The kernel leans on the past because only `delay` frames of future exist; the long reach
+// after the join spreads the acceleration step that the join's offset leaves (it continues
+// pose and velocity only). Frame by frame, so the output does not depend on chunking.
+class SeamSmoother {
+ public:
+  using Frame = std::pair<Vector3d, Vector3d>;  // Rotation vector, position.
+
+  explicit SeamSmoother(int64_t delay)
+      : delay_(std::max<int64_t>(0, delay)),
+        past_(std::llround(2.25 * static_cast<double>(delay_))),
+        after_(3 * delay_) {
+    const double sigma = std::max(0.5, 0.75 * static_cast<double>(delay_));
+    double sum = 0.0;
+    for (int64_t r = -past_; r <= delay_; ++r) {
+      kernel_.push_back(std::exp(-0.5 * static_cast<double>(r * r) / (sigma * sigma)));
+      sum += kernel_.back();
+    }
+    for (double& k : kernel_) k /= sum;
+  }
+
+  int64_t delay() const { return delay_; }
+  // Frames given out so far (frame indices 0 .. done() - 1).
+  int64_t done() const { return done_; }
+
+  // A join between frames `frame` - 1 and `frame`; frame >= the newest frame pushed.
+  void Seam(int64_t frame) { seams_.push_back(frame); }
+
+  // The next frame of the motion; appends to `out` the frame `delay` frames before it once
+  // that is final.
+  void Push(const Frame& frame, std::deque<Frame>& out) {
+    frames_.push_back(frame);
+    const int64_t newest = first_ + static_cast<int64_t>(frames_.size()) - 1;
+    if (newest - delay_ >= done_) Emit(newest, out);
+  }
+
+  // At the end of the motion: every frame not given out yet, the missing future taken as the
+  // last frame.
+  void Finish(std::deque<Frame>& out) {
+    const int64_t newest = first_ + static_cast<int64_t>(frames_.size()) - 1;
+    while (done_ <= newest) Emit(newest, out);
+  }
+
+  size_t memory_bytes() const {
+    return frames_.size() * sizeof(Frame) + seams_.size() * sizeof(int64_t) +
+           kernel_.size() * sizeof(double);
+  }
+
+ private:
+  // Gives out frame done_, with the frames up to `newest` known.
+  void Emit(int64_t newest, std::deque<Frame>& out) {
+    const int64_t f = done_;
+    while (!seams_.empty() && seams_.front() + after_ < f) seams_.pop_front();
+    double weight = 0.0;
+    for (int64_t seam : seams_) {
+      // The join lies between frames seam - 1 and seam.
+      const double d = static_cast<double>(f) + 0.5 - static_cast<double>(seam);
+      const auto reach = static_cast<double>(std::max<int64_t>(1, d < 0.0 ? delay_ : after_));
+      weight = std::max(weight, 1.0 - std::abs(d) / reach);
+    }
+    const Frame& self = frames_[static_cast<size_t>(f - first_)];
+    if (weight <= 0.0) {
+      out.push_back(self);
+    } else {
+      Frame mean{Vector3d::Zero(), Vector3d::Zero()};
+      for (int64_t r = -past_; r <= delay_; ++r) {
+        const Frame& x = frames_[static_cast<size_t>(std::clamp(f + r, first_, newest) - first_)];
+        const double k = kernel_[static_cast<size_t>(r + past_)];
+        mean.first += k * x.first;
+        mean.second += k * x.second;
+      }
+      out.emplace_back((1.0 - weight) * self.first + weight * mean.first,
+                       (1.0 - weight) * self.second + weight * mean.second);
+    }
+    ++done_;
+    // Frames older than the kernel's reach into the past are no longer needed.
+    while (first_ < done_ - past_) {
+      frames_.pop_front();
+      ++first_;
+    }
+  }
+
+  int64_t delay_, past_, after_;
+  std::vector<double> kernel_;
+  std::deque<Frame> frames_;  // Frames first_ ...
+  int64_t first_ = 0;
+  std::deque<int64_t> seams_;
+  int64_t done_ = 0;
+};
+
 // Recorded motion at a fractional frame of a take (slerp between its neighbours), relative
 // to the take's neutral pose; false where the take has no motion.
 bool RecordedAt(const database::Database& db, int64_t take, double frame, Vector3d& phi,
@@ -296,8 +398,11 @@ struct StreamSynthesizer::State {
         cleaner(seg, step),
         index(PhraseIndex::Build(database, &direction)),
         sway(database, p.join, p.output.seed, direction.StyledTakes(), direction.activity),
-        noise(p.output.seed * 0x2545f4914f6cdd1dULL + 1) {
-    lookahead = std::max<int64_t>(0, std::llround(l.lookahead_s / step));
+        noise(p.output.seed * 0x2545f4914f6cdd1dULL + 1),
+        smoother(SeamDelay(l.lookahead_s, step)) {
+    // Of the lookahead, the smoother's delay goes to the joins, the rest to the pitch.
+    total_lookahead = std::max<int64_t>(0, std::llround(l.lookahead_s / step));
+    lookahead = total_lookahead - smoother.delay();
     min_pause = std::max<int64_t>(1, prosody::FramesOf(seg.min_pause_s, step));
     continue_tolerance = prosody::FramesOf(kContinueToleranceS, step);
     drift_frames = std::max(1.0, p.join.drift_time_s / step);
@@ -326,6 +431,12 @@ struct StreamSynthesizer::State {
                static_cast<double>(continue_tolerance);
   }
   void EmitPoses(bool all);
+  static int64_t SeamDelay(double lookahead_s, double step_s) {
+    const int64_t total = std::max<int64_t>(0, std::llround(lookahead_s / step_s));
+    const int64_t pitch = std::llround(kPitchLookaheadS / step_s);
+    const auto most = static_cast<int64_t>(std::floor(kSeamDelayMaxS / step_s + 1e-9));
+    return std::clamp<int64_t>(total - pitch, 0, most);
+  }
   Status Fail(Error e) {
     status = Status(std::move(e));
     return status;
@@ -347,7 +458,9 @@ struct StreamSynthesizer::State {
   Status status = Status::Ok();
   bool finished = false;
 
-  int64_t lookahead = 0, min_pause = 1, continue_tolerance = 0, lead_out = 0;
+  int64_t total_lookahead = 0;  // LiveParams::lookahead_s in frames:
+  int64_t lookahead = 0;        // the pitch's part (the smoother's delay is the rest).
+  int64_t min_pause = 1, continue_tolerance = 0, lead_out = 0;
   double drift_frames = 1.0, blend_frames = 1.0, rate_alpha = 1.0;
   double first_frame_s = 0.0;  // Centre of pitch frame 0.
   int64_t frames_in = 0;       // Pitch frames received.
@@ -375,6 +488,7 @@ struct StreamSynthesizer::State {
   int64_t idle_after = -1;                  // Frame from which a finished phrase fades to idle.
   Blend blend_phi, blend_pos;
   History hist_phi, hist_pos;
+  SeamSmoother smoother;
   std::deque<std::pair<Vector3d, Vector3d>> curve;  // Final frames not yet needed by poses.
   int64_t curve_first = 0;                          // Frame index of curve.front().
 
@@ -635,6 +749,7 @@ void StreamSynthesizer::State::StartRecording(int64_t t, int64_t s, int64_t j) {
   }
   blend_phi = ContinueInto(hist_phi, phi[0], phi[1], j, drift_frames);
   blend_pos = ContinueInto(hist_pos, pos[0], pos[1], j, drift_frames);
+  smoother.Seam(j);
   playing = true;
   take = t;
   source = static_cast<double>(s);
@@ -693,6 +808,7 @@ void StreamSynthesizer::State::MotionFrame(int64_t j) {
       for (int k = 0; k < kSlopeFrames; ++k) ahead.Next(phi1, pos1);
       blend_phi = ContinueInto(hist_phi, idle_phi, phi1, j, blend_frames);
       blend_pos = ContinueInto(hist_pos, idle_pos, pos1, j, blend_frames);
+      smoother.Seam(j);
     } else {
       rate += rate_alpha * (TargetRate(j) - rate);
       source += rate;
@@ -702,14 +818,14 @@ void StreamSynthesizer::State::MotionFrame(int64_t j) {
   pos += blend_pos.At(j);
   hist_phi.Push(phi);
   hist_pos.Push(pos);
-  curve.emplace_back(phi, pos);
+  smoother.Push({phi, pos}, curve);
 }
 
 void StreamSynthesizer::State::EmitPoses(bool all) {
   const OutputParams& out = params.output;
   const int64_t total =
       std::max<int64_t>(1, std::llround(static_cast<double>(samples) / sample_rate * out.fps));
-  const int64_t n = frames_final;
+  const int64_t n = smoother.done();  // Frames final after the seam smoothing.
   for (;;) {
     if (all && poses_done >= total) break;
     const double t = static_cast<double>(poses_done) / out.fps;
@@ -788,6 +904,7 @@ Status StreamSynthesizer::Finish() {
     s.cleaner.Clean(s.range.range(), s.frames_final, true);
     for (int64_t j = s.frames_final; j < s.frames_in; ++j) s.FinalizeFrame(j);
   }
+  s.smoother.Finish(s.curve);
   s.EmitPoses(true);
   if (s.log != nullptr && !s.log->empty() && s.log->back().end_s < s.log->back().begin_s) {
     s.log->back().end_s = s.first_frame_s + static_cast<double>(s.frames_final) * s.step;
@@ -806,7 +923,7 @@ void StreamSynthesizer::Pull(std::vector<StreamPose>& out) {
 
 double StreamSynthesizer::sample_rate() const { return state_->sample_rate; }
 double StreamSynthesizer::lookahead_s() const {
-  return static_cast<double>(state_->lookahead) * state_->step;
+  return static_cast<double>(state_->total_lookahead) * state_->step;
 }
 double StreamSynthesizer::latency_s() const { return lookahead_s() + state_->pitch.latency_s(); }
 
@@ -822,7 +939,7 @@ StreamStats StreamSynthesizer::stats() const {
 size_t StreamSynthesizer::memory_bytes() const {
   const State& s = *state_;
   return s.pitch.memory_bytes() + s.cleaner.memory_bytes() + s.sway.memory_bytes() +
-         s.curve.size() * sizeof(std::pair<Vector3d, Vector3d>) +
+         s.smoother.memory_bytes() + s.curve.size() * sizeof(std::pair<Vector3d, Vector3d>) +
          s.heard.size() * sizeof(HeardSegment) +
          s.measured.size() * sizeof(std::pair<int64_t, double>) +
          s.used.size() * (sizeof(int64_t) + sizeof(double) + 2 * sizeof(void*)) +

@@ -224,7 +224,7 @@ static void TestParamStructs(void) {
   CHECK(pp.floor_hz == 75.0 && pp.ceiling_hz == 600.0 && pp.max_candidates == 15);
   CHECK(pp.single_pass == 0 && fabs(pp.time_step_s - 1.0 / 120.0) < 1e-15);
   CHECK(io.format == NULL && io.marker_count == 0 && io.fps == 0.0);
-  CHECK(sp.lookahead_s == 0.1 && sp.keep == 0);
+  CHECK(sp.lookahead_s == 0.12 && sp.keep == 0);
   CHECK(bp.mirror == 1 && bp.jobs == 0 && bp.output_path == NULL);
   CHECK_FAILS(hm_synthesis_params_init(&p, 4), HM_ERROR_INVALID_ARGUMENT, "smaller");
   /* A program with a newer header: the fields this library knows are set, the rest zeroed. */

@@ -84,7 +84,7 @@ def test_the_stated_defaults_are_the_library_defaults():
     stream = keyword_defaults(stub_function(tree, "__init__"))
     for name, value in synthesis.items():
         assert stream[name] == value, name
-    assert stream["lookahead_s"] == 0.1
+    assert stream["lookahead_s"] == 0.12
 
 
 def test_the_version_is_the_cli_version():

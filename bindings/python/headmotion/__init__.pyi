@@ -204,7 +204,7 @@ class Stream:
         self,
         sample_rate: float,
         *,
-        lookahead_s: float = 0.1,
+        lookahead_s: float = 0.12,
         fps: float = 30.0,
         seed: int = 0,
         intensity: float = 1.0,

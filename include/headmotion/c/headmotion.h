@@ -274,7 +274,7 @@ typedef struct hm_stream hm_stream;
 
 typedef struct hm_stream_params {
   size_t struct_size;
-  double lookahead_s; /* Audio a pose may wait for before it is final, 0 to 2 s (default 0.1). */
+  double lookahead_s; /* Audio a pose may wait for before it is final, 0 to 2 s (default 0.12). */
   int keep;           /* Keep every pose for hm_stream_motion (default 0). */
 } hm_stream_params;
 HM_API hm_status hm_stream_params_init(hm_stream_params* params, size_t struct_size);

@@ -19,6 +19,9 @@
 //      onset; each start is offset to continue the motion's pose and velocity, the pose
 //      offset fading over JoinParams::drift_time_s, the velocity offset over 2.5 times that;
 //      long pauses fade into idle sway.
+//   5. Seam smoothing: the motion goes out with a short delay (part of the lookahead), so
+//      that each join is smoothed with frames on both sides of it, as the batch synthesis
+//      smooths its seams.
 //
 // A pose once pulled never changes, and the poses do not depend on how the audio was cut into
 // chunks (only on the samples, the parameters and the seed). docs/live.md gives the latency
@@ -57,8 +60,11 @@ struct LiveParams {
   // How much audio the synthesiser may wait for before a pose becomes final (s): a pose at
   // time t is final once the pitch frames up to t + lookahead_s are decided. The algorithmic
   // latency is lookahead_s plus the pitch stream's delay (PitchStream::latency_s: its lag and
-  // half its window). Chosen from bench/live_quality and bench/live_latency (docs/live.md).
-  double lookahead_s = 0.1;
+  // half its window). The first 0.05 s of it go to the pitch (cleaning, and the contour
+  // matched at an onset), up to the next 1/15 s to the seam smoothing's delay, the rest to the
+  // pitch again. The default (14 frames at 120 Hz) is chosen from the leave-one-out
+  // evaluation and bench/live_latency (docs/streaming.md, "Latency" and "Quality").
+  double lookahead_s = 0.12;
   // Stage 1 compares the features of the speech heard within this window (s of phrase time,
   // pauses between phrases left out) with the database's phrases.
   double context_s = 4.0;
@@ -127,7 +133,6 @@ class StreamSynthesizer {
 
 // The poses of a whole stream as a head track (the form Synthesize returns), e.g. for an
 // export at the end of a live session. Poses must be consecutive frames from 0.
-motion::HeadTrack PosesToTrack(const std::vector<StreamPose>& poses, double fps,
-                               bool translation);
+motion::HeadTrack PosesToTrack(const std::vector<StreamPose>& poses, double fps, bool translation);
 
 }  // namespace headmotion::synthesis
