@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <optional>
 #include <set>
 
@@ -142,6 +143,10 @@ enum Metric : size_t {
   kSegmentsPerMinute,
   kVariantDistance,
   kCouplingGainPooled,
+  kHoldShare,
+  kHoldMean,
+  kLowFrequencyShare,
+  kOnsetShift,
   kMetricCount
 };
 
@@ -326,6 +331,29 @@ std::vector<double> ScoreRun(const SystemRun& run, const Speech& speech, const K
   m[kHellingerVelocity] = hv / 3.0;
   m[kHellingerAcceleration] = ha / 3.0;
   m[kAmplitudeRatio] = amp_axes > 0 ? amp / amp_axes : kNaN;
+  // Hold and shift.
+  const HoldShiftParams& hs = params.hold_shift;
+  const HoldStats hold = HoldStatsOf(sys.speed, sys.ok, hs.hold_speed_deg_s, params.fps);
+  m[kHoldShare] = hold.share;
+  m[kHoldMean] = hold.mean_s;
+  m[kLowFrequencyShare] = LowFrequencyShare({sys.angle[0], sys.angle[1], sys.angle[2]}, params.fps,
+                                            hs.low_frequency_hz);
+  std::vector<double> shifts;
+  const auto frames = static_cast<int64_t>(run.series.ypr.size());
+  for (double t : speech.beats_s) {
+    const auto a = std::llround((t - hs.shift_before_s) * params.fps);
+    const auto b = std::llround((t + hs.shift_after_s) * params.fps);
+    if (a < 0 || b >= frames) continue;
+    const auto ia = static_cast<size_t>(a), ib = static_cast<size_t>(b);
+    if (run.series.valid[ia] == 0 || run.series.valid[ib] == 0) continue;
+    double d2 = 0.0;
+    for (size_t axis = 0; axis < 3; ++axis) {
+      const double d = sys.angle[axis][ib] - sys.angle[axis][ia];
+      d2 += d * d;
+    }
+    shifts.push_back(std::sqrt(d2));
+  }
+  m[kOnsetShift] = shifts.empty() ? kNaN : Mean(shifts);
   // Coupling: smoothed velocities and speed against the prosody.
   const int window = static_cast<int>(std::lround(params.prosody_smooth_s * params.fps)) | 1;
   std::array<std::vector<double>, 4> features;
@@ -693,10 +721,97 @@ const std::vector<std::string>& MetricNames() {
                                                  "max_segment_share",
                                                  "segments_per_minute",
                                                  "variant_distance",
-                                                 "coupling_gain_pooled"};
+                                                 "coupling_gain_pooled",
+                                                 "hold_share",
+                                                 "hold_mean_s",
+                                                 "low_frequency_share",
+                                                 "onset_shift_deg"};
   HM_ASSERT(names.size() == kMetricCount);
   return names;
 }
+
+namespace {
+
+// A take's mean of metric m for system s.
+double TakeMean(const EvalReport& report, size_t take, size_t s, size_t m) {
+  return report.takes[take].systems[s].metrics[m].mean;
+}
+
+// The mean over the takes in `pick` of f(take), leaving out takes where it is not finite.
+template <typename F>
+double MeanOver(const std::vector<size_t>& pick, F f) {
+  double sum = 0.0;
+  size_t count = 0;
+  for (size_t t : pick) {
+    const double v = f(t);
+    if (!std::isfinite(v)) continue;
+    sum += v;
+    ++count;
+  }
+  return count > 0 ? sum / static_cast<double>(count) : kNaN;
+}
+
+// The pooled coupling gain of system s over the takes in `pick`.
+double PooledGain(const EvalReport& report, const std::vector<size_t>& pick, size_t s) {
+  auto cca = [&](size_t system) {
+    return MeanOver(pick, [&](size_t t) { return TakeMean(report, t, system, kCca); });
+  };
+  return CouplingGain(cca(s), cca(kMismatched), cca(kReal));
+}
+
+// The summary's bootstrap intervals and the paired differences against the procedural rule.
+// One fixed seed per metric, so that the report is reproducible.
+void AddIntervals(EvalReport& report) {
+  const size_t n = report.takes.size();
+  const int draws = report.params.bootstrap_draws;
+  for (size_t s = 0; s < kSystemCount; ++s) {
+    for (size_t m = 0; m < kMetricCount; ++m) {
+      const Interval ci = BootstrapInterval(
+          n,
+          [&](const std::vector<size_t>& pick) {
+            if (m == kCouplingGainPooled) return PooledGain(report, pick, s);
+            return MeanOver(pick, [&](size_t t) { return TakeMean(report, t, s, m); });
+          },
+          draws, 0x9e3779b9ULL * (m + 1));
+      report.summary[s][m].ci_low = ci.low;
+      report.summary[s][m].ci_high = ci.high;
+    }
+  }
+  for (size_t s : {static_cast<size_t>(kHeadmotion), static_cast<size_t>(kLive)}) {
+    for (size_t m : {static_cast<size_t>(kCca), static_cast<size_t>(kCouplingGainPooled)}) {
+      // Take by take, the per-take gain stands for the pooled one in the count.
+      const size_t per_take = m == kCouplingGainPooled ? static_cast<size_t>(kCouplingGain) : m;
+      auto difference = [&](const std::vector<size_t>& pick) {
+        if (m == kCouplingGainPooled) {
+          return PooledGain(report, pick, s) - PooledGain(report, pick, kProcedural);
+        }
+        return MeanOver(pick, [&](size_t t) {
+          return TakeMean(report, t, s, m) - TakeMean(report, t, kProcedural, m);
+        });
+      };
+      std::vector<size_t> all(n);
+      std::iota(all.begin(), all.end(), size_t{0});
+      PairedDifference d;
+      d.system = SystemNames()[s];
+      d.baseline = SystemNames()[kProcedural];
+      d.metric = MetricNames()[m];
+      d.mean = difference(all);
+      const Interval ci = BootstrapInterval(n, difference, draws, 0x51ed27ULL * (m + 1) + s);
+      d.ci_low = ci.low;
+      d.ci_high = ci.high;
+      for (size_t t = 0; t < n; ++t) {
+        const double a = TakeMean(report, t, s, per_take);
+        const double b = TakeMean(report, t, kProcedural, per_take);
+        if (!std::isfinite(a) || !std::isfinite(b)) continue;
+        ++d.takes;
+        if (a > b) ++d.higher;
+      }
+      report.differences.push_back(std::move(d));
+    }
+  }
+}
+
+}  // namespace
 
 Result<EvalReport> RunEvaluation(const EvalRequest& request, const EvalParams& params,
                                  const std::function<void(const EvalProgress&)>& progress) {
@@ -748,6 +863,7 @@ Result<EvalReport> RunEvaluation(const EvalRequest& request, const EvalParams& p
                      report.summary[kReal][kCca].mean),
         kNaN};
   }
+  AddIntervals(report);
   report.runtime_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;

@@ -7,6 +7,8 @@
 #include <limits>
 #include <numeric>
 
+#include "headmotion/core/random.h"
+
 namespace headmotion::evaluation {
 namespace {
 
@@ -226,6 +228,68 @@ std::vector<double> Derivative(const std::vector<double>& x, double fps) {
     d[i] = (x[b] - x[a]) * fps / static_cast<double>(b - a);
   }
   return d;
+}
+
+HoldStats HoldStatsOf(const std::vector<double>& speed, const std::vector<uint8_t>& ok,
+                      double threshold, double fps) {
+  HoldStats out;
+  const size_t n = std::min(speed.size(), ok.size());
+  size_t marked = 0, held = 0, runs = 0;
+  bool in_run = false;
+  for (size_t i = 0; i < n; ++i) {
+    const bool holds = ok[i] != 0 && speed[i] < threshold;
+    if (ok[i] != 0) ++marked;
+    if (holds) {
+      ++held;
+      if (!in_run) ++runs;
+    }
+    in_run = holds;
+  }
+  if (marked > 0) out.share = static_cast<double>(held) / static_cast<double>(marked);
+  if (runs > 0 && fps > 0.0) {
+    out.mean_s = static_cast<double>(held) / static_cast<double>(runs) / fps;
+  }
+  return out;
+}
+
+double LowFrequencyShare(const std::vector<std::vector<double>>& axes, double fps,
+                         double cutoff_hz) {
+  double total = 0.0, low = 0.0;
+  for (const std::vector<double>& x : axes) {
+    const size_t n = x.size();
+    if (n < 2) return kNaN;
+    const double mean = Mean(x);
+    for (double v : x) total += (v - mean) * (v - mean);
+    // Bins k = 1 .. below the cutoff and below Nyquist; each stands for itself and n - k.
+    for (size_t k = 1; 2 * k < n; ++k) {
+      if (static_cast<double>(k) * fps / static_cast<double>(n) >= cutoff_hz) break;
+      double re = 0.0, im = 0.0;
+      const double w = 2.0 * M_PI * static_cast<double>(k) / static_cast<double>(n);
+      for (size_t i = 0; i < n; ++i) {
+        const double a = w * static_cast<double>(i);
+        re += (x[i] - mean) * std::cos(a);
+        im -= (x[i] - mean) * std::sin(a);
+      }
+      low += 2.0 * (re * re + im * im) / static_cast<double>(n);
+    }
+  }
+  return total > 0.0 ? low / total : kNaN;
+}
+
+Interval BootstrapInterval(size_t count,
+                           const std::function<double(const std::vector<size_t>&)>& statistic,
+                           int draws, uint64_t seed) {
+  if (count < 2 || draws < 1) return {};
+  SplitMix64 rng(seed);
+  std::vector<double> values;
+  std::vector<size_t> pick(count);
+  for (int d = 0; d < draws; ++d) {
+    for (size_t& i : pick) i = static_cast<size_t>(rng.Below(count));
+    const double v = statistic(pick);
+    if (std::isfinite(v)) values.push_back(v);
+  }
+  if (values.empty()) return {};
+  return {Percentile(values, 2.5), Percentile(values, 97.5)};
 }
 
 }  // namespace headmotion::evaluation

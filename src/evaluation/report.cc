@@ -21,12 +21,26 @@ using Json = nlohmann::ordered_json;
 
 Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
-Json ScoresJson(const std::vector<MetricValue>& metrics) {
+// A take's scores, or with `intervals` the summary's (with "ci95": [low, high]).
+Json ScoresJson(const std::vector<MetricValue>& metrics, bool intervals = false) {
   Json out = Json::object();
   for (size_t m = 0; m < metrics.size(); ++m) {
-    out[MetricNames()[m]] = {{"mean", Number(metrics[m].mean)}, {"std", Number(metrics[m].std)}};
+    Json v = {{"mean", Number(metrics[m].mean)}, {"std", Number(metrics[m].std)}};
+    if (intervals) v["ci95"] = {Number(metrics[m].ci_low), Number(metrics[m].ci_high)};
+    out[MetricNames()[m]] = std::move(v);
   }
   return out;
+}
+
+// "mean [low, high]".
+std::string WithInterval(double mean, double low, double high, int digits) {
+  if (!std::isfinite(mean)) return "—";
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << mean;
+  if (std::isfinite(low) && std::isfinite(high)) s << " [" << low << ", " << high << "]";
+  return s.str();
 }
 
 std::string Cell(const MetricValue& v, int digits) {
@@ -292,9 +306,19 @@ std::string ReportToJson(const EvalReport& report) {
   }
   Json summary = Json::object();
   for (size_t s = 0; s < report.summary.size(); ++s) {
-    summary[SystemNames()[s]] = ScoresJson(report.summary[s]);
+    summary[SystemNames()[s]] = ScoresJson(report.summary[s], true);
   }
-  Json out = {{"takes", takes}, {"summary", summary}};
+  Json differences = Json::array();
+  for (const PairedDifference& d : report.differences) {
+    differences.push_back({{"system", d.system},
+                           {"baseline", d.baseline},
+                           {"metric", d.metric},
+                           {"mean", Number(d.mean)},
+                           {"ci95", {Number(d.ci_low), Number(d.ci_high)}},
+                           {"higher_on_takes", d.higher},
+                           {"takes", d.takes}});
+  }
+  Json out = {{"takes", takes}, {"summary", summary}, {"differences", differences}};
   return out.dump(2) + "\n";
 }
 
@@ -316,6 +340,39 @@ std::string ReportToMarkdown(const EvalReport& report) {
      << Table(report, {"hellinger_velocity", "hellinger_acceleration", "amplitude_ratio",
                        "seam_jerk_p95_ratio", "max_segment_share", "segments_per_minute",
                        "variant_distance"});
+  md << "\n## Hold and shift\n\n"
+     << Table(report, {"hold_share", "hold_mean_s", "low_frequency_share", "onset_shift_deg"});
+  md << "\n## With 95 % intervals\n\nThe mean over the takes and its bootstrap interval ("
+     << p.bootstrap_draws << " resamples of the takes).\n\n";
+  const std::vector<std::string> headline = {
+      "coupling_gain_pooled", "cca",         "amplitude_ratio",     "seam_jerk_p95_ratio",
+      "hold_share",           "hold_mean_s", "low_frequency_share", "onset_shift_deg"};
+  md << "| system |";
+  for (const std::string& m : headline) md << " " << m << " |";
+  md << "\n|---|";
+  for (size_t i = 0; i < headline.size(); ++i) md << "---|";
+  md << "\n";
+  for (const std::string name : {"real", "procedural", "headmotion", "headmotion-live"}) {
+    const auto s = static_cast<size_t>(std::find(SystemNames().begin(), SystemNames().end(), name) -
+                                       SystemNames().begin());
+    md << "| " << name << " |";
+    for (const std::string& m : headline) {
+      const MetricValue& v = report.summary[s][MetricIndex(m)];
+      md << " " << WithInterval(v.mean, v.ci_low, v.ci_high, 3) << " |";
+    }
+    md << "\n";
+  }
+  md << "\n## Against the procedural rule\n\nPer take, system minus procedural (for the "
+        "pooled gain, the difference of the pooled gains), with its bootstrap interval; "
+        "\"above\" when the interval lies above 0.\n\n"
+     << "| system | metric | difference [95 % interval] | higher on takes | verdict |\n"
+     << "|---|---|---|---|---|\n";
+  for (const PairedDifference& d : report.differences) {
+    const char* verdict = d.ci_low > 0.0 ? "above" : d.ci_high < 0.0 ? "below" : "not decided";
+    md << "| " << d.system << " | " << d.metric << " | "
+       << WithInterval(d.mean, d.ci_low, d.ci_high, 3) << " | " << d.higher << " of " << d.takes
+       << " | " << verdict << " |\n";
+  }
   md << "\n## Reading\n\n" << Reading(report);
   md << "\n## First canonical correlation per take\n\n| take | s |";
   for (const std::string& s : SystemNames()) md << " " << s << " |";

@@ -132,7 +132,7 @@ TEST_F(EvaluateOnCorpus, WritesEverySystemsMotion) {
 TEST_F(EvaluateOnCorpus, JsonHasTheStableShape) {
   const nlohmann::json j = nlohmann::json::parse(ReportToJson(*report_));
   ASSERT_TRUE(j.is_object());
-  EXPECT_EQ(j.size(), 2u);
+  EXPECT_EQ(j.size(), 3u);
   ASSERT_TRUE(j["takes"].is_array());
   EXPECT_EQ(j["takes"].size(), 3u);
   ASSERT_TRUE(j["summary"].is_object());
@@ -144,11 +144,45 @@ TEST_F(EvaluateOnCorpus, JsonHasTheStableShape) {
       const auto& v = j["summary"][s][m];
       EXPECT_TRUE(v["mean"].is_number() || v["mean"].is_null());
       EXPECT_TRUE(v["std"].is_number() || v["std"].is_null());
+      ASSERT_TRUE(v["ci95"].is_array()) << s << " " << m;
+      ASSERT_EQ(v["ci95"].size(), 2u);
+      if (v["mean"].is_number() && v["ci95"][0].is_number()) {
+        // The interval of a mean over three takes holds values between their extremes.
+        EXPECT_LE(v["ci95"][0].get<double>(), v["ci95"][1].get<double>()) << s << " " << m;
+      }
     }
     EXPECT_TRUE(j["takes"][0]["systems"][s]["cca"]["mean"].is_number());
+    EXPECT_FALSE(j["takes"][0]["systems"][s]["cca"].contains("ci95"));
   }
   EXPECT_TRUE(j["summary"]["headmotion"]["seam_jerk_p95_ratio"]["mean"].is_number());
   EXPECT_TRUE(j["summary"]["noise"]["seam_jerk_p95_ratio"]["mean"].is_null());
+  // headmotion and headmotion-live against the rule, on cca and the pooled gain.
+  ASSERT_TRUE(j["differences"].is_array());
+  ASSERT_EQ(j["differences"].size(), 4u);
+  for (const auto& d : j["differences"]) {
+    EXPECT_EQ(d["baseline"], "procedural");
+    EXPECT_EQ(d["takes"], 3);
+    EXPECT_GE(d["higher_on_takes"].get<int>(), 0);
+    EXPECT_LE(d["higher_on_takes"].get<int>(), 3);
+  }
+  const auto& first = j["differences"][0];
+  EXPECT_EQ(first["system"], "headmotion");
+  EXPECT_EQ(first["metric"], "cca");
+  const double cca_diff = Summary("headmotion", "cca") - Summary("procedural", "cca");
+  EXPECT_NEAR(first["mean"].get<double>(), cca_diff, 1e-9);
+  EXPECT_LE(first["ci95"][0].get<double>(), cca_diff);
+  EXPECT_GE(first["ci95"][1].get<double>(), cca_diff);
+}
+
+TEST_F(EvaluateOnCorpus, HoldAndShiftSeparateAStillHeadFromMovingOnes) {
+  EXPECT_EQ(Summary("still", "hold_share"), 1.0);
+  EXPECT_EQ(Summary("still", "onset_shift_deg"), 0.0);
+  // Noise moves all the time; the recorded head rests part of it.
+  EXPECT_LT(Summary("noise", "hold_share"), Summary("real", "hold_share"));
+  EXPECT_GT(Summary("real", "hold_share"), 0.0);
+  EXPECT_GT(Summary("real", "low_frequency_share"), 0.3);
+  EXPECT_LE(Summary("real", "low_frequency_share"), 1.0);
+  EXPECT_GT(Summary("headmotion", "onset_shift_deg"), 0.5);
 }
 
 TEST_F(EvaluateOnCorpus, WritesTheReportFolder) {

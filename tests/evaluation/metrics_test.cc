@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "headmotion/core/random.h"
 #include "headmotion/evaluation/baselines.h"
 
 namespace headmotion::evaluation {
@@ -198,6 +199,64 @@ TEST(Baselines, MismatchedIsAStretchOfTheOtherTake) {
   for (size_t i = 0; i < 250; ++i) EXPECT_EQ(m->ypr[i], other.ypr[(start + i) % 100]);
   AngleSeries empty;
   EXPECT_FALSE(MismatchedMotion({&empty}, 10, 0.0, 1).ok());
+}
+
+TEST(HoldShift, HoldStatsCountSlowFramesAndTheirRuns) {
+  // 10 slow, 5 fast, 20 slow (one of them unmarked), 5 fast at 10 fps.
+  std::vector<double> speed;
+  std::vector<uint8_t> ok;
+  for (int i = 0; i < 40; ++i) {
+    const bool slow = i < 10 || (i >= 15 && i < 35);
+    speed.push_back(slow ? 1.0 : 20.0);
+    ok.push_back(i == 25 ? 0 : 1);
+  }
+  const HoldStats h = HoldStatsOf(speed, ok, 5.0, 10.0);
+  EXPECT_NEAR(h.share, 29.0 / 39.0, 1e-12);
+  // Runs of 10, 10 and 9 frames (the unmarked frame splits the second).
+  EXPECT_NEAR(h.mean_s, 29.0 / 3.0 / 10.0, 1e-12);
+  const HoldStats none =
+      HoldStatsOf(std::vector<double>(5, 9.0), std::vector<uint8_t>(5, 1), 5.0, 10.0);
+  EXPECT_EQ(none.share, 0.0);
+  EXPECT_TRUE(std::isnan(none.mean_s));
+  EXPECT_TRUE(std::isnan(HoldStatsOf({}, {}, 5.0, 10.0).share));
+}
+
+TEST(HoldShift, LowFrequencyShareSeparatesSlowFromFastMotion) {
+  const double fps = 30.0;
+  const int n = 600;  // 20 s: 0.2 Hz and 2 Hz fall on whole bins.
+  std::vector<double> slow(n), fast(n), mix(n);
+  for (int i = 0; i < n; ++i) {
+    const double t = i / fps;
+    slow[static_cast<size_t>(i)] = 3.0 * std::sin(2.0 * M_PI * 0.2 * t) + 7.0;
+    fast[static_cast<size_t>(i)] = std::sin(2.0 * M_PI * 2.0 * t);
+    mix[static_cast<size_t>(i)] = slow[static_cast<size_t>(i)] + fast[static_cast<size_t>(i)];
+  }
+  EXPECT_NEAR(LowFrequencyShare({slow}, fps, 0.5), 1.0, 1e-9);
+  EXPECT_NEAR(LowFrequencyShare({fast}, fps, 0.5), 0.0, 1e-9);
+  // Energies 9/2 and 1/2: 0.9 of it below 0.5 Hz.
+  EXPECT_NEAR(LowFrequencyShare({mix}, fps, 0.5), 0.9, 1e-9);
+  EXPECT_NEAR(LowFrequencyShare({slow, fast}, fps, 0.5), 0.9, 1e-9);
+  EXPECT_TRUE(std::isnan(LowFrequencyShare({std::vector<double>(50, 2.0)}, fps, 0.5)));
+}
+
+TEST(HoldShift, BootstrapIntervalHoldsTheMeanAndIsReproducible) {
+  std::vector<double> x;
+  SplitMix64 rng(5);
+  for (int i = 0; i < 40; ++i) x.push_back(10.0 + rng.Gaussian());
+  auto mean_of = [&](const std::vector<size_t>& pick) {
+    double sum = 0.0;
+    for (size_t i : pick) sum += x[i];
+    return sum / static_cast<double>(pick.size());
+  };
+  const Interval a = BootstrapInterval(x.size(), mean_of, 2000, 7);
+  const Interval b = BootstrapInterval(x.size(), mean_of, 2000, 7);
+  EXPECT_EQ(a.low, b.low);
+  EXPECT_EQ(a.high, b.high);
+  EXPECT_LT(a.low, Mean(x));
+  EXPECT_GT(a.high, Mean(x));
+  // About 2 x 1.96 standard errors wide (sigma 1, n 40: 0.62).
+  EXPECT_NEAR(a.high - a.low, 2.0 * 1.96 / std::sqrt(40.0), 0.15);
+  EXPECT_TRUE(std::isnan(BootstrapInterval(1, mean_of, 100, 7).low));
 }
 
 TEST(Baselines, ProceduralNodsAtLoudnessPeaks) {

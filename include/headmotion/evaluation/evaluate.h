@@ -32,6 +32,15 @@ namespace headmotion::evaluation {
 const std::vector<std::string>& SystemNames();
 const std::vector<std::string>& MetricNames();
 
+// Hold and shift (docs/evaluation.md, "Hold and shift"): how much of the time the head rests,
+// how much of its motion is slow, how far it moves at voiced onsets.
+struct HoldShiftParams {
+  double hold_speed_deg_s = 5.0;  // hold_share / hold_mean_s: frames slower than this hold.
+  double low_frequency_hz = 0.5;  // low_frequency_share: angle energy below this.
+  double shift_before_s = 0.1;    // onset_shift_deg: the rotation from this before each
+  double shift_after_s = 0.5;     // segment onset to this after it.
+};
+
 struct EvalParams {
   double fps = 30.0;  // Evaluation timeline rate (most captures are 25 - 30 fps).
   int seeds = 3;      // Seeds of the random systems and headmotion variants (0 = best path).
@@ -44,6 +53,8 @@ struct EvalParams {
   HistogramParams histogram;
   PeakParams peaks;
   ProceduralParams procedural;
+  HoldShiftParams hold_shift;
+  int bootstrap_draws = 2000;  // Resamples of the takes for the summary's 95 % intervals.
   database::BuildParams build;
   synthesis::SynthesisParams synthesis;  // output.fps/seed/translation set per run.
   synthesis::LiveParams live;            // Of the system headmotion-live.
@@ -67,6 +78,20 @@ struct EvalProgress {
 struct MetricValue {
   double mean = 0.0;  // NaN when not defined for the system (null in JSON).
   double std = 0.0;
+  // In the summary: the 95 % bootstrap interval of the mean over the takes (takes resampled
+  // with replacement); NaN in a take's scores.
+  double ci_low = std::numeric_limits<double>::quiet_NaN();
+  double ci_high = std::numeric_limits<double>::quiet_NaN();
+};
+
+// A system against a baseline on one metric, take by take: the mean of the per-take
+// differences (system - baseline; for coupling_gain_pooled the difference of the pooled
+// gains), its 95 % bootstrap interval over the takes, and on how many takes the system is
+// higher. "Above" in the docs means the interval lies above 0.
+struct PairedDifference {
+  std::string system, baseline, metric;
+  double mean = 0.0, ci_low = 0.0, ci_high = 0.0;
+  int higher = 0, takes = 0;
 };
 
 // One system's metrics for one take, each over the seeds.
@@ -92,8 +117,12 @@ struct EvalReport {
   std::string db_manifest;
   EvalParams params;
   std::vector<TakeEvaluation> takes;
-  // summary[s][m]: mean and sample std over the takes of the per-take means.
+  // summary[s][m]: mean and sample std over the takes of the per-take means, with the
+  // bootstrap interval of the mean.
   std::vector<std::vector<MetricValue>> summary;
+  // headmotion and headmotion-live against the procedural rule on cca and
+  // coupling_gain_pooled.
+  std::vector<PairedDifference> differences;
   double runtime_s = 0.0;
 };
 

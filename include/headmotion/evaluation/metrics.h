@@ -12,6 +12,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -85,5 +87,33 @@ std::vector<double> BoxSmooth(const std::vector<double>& x, int window);
 std::vector<double> GaussianSmooth(const std::vector<double>& x, double sigma);
 // Central difference times fps (one-sided at the ends); empty for fewer than 2 samples.
 std::vector<double> Derivative(const std::vector<double>& x, double fps);
+
+// Hold: the share of the frames marked in `ok` whose `speed` is below `threshold`, and the
+// mean length (s) of the runs of such frames (a run ends at a faster or an unmarked frame).
+// share NaN without a marked frame; mean_s NaN without a run.
+struct HoldStats {
+  double share = kNaN;
+  double mean_s = kNaN;
+};
+HoldStats HoldStatsOf(const std::vector<double>& speed, const std::vector<uint8_t>& ok,
+                      double threshold, double fps);
+
+// The share of the energy of the mean-removed series in `axes` (each sampled at `fps`, all of
+// one length) that lies below `cutoff_hz`, from their discrete Fourier transforms (bins
+// 1 .. below the cutoff, counted with their mirror bins). NaN when the energy is 0 or the
+// series are shorter than 2 samples.
+double LowFrequencyShare(const std::vector<std::vector<double>>& axes, double fps,
+                         double cutoff_hz);
+
+// 95 % percentile bootstrap interval of `statistic` over resamples (with replacement, of
+// the same size) of `count` items: `statistic` gets the resampled indices. `draws`
+// resamples from a fixed seed, so the interval is reproducible. {NaN, NaN} for count < 2.
+struct Interval {
+  double low = kNaN;
+  double high = kNaN;
+};
+Interval BootstrapInterval(size_t count,
+                           const std::function<double(const std::vector<size_t>&)>& statistic,
+                           int draws, uint64_t seed);
 
 }  // namespace headmotion::evaluation
