@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates docs/direction-results.md: what the direction controls of `synth` measurably do
-# (docs/synthesis.md, "Directing the motion").
+# (docs/synthesis.md, "Directing the motion"); its "Cues" section is scripts/measure-cues.sh's
+# and is kept.
 #   Styles: `headmotion eval MANIFEST --leave-one-out --styles` (the confusion table of a
 #     nearest-centroid speaker classifier over synth --style SPEAKER outputs).
 #   Activity: speech that is in no database take (Debian's LibriVox clips and the 50 FDA
@@ -108,5 +109,10 @@ PY
   echo "minute count how often the motion joins to another place of the database."
   echo
   cat "$work/activity.md"
-} > "$root/docs/direction-results.md"
+  # The cue measurements (scripts/measure-cues.sh) are kept as they were.
+  if [ -f "$root/docs/direction-results.md" ]; then
+    sed -n '/^## Cues$/,$p' "$root/docs/direction-results.md" | sed '1s/^/\n/'
+  fi
+} > "$work/direction-results.md"
+mv "$work/direction-results.md" "$root/docs/direction-results.md"
 echo "wrote $root/docs/direction-results.md"

@@ -42,6 +42,7 @@ struct LiveArgs {
   // --fps, --seed, --intensity; the translation follows --no-translation.
   synthesis::OutputParams params;
   synthesis::DirectionParams direction;  // --style, --style-weight, --activity.
+  std::string cues;                      // --cues: JSON lines from a file or a FIFO.
   ExportArgs export_args;
   bool quiet = false;
 };
@@ -127,6 +128,7 @@ int Run(const LiveArgs& args) {
   if (!args.export_args.target_rig.empty()) {
     files.push_back({args.export_args.target_rig, "the target rig (--target-rig)", false});
   }
+  if (!args.cues.empty()) files.push_back({args.cues, "the cues (--cues)", false});
   AddSenderOutputs(urls, files);
   if (int refused = CheckFiles(files)) return refused;
   if (!args.output.empty()) {
@@ -156,6 +158,12 @@ int Run(const LiveArgs& args) {
   Result<database::Database> db = database::Database::Open(db_path);
   if (!db) return ReportError(db.error());
   if (int refused = CheckDirection(*db, args.direction)) return refused;
+  std::optional<CueLines> cue_lines;
+  if (!args.cues.empty()) {
+    Result<CueLines> opened_cues = CueLines::Open(args.cues);
+    if (!opened_cues) return ReportError(opened_cues.error());
+    cue_lines.emplace(std::move(*opened_cues));
+  }
   Result<std::unique_ptr<LiveInput>> opened = OpenInput(args);
   if (!opened) return ReportError(opened.error());
   LiveInput& input = **opened;
@@ -196,12 +204,26 @@ int Run(const LiveArgs& args) {
     return ReportError(error);
   };
 
+  // The cue lines that have arrived, pushed before the audio that follows them.
+  std::vector<synthesis::Cue> cues;
+  auto take_cues = [&](bool at_end) -> Status {
+    if (!cue_lines) return Status::Ok();
+    cues.clear();
+    HM_RETURN_IF_ERROR(cue_lines->Poll(cues, at_end));
+    for (const synthesis::Cue& c : cues) {
+      if (Status ok = synth->PushCue(c); !ok) return ok.error().InFile(args.cues);
+    }
+    return Status::Ok();
+  };
+
   InstallStopHandler();
   std::vector<float> block;
+  if (Status ok = take_cues(false); !ok) return fail(ok.error());
   for (;;) {
     Result<bool> more = input.Read(block);
     if (!more) return fail(more.error());
     if (!*more) break;
+    if (Status ok = take_cues(false); !ok) return fail(ok.error());
     if (Status ok = synth->Push(block); !ok) return fail(ok.error().InFile(input.name()));
     deliver();
   }
@@ -210,6 +232,7 @@ int Run(const LiveArgs& args) {
     return fail(MakeError(ErrorCode::kData, input.name(), "", "the input holds no audio"));
   }
   if (synth->stats().samples > 0) {
+    if (Status ok = take_cues(true); !ok) return fail(ok.error());
     if (Status ok = synth->Finish(); !ok) return fail(ok.error().InFile(input.name()));
     deliver();
   }
@@ -291,6 +314,10 @@ CommandRunner SetUpLive(CLI::App& app) {
       ->check(Number(0, 10))
       ->capture_default_str();
   AddDirectionOptions(sub, &args->direction);
+  sub->add_option("--cues", args->cues,
+                  "Cues as JSON lines (one {time_s, kind, ...} object per line, "
+                  "docs/formats/cues.md) from a file or a FIFO, read as they arrive; each acts "
+                  "within the lookahead");
   AddExportOptions(sub, &args->export_args);
   sub->add_flag("-q,--quiet", args->quiet, "Print nothing but errors on stderr");
   sub->footer(

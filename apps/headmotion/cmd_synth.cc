@@ -50,6 +50,7 @@ struct SynthArgs {
   // --fps, --seed, --intensity, --still; the translation follows --no-translation.
   synthesis::OutputParams params;
   synthesis::DirectionParams direction;  // --style, --style-weight, --activity.
+  std::string cues;                      // --cues: JSON or CSV (docs/formats/cues.md).
   int variants = 1;
   cli::ExportArgs export_args;
   bool quiet = false;
@@ -206,11 +207,20 @@ int Run(const SynthArgs& args) {
     files.push_back({args.export_args.target_rig, "the target rig (--target-rig)", false});
   }
   for (const Job& j : *jobs) files.push_back({j.audio, "the audio input", false});
+  if (!args.cues.empty()) files.push_back({args.cues, "the cues (--cues)", false});
   for (const Job& j : *jobs) {
     files.push_back({j.output, "the motion output", true});
     if (!j.explain.empty()) files.push_back({j.explain, "the --explain output", true});
   }
   if (int refused = cli::CheckFiles(files)) return refused;
+  // The cue file's syntax and fields before any work; its times are checked against each
+  // input's length when that is synthesised.
+  std::optional<synthesis::CueList> cues;
+  if (!args.cues.empty()) {
+    Result<synthesis::CueList> read = synthesis::ReadCuesFile(args.cues);
+    if (!read) return cli::ReportError(read.error());
+    cues = std::move(*read);
+  }
   Result<database::Database> db = database::Database::Open(db_path);
   if (!db) return cli::ReportError(db.error());
   if (int refused = cli::CheckDirection(*db, args.direction)) return refused;
@@ -245,6 +255,7 @@ int Run(const SynthArgs& args) {
   // Stage 1's index depends on the database only: built once here rather than once per input.
   // The jobs share it read-only (NearestPhrases takes it by const reference).
   synthesis::SynthesisOptions options;
+  if (cues) options.cues = &*cues;
   std::optional<synthesis::PhraseIndex> index;
   if (!jobs->empty()) {
     index = synthesis::PhraseIndex::Build(*db);
@@ -364,6 +375,9 @@ HM_REGISTER_COMMAND(synth, [](CLI::App& app) -> headmotion::cli::CommandRunner {
       ->capture_default_str();
   sub->add_flag("--still", args->params.still, "Write a still head");
   headmotion::cli::AddDirectionOptions(sub, &args->direction);
+  sub->add_option("--cues", args->cues,
+                  "Nod, shake, tilt, still and look_at cues at times of the audio: a JSON or CSV "
+                  "file of time_s, kind, strength, duration_s (docs/formats/cues.md)");
   headmotion::cli::AddExportOptions(sub, &args->export_args);
   sub->add_option("--explain", args->explain,
                   "Write the chosen path with every cost term (JSON; a folder in batch mode)");

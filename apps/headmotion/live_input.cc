@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <thread>
+#include <utility>
 
 #include "headmotion/audio/decode.h"
 #include "headmotion/core/text.h"
@@ -408,6 +409,68 @@ Result<std::vector<InputDevice>> ListInputDevices() {
   Result<std::unique_ptr<PortAudioSession>> session = PortAudioSession::Start();
   if (!session) return session.error();
   return InputDevices();
+}
+
+// A cue line longer than this is no cue: the input is refused rather than held without end.
+constexpr size_t kMaxCueLineBytes = size_t{1} << 16;
+
+Result<CueLines> CueLines::Open(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    return MakeError(ErrorCode::kIo, path, "",
+                     std::string("cannot open the cues: ") + std::strerror(errno));
+  }
+  return CueLines(fd, path);
+}
+
+CueLines::CueLines(CueLines&& other) noexcept
+    : fd_(std::exchange(other.fd_, -1)),
+      path_(std::move(other.path_)),
+      pending_(std::move(other.pending_)),
+      line_(other.line_) {}
+
+CueLines::~CueLines() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+Status CueLines::Parse(std::string_view line, std::vector<synthesis::Cue>& out) {
+  ++line_;
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  if (Trim(line).empty()) return Status::Ok();
+  Result<synthesis::Cue> cue = synthesis::ParseCueLine(line, line_, path_);
+  if (!cue) return cue.error();
+  out.push_back(std::move(*cue));
+  return Status::Ok();
+}
+
+Status CueLines::Poll(std::vector<synthesis::Cue>& out, bool at_end) {
+  char buffer[4096];
+  for (;;) {
+    const ssize_t n = ::read(fd_, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) break;
+    if (n < 0) {
+      return MakeError(ErrorCode::kIo, path_, "",
+                       std::string("reading the cues: ") + std::strerror(errno));
+    }
+    if (n == 0) break;  // No writer, or the end for now.
+    pending_.append(buffer, static_cast<size_t>(n));
+    size_t start = 0;
+    for (size_t end; (end = pending_.find('\n', start)) != std::string::npos; start = end + 1) {
+      HM_RETURN_IF_ERROR(Parse(std::string_view(pending_).substr(start, end - start), out));
+    }
+    pending_.erase(0, start);
+    if (pending_.size() > kMaxCueLineBytes) {
+      return MakeError(ErrorCode::kData, path_, "line " + std::to_string(line_ + 1),
+                       "longer than " + std::to_string(kMaxCueLineBytes) + " bytes: no cue");
+    }
+  }
+  if (at_end && !pending_.empty()) {
+    const std::string last = std::move(pending_);
+    pending_.clear();
+    HM_RETURN_IF_ERROR(Parse(last, out));
+  }
+  return Status::Ok();
 }
 
 }  // namespace headmotion::cli

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "headmotion/core/result.h"
+#include "headmotion/synthesis/cues.h"
 
 namespace headmotion::cli {
 
@@ -71,5 +72,29 @@ struct InputDevice {
 // The devices that can record (at least one input channel). Fails as OpenMicrophone does
 // where there is none.
 Result<std::vector<InputDevice>> ListInputDevices();
+
+// Cues as JSON lines (one cue object per line, docs/formats/cues.md) from a file or a FIFO,
+// read without blocking as they arrive: `live --cues`. A FIFO without a writer yet, or one
+// whose writer has gone, is read again at the next Poll (a new writer may come).
+class CueLines {
+ public:
+  // Fails, naming the file, when it cannot be opened for reading.
+  static Result<CueLines> Open(const std::string& path);
+  CueLines(CueLines&& other) noexcept;
+  CueLines& operator=(CueLines&&) = delete;
+  ~CueLines();
+  // Appends the cues of the complete lines that have arrived (blank lines skipped); with
+  // `at_end`, also a last line without its line end. A bad line fails, naming the file and
+  // the line.
+  Status Poll(std::vector<synthesis::Cue>& out, bool at_end = false);
+
+ private:
+  CueLines(int fd, std::string path) : fd_(fd), path_(std::move(path)) {}
+  Status Parse(std::string_view line, std::vector<synthesis::Cue>& out);
+  int fd_ = -1;
+  std::string path_;
+  std::string pending_;  // A line not complete yet.
+  int64_t line_ = 0;     // Lines parsed.
+};
 
 }  // namespace headmotion::cli

@@ -1,5 +1,5 @@
 headmotion_module(NAME database FUZZED
-  SOURCES database.cc sections.cc build.cc summary.cc
+  SOURCES database.cc sections.cc build.cc summary.cc gestures.cc
   PUBLIC_DEPS headmotion::archive headmotion::prosody headmotion::corpus headmotion::audio
   PRIVATE_DEPS nlohmann_json::nlohmann_json
   PRECOMPILE <Eigen/Geometry> <nlohmann/json.hpp>)

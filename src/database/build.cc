@@ -203,7 +203,8 @@ struct Arrays {
   std::vector<int64_t> take_ranges;
   std::vector<double> take_times;
   std::vector<float> take_neutral, rotation, translation, f0, intensity, contour, boundary;
-  std::vector<uint8_t> valid, segment_flags;
+  std::vector<uint8_t> valid, segment_flags, gesture;
+  std::vector<float> gesture_shape;
   std::vector<int64_t> phrase_take, phrase_range, segment_range;
   std::vector<double> phrase_features;
   int64_t frame_sum = 0, phrase_sum = 0, segment_sum = 0;
@@ -226,9 +227,31 @@ void AddFrames(const AnalyzedTake& a, const motion::HeadTrack& m, Arrays& out) {
   }
 }
 
+// Appends the gesture label of a segment: the clearest nod, shake or tilt of its recorded
+// motion relative to the take's neutral pose (none for a segment with gaps).
+void AddGesture(const motion::HeadTrack& m, const Pose& neutral, const prosody::Segment& sg,
+                bool complete, double step_s, Arrays& out) {
+  Gesture g;
+  if (complete) {
+    const Eigen::Quaterniond n = neutral.rotation.cast<double>().conjugate();
+    std::vector<Eigen::Vector3d> phi;
+    phi.reserve(static_cast<size_t>(sg.length()));
+    for (int64_t i = sg.begin; i < sg.end; ++i) {
+      Eigen::Quaterniond d = m.rotations[static_cast<size_t>(i)] * n;
+      if (d.w() < 0.0) d.coeffs() = -d.coeffs();
+      const Eigen::AngleAxisd aa(d.normalized());
+      phi.push_back(aa.axis() * aa.angle());
+    }
+    g = LabelGesture(phi, step_s);
+  }
+  out.gesture.push_back(static_cast<uint8_t>(g.kind));
+  out.gesture_shape.push_back(static_cast<float>(g.peak));
+  out.gesture_shape.push_back(static_cast<float>(g.amplitude_rad));
+}
+
 // Appends the phrases and segments of take `a` (index `take_index`) with motion `m`.
 void AddPhrases(const AnalyzedTake& a, const motion::HeadTrack& m, int64_t take_index,
-                const BuildInfo& build, Arrays& out) {
+                const Pose& neutral, const BuildInfo& build, Arrays& out) {
   const prosody::Segmentation& seg = a.segmentation;
   const std::vector<prosody::PhraseFeatures> features = prosody::AllPhraseFeatures(seg);
   for (size_t p = 0; p < seg.phrases().size(); ++p) {
@@ -249,6 +272,7 @@ void AddPhrases(const AnalyzedTake& a, const motion::HeadTrack& m, int64_t take_
         complete = m.valid[static_cast<size_t>(i)] != 0;
       }
       out.segment_flags.push_back(complete ? kMotionComplete : 0);
+      AddGesture(m, neutral, sg, complete, a.pitch.grid.step_s, out);
       const prosody::SegmentFeatures sf =
           prosody::SegmentFeaturesOf(seg, static_cast<size_t>(s), build.contour_length);
       for (double v : sf.contour) out.contour.push_back(static_cast<float>(v));
@@ -286,7 +310,7 @@ void AddTake(const AnalyzedTake& a, const motion::HeadTrack& m, bool mirrored,
     out.take_neutral.push_back(v);
   }
   AddFrames(a, m, out);
-  AddPhrases(a, m, take_index, build, out);
+  AddPhrases(a, m, take_index, info.neutral, build, out);
   out.frame_sum += info.frame_count;
   out.phrase_sum += info.phrase_count;
   out.segment_sum += info.segment_count;
@@ -317,6 +341,8 @@ Result<archive::ArchiveWriter> WriteSections(const BuildInfo& build, Arrays& a) 
   HM_RETURN_IF_ERROR(AddAndRelease(writer, kSegmentFlags, a.segment_flags));
   HM_RETURN_IF_ERROR(AddAndRelease(writer, kSegmentContour, a.contour));
   HM_RETURN_IF_ERROR(AddAndRelease(writer, kSegmentBoundary, a.boundary));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kSegmentGesture, a.gesture));
+  HM_RETURN_IF_ERROR(AddAndRelease(writer, kSegmentGestureShape, a.gesture_shape));
   return writer;
 }
 

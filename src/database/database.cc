@@ -116,6 +116,8 @@ struct Database::Sections {
   std::span<const int64_t> segment_range;
   std::span<const uint8_t> segment_flags;
   std::span<const float> segment_contour, segment_boundary;
+  std::span<const uint8_t> segment_gesture;  // Format 4 on.
+  std::span<const float> segment_gesture_shape;
 };
 
 namespace {
@@ -171,6 +173,10 @@ Status Database::ReadSections(Sections& s) const {
   GetSection(a, kSegmentFlags, s.segment_flags, status);
   GetSection(a, kSegmentContour, s.segment_contour, status);
   GetSection(a, kSegmentBoundary, s.segment_boundary, status);
+  if (a.format_version() >= 4) {
+    GetSection(a, kSegmentGesture, s.segment_gesture, status);
+    GetSection(a, kSegmentGestureShape, s.segment_gesture_shape, status);
+  }
   return status;
 }
 
@@ -227,6 +233,10 @@ Status Database::LoadTakes(const Sections& s) {
       s.segment_boundary.size() != 2 * kBoundaryFloats * segments) {
     return check.Fail(kSegmentRange, "segment arrays differ in length");
   }
+  if (archive_.format_version() >= 4 &&
+      (s.segment_gesture.size() != segments || s.segment_gesture_shape.size() != 2 * segments)) {
+    return check.Fail(kSegmentGesture, "gesture arrays do not match the segments");
+  }
   frame_rotation_ = s.rotation;
   frame_translation_ = s.translation;
   frame_valid_ = s.valid;
@@ -239,6 +249,8 @@ Status Database::LoadTakes(const Sections& s) {
   segment_flags_ = s.segment_flags;
   segment_contour_ = s.segment_contour;
   segment_boundary_ = s.segment_boundary;
+  segment_gesture_ = s.segment_gesture;
+  segment_gesture_shape_ = s.segment_gesture_shape;
   return Status::Ok();
 }
 
@@ -384,6 +396,16 @@ Status Database::CheckSegments() const {
             !UnitQuaternion(b.data() + kBoundaryFloats)) {
           return check.Fail(where, "boundary not finite");
         }
+        if (has_gestures()) {
+          const float peak = segment_gesture_shape_[2 * sk];
+          const float amplitude = segment_gesture_shape_[2 * sk + 1];
+          if (segment_gesture_[sk] >= kGestureKindCount || !std::isfinite(peak) ||
+              !std::isfinite(amplitude) || amplitude < 0.0F || peak < 0.0F ||
+              peak >= static_cast<float>(seg.length()) ||
+              (segment_gesture_[sk] != 0 && !seg.usable())) {
+            return check.Fail(where, "gesture label out of range");
+          }
+        }
       }
     }
   }
@@ -415,6 +437,16 @@ prosody::PhraseFeatures Database::normalized_phrase_features(size_t i) const {
 std::span<const float> Database::contour(size_t segment) const {
   const auto n = static_cast<size_t>(build_.contour_length);
   return segment_contour_.subspan(n * segment, n);
+}
+
+Gesture Database::gesture(size_t segment) const {
+  Gesture g;
+  if (!has_gestures()) return g;
+  g.kind = static_cast<GestureKind>(segment_gesture_[segment]);
+  if (g.kind == GestureKind::kNone) return g;
+  g.peak = std::llround(segment_gesture_shape_[2 * segment]);
+  g.amplitude_rad = segment_gesture_shape_[2 * segment + 1];
+  return g;
 }
 
 Boundary Database::start_boundary(size_t segment) const {

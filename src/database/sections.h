@@ -29,6 +29,10 @@ inline constexpr const char* kSegmentRange = "segment_range";      // i64 x 5: t
 inline constexpr const char* kSegmentFlags = "segment_flags";      // u8: SegmentFlag bits
 inline constexpr const char* kSegmentContour = "segment_contour";  // f32 x contour_length
 inline constexpr const char* kSegmentBoundary = "segment_boundary";  // f32 x 2 kBoundaryFloats
+// From format 4 on: the gesture of each segment's recorded motion (gestures.h).
+inline constexpr const char* kSegmentGesture = "segment_gesture";  // u8: GestureKind
+// f32 x 2: peak frame from the segment's begin, amplitude (rad).
+inline constexpr const char* kSegmentGestureShape = "gesture_shape";
 
 // take_ranges: frame_begin, frame_count, first_phrase, phrase_count, first_segment,
 // segment_count, motion_frames.

@@ -83,6 +83,8 @@ DatabaseSummary Summarize(const Database& db) {
     for (int64_t i = take.first_segment; i < take.first_segment + take.segment_count; ++i) {
       const SegmentRecord seg = db.segment(static_cast<size_t>(i));
       if (seg.usable()) ++ts.usable_segments;
+      const GestureKind g = db.gesture(static_cast<size_t>(i)).kind;
+      if (g != GestureKind::kNone) ++s.gesture_segments[static_cast<size_t>(g) - 1];
       take_lengths.push_back(static_cast<double>(seg.length()) * step);
       if (!take.mirrored) {
         lengths.push_back(static_cast<double>(seg.length()) * step);
@@ -168,6 +170,9 @@ std::string FormatSummary(const Database& db, const DatabaseSummary& s) {
   out << "\n";
   out << "phrases      " << s.phrases << "\n";
   out << "segments     " << s.segments << " (" << s.usable_segments << " with complete motion)\n";
+  out << "gestures     " << s.gesture_segments[0] << " nods, " << s.gesture_segments[1]
+      << " shakes, " << s.gesture_segments[2] << " tilts"
+      << (db.has_gestures() ? "" : " (not labelled: built before format 4)") << "\n";
   out << "duration     " << Fixed(s.audio_s, 1) << " s of audio, " << Fixed(s.motion_s, 1)
       << " s of motion (mirrored copies included)\n";
   out << "frame rate   " << FormatDouble(b.frame_rate_hz, 6) << " Hz; contour length "
@@ -244,6 +249,10 @@ std::string SummaryToJson(const Database& db, const DatabaseSummary& s) {
       {"phrases", s.phrases},
       {"segments", s.segments},
       {"usable_segments", s.usable_segments},
+      {"gesture_segments",
+       {{"nod", s.gesture_segments[0]},
+        {"shake", s.gesture_segments[1]},
+        {"tilt", s.gesture_segments[2]}}},
       {"audio_s", s.audio_s},
       {"motion_s", s.motion_s},
       {"segment_length_s", DistributionJson(s.segment_length_s)},

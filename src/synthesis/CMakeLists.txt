@@ -1,5 +1,11 @@
 headmotion_module(NAME synthesis
-  SOURCES params.cc direction.cc matching.cc path.cc join.cc synthesize.cc synthesize_file.cc stream.cc
+  SOURCES params.cc direction.cc cues.cc matching.cc path.cc join.cc synthesize.cc synthesize_file.cc stream.cc
   PUBLIC_DEPS headmotion::database
   PRIVATE_DEPS nlohmann_json::nlohmann_json
   PRECOMPILE <Eigen/Geometry> <nlohmann/json.hpp>)
+# The cue reader is a parser (tests/fuzz/fuzz_cues.cc): its file alone carries the fuzzers'
+# coverage instrumentation, the rest of the stage stays uninstrumented (HeadmotionTargets.cmake).
+if(HEADMOTION_FUZZ)
+  set_source_files_properties(cues.cc PROPERTIES COMPILE_OPTIONS "${HEADMOTION_FUZZ_COVERAGE}"
+                              SKIP_UNITY_BUILD_INCLUSION ON)
+endif()

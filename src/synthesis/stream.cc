@@ -373,6 +373,7 @@ struct StreamSynthesizer::State {
   int64_t idle_after = -1;       // Frame from which a finished phrase fades to idle.
   Blend blend_phi, blend_pos;
   History hist_phi, hist_pos;
+  CueStream cues;  // PushCue; shapes each final frame (cues.h).
   std::deque<std::pair<Vector3d, Vector3d>> curve;  // Final frames not yet needed by poses.
   int64_t curve_first = 0;                           // Frame index of curve.front().
 
@@ -701,6 +702,8 @@ void StreamSynthesizer::State::MotionFrame(int64_t j) {
   pos += blend_pos.At(j);
   hist_phi.Push(phi);
   hist_pos.Push(pos);
+  // Cues shape what is output; the joining continues from the unshaped motion.
+  cues.Shape(first_frame_s + static_cast<double>(j) * step, phi, pos);
   curve.emplace_back(phi, pos);
 }
 
@@ -792,6 +795,12 @@ Status StreamSynthesizer::Finish() {
     s.log->back().end_s = s.first_frame_s + static_cast<double>(s.frames_final) * s.step;
   }
   return Status::Ok();
+}
+
+Status StreamSynthesizer::PushCue(const Cue& cue) {
+  State& s = *state_;
+  const double final_s = s.first_frame_s + static_cast<double>(s.frames_final) * s.step;
+  return s.cues.Push(*s.db, cue, final_s);
 }
 
 void StreamSynthesizer::LogChoices(std::vector<SegmentChoice>* log) { state_->log = log; }

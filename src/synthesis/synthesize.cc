@@ -90,6 +90,18 @@ void AddExtraCosts(const std::unordered_map<int64_t, double>& used, const PathPa
   }
 }
 
+// Cues: a candidate that does not hold the gesture a cue asks for at its time pays for it.
+void AddCueCosts(const PreparedCues& cues, const database::Database& db,
+                 const prosody::Segmentation& seg, const prosody::Phrase& ph, PhraseLattice& pl) {
+  for (size_t k = 0; k < pl.candidates.size(); ++k) {
+    const prosody::Segment& in = seg.segments()[static_cast<size_t>(ph.first_segment) + k];
+    const double end_s = seg.pitch().time_s(in.end - 1) + seg.step_s();
+    for (size_t i = 0; i < pl.candidates[k].size(); ++i) {
+      pl.extra[k][i] += CueNodeCost(cues, db, pl.candidates[k][i].segment, pl.start_s[k], end_s);
+    }
+  }
+}
+
 // Each segment's lowest-cost node alone (SearchMode::kGreedy).
 std::vector<int> GreedyPath(const Lattice& lattice) {
   std::vector<int> path(lattice.node.size(), 0);
@@ -229,6 +241,7 @@ struct Prepared {
   // The direction without its activity (styles kept): the reference of the amplitude gain.
   Direction calm_free;
   bool gains_amplitude() const { return !direction.segment_amplitude.empty(); }
+  std::optional<PreparedCues> cues;  // SynthesisOptions::cues, checked and prepared.
 };
 
 // The segments (and their frames) the path would choose at activity 1 for one phrase, without
@@ -254,11 +267,18 @@ void AddUndirectedChoice(const database::Database& db, const InputAnalysis& inpu
   }
 }
 
+// `duration_s`: of the audio, what the cues must lie within.
 Result<Prepared> Prepare(const database::Database& db, const SynthesisParams& params,
-                         const SynthesisOptions& options) {
+                         const SynthesisOptions& options, double duration_s) {
   Result<Direction> direction = PrepareDirection(db, params.direction);
   if (!direction) return direction.error();
   Prepared out;
+  if (options.cues != nullptr && !options.cues->cues.empty()) {
+    HM_RETURN_IF_ERROR(CheckCues(*options.cues, duration_s, options.cue_params));
+    Result<PreparedCues> cues = PrepareCues(db, *options.cues, options.cue_params);
+    if (!cues) return cues.error();
+    out.cues = std::move(*cues);
+  }
   out.direction = std::move(*direction);
   out.calm_free = out.direction;
   out.calm_free.activity_cost.clear();
@@ -315,6 +335,7 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
       AddUndirectedChoice(db, input, p, pc.nearest, params, prepared, options.search, undirected);
     }
     AddExtraCosts(used, path_params, seed != 0, noise, pl);
+    if (prepared.cues) AddCueCosts(*prepared.cues, db, seg, ph, pl);
     const std::vector<int> path = SearchPath(db, path_params, options.search, pl, pc.search_passes);
     std::vector<Placement> placements;
     pc.path_cost = RecordChoices(db, seg, ph, p, pl, path, path_params, used, ex, placements);
@@ -345,6 +366,17 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
     for (Eigen::Vector3d& v : curve.phi) v *= gain;
     for (Eigen::Vector3d& v : curve.position) v *= gain;
   }
+  if (prepared.cues) {
+    PreparedCues cues = *prepared.cues;  // What this part's motion already holds is its own.
+    ApplyCues(cues, curve.first_time_s, curve.step_s, curve.phi, curve.position);
+    const double end_s = curve.first_time_s + static_cast<double>(curve.size()) * curve.step_s;
+    for (size_t c = 0; c < cues.list.cues.size(); ++c) {
+      const Cue& cue = cues.list.cues[c];
+      const bool last_part = carry == nullptr || carry->last;
+      if (cue.time_s < curve.first_time_s || (cue.time_s >= end_s && !last_part)) continue;
+      ex.cues.push_back({cue.time_s, cue.kind, cue.where, cues.recorded[c] != 0});
+    }
+  }
   // Whatever the part begins with, it starts one frame on from where the previous ended.
   if (continues) ContinueFrom(*carry, params.join.idle_blend_s / step, curve);
   if (carry != nullptr && frames > 0) PassOn(curve, *carry);
@@ -362,7 +394,7 @@ Result<SynthesisResult> Synthesize(const InputAnalysis& input, const database::D
   ex.params = params;
   ex.duration_s = input.duration_s;
   if (input.segmentation.segments().empty()) ex.warnings.push_back(kNoSpeechWarning);
-  Result<Prepared> prepared = Prepare(db, params, options);
+  Result<Prepared> prepared = Prepare(db, params, options, input.duration_s);
   if (!prepared) return prepared.error();
   const MotionCurve curve = SynthesizeCurve(input, db, params, *prepared, options, nullptr, ex);
   result.motion = ToOutput(curve, input.duration_s, params.output);
@@ -424,7 +456,8 @@ Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
                      "parts must be >= 1 s long, searched within less than half a part");
   }
   const pitch::PitchParams& pitch_params = db.build().params.pitch;
-  Result<pitch::PitchFileStream> stream = pitch::PitchFileStream::Open(audio_path, pitch_params, options.file);
+  Result<pitch::PitchFileStream> stream =
+      pitch::PitchFileStream::Open(audio_path, pitch_params, options.file);
   if (!stream) return stream.error().InFile(audio_path);
   const pitch::FrameGrid& grid = stream->grid();
   const double step = grid.step_s;
@@ -437,8 +470,8 @@ Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
   all.params = params;
   all.duration_s = duration_s;
   all.frames = out_frames;
-  Result<Prepared> prepared = Prepare(db, params, options);
-  if (!prepared) return prepared.error();
+  Result<Prepared> prepared = Prepare(db, params, options, duration_s);
+  if (!prepared) return prepared.error().InFile(audio_path);
   const int64_t nominal = std::max<int64_t>(1, std::llround(parts.part_s / step));
   const int64_t search = std::llround(parts.search_s / step);
   std::vector<pitch::PitchFrame> pending;  // pending[0] is grid frame `base`.
@@ -487,6 +520,7 @@ Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
         pc.input_phrase += phrases_before;
         all.phrases.push_back(std::move(pc));
       }
+      for (CueOutcome& c : ex.cues) all.cues.push_back(std::move(c));
       for (SegmentChoice& sc : ex.segments) {
         sc.input_segment += segments_before;
         sc.input_phrase += phrases_before;
@@ -558,6 +592,13 @@ std::string ExplanationToJson(const Explanation& ex) {
         {"path_cost", s.path_cost},
     });
   }
+  json cues = json::array();
+  for (const CueOutcome& c : ex.cues) {
+    cues.push_back({{"time_s", c.time_s},
+                    {"kind", std::string(CueKindName(c.kind))},
+                    {"where", c.where},
+                    {"recorded", c.recorded}});
+  }
   json doc = {
       {"format", "headmotion-explanation"},
       {"version", 1},
@@ -569,6 +610,7 @@ std::string ExplanationToJson(const Explanation& ex) {
       {"part_cuts_s", ex.part_cuts_s},
       {"phrases", phrases},
       {"segments", segments},
+      {"cues", cues},
   };
   return doc.dump(2) + "\n";
 }

@@ -279,7 +279,7 @@ TEST(Database, StoresStyleTagsAndReadsVersionTwoFilesWithoutThem) {
   ASSERT_TRUE(db.ok()) << db.error().ToString();
   Result<Database> back = Load(ImageOf(*db));
   ASSERT_TRUE(back.ok()) << back.error().ToString();
-  EXPECT_EQ(back->archive().format_version(), 3u);
+  EXPECT_EQ(back->archive().format_version(), kFormatVersion);
   EXPECT_EQ(back->take(0).styles, (std::vector<std::string>{"calm", "zeggs:Relaxed"}));
   EXPECT_EQ(back->take(1).styles, back->take(0).styles);  // The mirrored copy.
   EXPECT_TRUE(back->take(2).styles.empty());
@@ -320,6 +320,18 @@ TEST(Database, StoresStyleTagsAndReadsVersionTwoFilesWithoutThem) {
       << bad.error().ToString();
 }
 
+// Gesture labels: stored from format 4 on; a version-3 file has none.
+TEST(Database, ReadsVersionThreeFilesWithoutGestureLabels) {
+  const Database db = SyntheticDatabase(false);
+  EXPECT_TRUE(db.has_gestures());
+  Result<Database> v3 = Load(Rewrite(db, "", [](std::string&) {}, 3));
+  ASSERT_TRUE(v3.ok()) << v3.error().ToString();
+  EXPECT_FALSE(v3->has_gestures());
+  for (size_t s = 0; s < v3->segment_count(); ++s) {
+    EXPECT_EQ(v3->gesture(s).kind, GestureKind::kNone);
+  }
+}
+
 TEST(Database, StructuralDefectsAreReportedWithTheirLocation) {
   const Database db = SyntheticDatabase(false);
   struct Case {
@@ -334,6 +346,12 @@ TEST(Database, StructuralDefectsAreReportedWithTheirLocation) {
       {kSegmentFlags, [](std::string& d) { d[0] = 9; }, "segment 0"},
       {kSegmentContour, [](std::string& d) { SetValue<float>(d, 3, NAN); }, "segment 0"},
       {kSegmentBoundary, [](std::string& d) { SetValue<float>(d, 0, 2.0F); }, "segment 0"},
+      {kSegmentGesture, [](std::string& d) { d[0] = 4; }, "segment 0: gesture label"},
+      {kSegmentGestureShape, [](std::string& d) { SetValue<float>(d, 0, -1.0F); },
+       "segment 0: gesture label"},
+      {kSegmentGestureShape, [](std::string& d) { SetValue<float>(d, 1, NAN); },
+       "segment 0: gesture label"},
+      {kSegmentGestureShape, [](std::string& d) { d.resize(d.size() - 4); }, "segment_gesture"},
       {kSegmentContour, [](std::string& d) { d.resize(d.size() - 4); }, "segment_range"},
       {kPhraseTake, [](std::string& d) { SetValue<int64_t>(d, 0, 1); }, "phrase 0"},
       {kPhraseRange, [](std::string& d) { SetValue<int64_t>(d, 3, 5); }, "phrase 0"},

@@ -34,6 +34,7 @@
 
 #include "headmotion/archive/archive.h"
 #include "headmotion/core/result.h"
+#include "headmotion/database/gestures.h"
 #include "headmotion/pitch/tracker.h"
 #include "headmotion/prosody/analysis.h"
 #include "headmotion/prosody/features.h"
@@ -43,10 +44,11 @@ namespace headmotion::database {
 
 // File identity: 8-byte magic and the format versions this build reads and writes.
 inline constexpr std::string_view kMagic{"HMDB\r\n\x1a\n", 8};
-// Version 3 records each take's style tags; version 2 files are read with none (their takes
-// keep the speaker as their one style). Version 2 records pitch.speaker_range; version 1
-// files were built without it (Praat's single pass) and are read so.
-inline constexpr uint32_t kFormatVersion = 3;
+// Version 4 labels each segment's gesture (nod, shake, tilt; gestures.h); version 3 files are
+// read with none. Version 3 records each take's style tags; version 2 files are read with none
+// (their takes keep the speaker as their one style). Version 2 records pitch.speaker_range; version
+// 1 files were built without it (Praat's single pass) and are read so.
+inline constexpr uint32_t kFormatVersion = 4;
 inline constexpr uint32_t kMinFormatVersion = 1;
 // The usual file extension.
 inline constexpr const char* kExtension = ".hmdb";
@@ -189,6 +191,11 @@ class Database {
   std::span<const float> contour(size_t segment) const;
   Boundary start_boundary(size_t segment) const;
   Boundary end_boundary(size_t segment) const;
+  // The nod, shake or tilt the builder found in a usable segment's recorded motion (its peak
+  // in frames from the segment's begin); kind kNone for the others and in files before
+  // format 4 (has_gestures() false).
+  Gesture gesture(size_t segment) const;
+  bool has_gestures() const { return !segment_gesture_.empty(); }
 
   // Frames of a take's timeline: 0 <= frame < take(t).frame_count.
   Pose pose(size_t take, int64_t frame) const;
@@ -208,8 +215,8 @@ class Database {
   struct Sections;
   Status Load();
   Status ReadSections(Sections& sections) const;  // Every section, typed.
-  Status LoadBuild(const Sections& sections);      // Build parameters and normaliser.
-  Status LoadTakes(const Sections& sections);      // The takes and the array lengths.
+  Status LoadBuild(const Sections& sections);     // Build parameters and normaliser.
+  Status LoadTakes(const Sections& sections);     // The takes and the array lengths.
   Status CheckTakeFrames(const Sections& sections);
   Status CheckPhrases() const;
   Status CheckSegments() const;
@@ -232,7 +239,9 @@ class Database {
   std::span<const int64_t> segment_range_;  // 5 per segment: take, phrase, begin, voiced, end.
   std::span<const uint8_t> segment_flags_;
   std::span<const float> segment_contour_;
-  std::span<const float> segment_boundary_;  // 26 per segment: start then end boundary.
+  std::span<const float> segment_boundary_;       // 26 per segment: start then end boundary.
+  std::span<const uint8_t> segment_gesture_;      // GestureKind; empty before format 4.
+  std::span<const float> segment_gesture_shape_;  // 2 per segment: peak, amplitude.
 };
 
 // The styles of a take: its speaker, then its style tags (each once).

@@ -61,6 +61,8 @@ struct DatabaseSummary {
   size_t phrases = 0;
   size_t segments = 0;
   size_t usable_segments = 0;
+  // Segments labelled with a nod, a shake, a tilt (gestures.h), mirrored copies included.
+  std::array<size_t, 3> gesture_segments{};
   double audio_s = 0.0;   // Audio of the recordings (mirrored copies not counted again).
   double motion_s = 0.0;  // Motion frames of all takes, mirrored copies included.
   Distribution segment_length_s;

@@ -103,6 +103,12 @@ class StreamSynthesizer {
   // Ends the stream: every remaining pose up to the end of the audio becomes final
   // (round(duration * fps) frames in all, as Synthesize gives).
   Status Finish();
+  // Adds a cue (cues.h; its time on the audio's timeline). It shapes the frames that are not
+  // final yet: one whose span begins before the last final frame is delayed to start with
+  // the next, so a cue for the time just heard takes effect within the lookahead. Fails,
+  // naming the cue, on one that overlaps an earlier cue or asks for a gesture the database
+  // holds none of; the stream goes on.
+  Status PushCue(const Cue& cue);
   // Appends the poses that became final since the last call, in frame order.
   void Pull(std::vector<StreamPose>& out);
   // From now on, every segment chosen is appended to `log` (nullptr: none, the default; a

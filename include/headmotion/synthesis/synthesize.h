@@ -28,6 +28,7 @@
 #include "headmotion/motion/export.h"
 #include "headmotion/motion/head_track.h"
 #include "headmotion/pitch/tracker.h"
+#include "headmotion/synthesis/cues.h"
 #include "headmotion/synthesis/matching.h"
 #include "headmotion/synthesis/params.h"
 #include "headmotion/synthesis/path.h"
@@ -65,6 +66,15 @@ struct PhraseChoice {
   double lead_out_s = 0.0;
 };
 
+// What became of one cue (SynthesisOptions::cues).
+struct CueOutcome {
+  double time_s = 0.0;
+  CueKind kind = CueKind::kNod;
+  std::string where;  // Where the cue was read ("line 3", "/cues/2").
+  // A nod, shake or tilt that the chosen motion already held (nothing blended in).
+  bool recorded = false;
+};
+
 struct Explanation {
   std::string database;
   SynthesisParams params;
@@ -75,6 +85,7 @@ struct Explanation {
   std::vector<std::string> warnings;
   // Where SynthesizeFileInParts cut the recording (s); empty for one part.
   std::vector<double> part_cuts_s;
+  std::vector<CueOutcome> cues;  // In time order.
 };
 
 struct SynthesisResult {
@@ -111,6 +122,11 @@ struct SynthesisOptions {
   PartParams parts = {};
   // SynthesizeToFile's output format; empty: by the output path's extension.
   std::optional<motion::OutputFormat> output_format = std::nullopt;
+  // Cues at times of the audio (synth --cues; cues.h), or none. Checked against the audio's
+  // length (CheckCues) before any analysis of the motion: a cue outside it or two that
+  // overlap fail the synthesis, naming the cue.
+  const CueList* cues = nullptr;
+  CueParams cue_params = {};
 };
 
 // Fails on invalid parameters; an input without voiced speech gives idle motion of the right
