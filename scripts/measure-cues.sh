@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Writes the "Cues" section of docs/direction-results.md: what synth --cues measurably does
 # (docs/synthesis.md, "Cues"; docs/formats/cues.md).
-#   Speech that is in no database take (Debian's LibriVox clips and the 50 FDA utterances of
-#   ../shared/pitch) is synthesised on the default database with and without cues: a cue every
-#   3 s from 1 s on, nod, shake and tilt in turn. Per cue, the output (60 fps) is searched for
+#   The corpus takes' speech, each on a database built without that take (leave one out), and
+#   speech in no take (Debian's LibriVox clips and the 50 FDA utterances of ../shared/pitch) on
+#   the default database, synthesised with and without cues: a cue every 3 s from 1 s on, nod,
+#   shake and tilt in turn. Per cue, the output (60 fps) is searched for
 #   the gesture (the detector below, independent of the library's): a nod is a local maximum
 #   of pitch (face down) within +-0.15 s of the cue whose rise and fall within 0.35 s are each
 #   at least 1 degree; a shake two opposite yaw turning points within 0.5 s whose midpoint lies
@@ -40,11 +41,28 @@ while read -r take; do
   "$bin" import "$manifest" --take "$take" -o "$work/recorded/$take.csv" --no-translation > /dev/null
 done < "$work/takes.txt"
 
-inputs=("$librivox"/*.wav "$shared"/pitch/fda_ue/*.wav)
+# One cue file per input (a cue every 3 s from 1 s on, the kinds in turn over all inputs), the
+# input synthesised without and with it.
 n=0
-for wav in "${inputs[@]}"; do
-  stem="$(basename "${wav%.*}")"
-  duration="$(/usr/bin/python3 -c 'import sys, wave; w = wave.open(sys.argv[1]); print(w.getnframes() / w.getframerate())' "$wav")"
+synth_pair() {  # WAV STEM DB
+  local wav="$1" stem="$2" db_file="$3" duration
+  duration="$(/usr/bin/python3 - "$wav" <<'PY'
+import struct, sys
+# The WAV's duration from its chunks (integer or float PCM).
+with open(sys.argv[1], "rb") as f:
+    data = f.read()
+at, rate, block, size = 12, 0, 0, 0
+while at + 8 <= len(data):
+    tag, n = data[at:at + 4], struct.unpack("<I", data[at + 4:at + 8])[0]
+    if tag == b"fmt ":
+        rate = struct.unpack("<I", data[at + 12:at + 16])[0]
+        block = struct.unpack("<H", data[at + 20:at + 22])[0]
+    if tag == b"data":
+        size = min(n, len(data) - at - 8)
+    at += 8 + n + (n & 1)
+print(size / block / rate)
+PY
+)"
   /usr/bin/python3 - "$duration" "$n" > "$work/cues/$stem.csv" <<'PY'
 import sys
 duration, n = float(sys.argv[1]), int(sys.argv[2])
@@ -56,13 +74,31 @@ while t <= duration - 0.8:
     n += 1
     t += 3.0
 PY
-  n=$((n + $(($(wc -l < "$work/cues/$stem.csv") - 1))))
-  [ "$(wc -l < "$work/cues/$stem.csv")" -gt 1 ] || { rm "$work/cues/$stem.csv"; continue; }
-  "$bin" synth "$wav" --db "$db" --fps 60 --format csv --no-translation -q -o "$work/plain/$stem.csv"
-  "$bin" synth "$wav" --db "$db" --fps 60 --format csv --no-translation -q -o "$work/cued/$stem.csv" \
+  local count=$(($(wc -l < "$work/cues/$stem.csv") - 1))
+  if [ "$count" -lt 1 ]; then rm "$work/cues/$stem.csv"; return; fi
+  n=$((n + count))
+  "$bin" synth "$wav" --db "$db_file" --fps 60 --format csv --no-translation -q -o "$work/plain/$stem.csv"
+  "$bin" synth "$wav" --db "$db_file" --fps 60 --format csv --no-translation -q -o "$work/cued/$stem.csv" \
     --cues "$work/cues/$stem.csv" --explain "$work/explain/$stem.json"
+}
+# The corpus takes, each on a database built without it (and its duplicates).
+mkdir -p "$work/db"
+/usr/bin/python3 -c 'import json, os, sys
+m = json.load(open(sys.argv[1]))
+for t in m["takes"]:
+    if not t.get("duplicate_of"):
+        print(t["id"], os.path.join(os.path.dirname(sys.argv[1]), t["audio"]))' "$manifest" > "$work/corpus.txt"
+while read -r take audio; do
+  "$bin" db build "$manifest" --exclude "$take" -o "$work/db/$take.hmdb" --quiet
+  synth_pair "$audio" "corpus-$take" "$work/db/$take.hmdb"
+  rm "$work/db/$take.hmdb"
+done < "$work/corpus.txt"
+# Speech in no take on the default database.
+for wav in "$librivox"/*.wav "$shared"/pitch/fda_ue/*.wav; do
+  synth_pair "$wav" "$(basename "${wav%.*}")" "$db"
 done
 
+"$bin" db info "$db" --json > "$work/db-info.json"
 /usr/bin/python3 - "$work" > "$work/cues.md" <<'PY'
 import csv, glob, json, math, os, sys
 
@@ -185,6 +221,11 @@ for cue_path in sorted(glob.glob(os.path.join(work, "cues", "*.csv"))):
     for axis, (v, a) in enumerate(kinematics(tc, cued, keep)):
         cued_v[axis] += v; cued_a[axis] += a
 
+info = json.load(open(os.path.join(work, "db-info.json")))
+g = info["gesture_segments"]
+print("The default database labels %d nods, %d shakes and %d tilts among its %d usable segments" % (g["nod"], g["shake"], g["tilt"], info["usable_segments"]))
+print("(mirrored copies included).")
+print()
 print("| cue | cues | gesture found within +-0.15 s, with cues | without cues | median amplitude (deg) | left as recorded (no blend) |")
 print("|---|---|---|---|---|---|")
 for k in kinds:
@@ -215,10 +256,11 @@ head = text if at < 0 else text[:at]
 section = """
 ## Cues
 
-Generated by `scripts/measure-cues.sh` (the cues: [synthesis.md](synthesis.md), "Cues"). Speech
-in no database take (the LibriVox clips of `pocketsphinx-testdata` and the 50 utterances of
-`../shared/pitch/fda_ue`) on the default database, a cue every 3 s from 1 s on (nod, shake, tilt
-in turn, strength 1), output at 60 fps. The detector (the script's own): a nod is a pitch
+Generated by `scripts/measure-cues.sh` (the cues: [synthesis.md](synthesis.md), "Cues"). The
+speech of every corpus take on a database built without it (leave one out), and speech in no
+database take (the LibriVox clips of `pocketsphinx-testdata` and the 50 utterances of
+`../shared/pitch/fda_ue`) on the default database; a cue every 3 s from 1 s on (nod, shake,
+tilt in turn, strength 1), output at 60 fps. The detector (the script's own): a nod is a pitch
 maximum (face down) within +-0.15 s of the cue whose rise and fall within 0.35 s are each at
 least 1 degree; a shake two opposite yaw turning points within 0.5 s, midway within +-0.15 s,
 every swing at least 1 degree; a tilt a roll extremum within +-0.15 s, rise and fall within

@@ -25,7 +25,7 @@ constexpr double kMaxLookDeg = 60.0;
 constexpr double kGestureRamp = 0.2;
 // Time constant (s) of the slow follower that keeps the motion's low frequencies under a
 // blended gesture.
-constexpr double kBaseFollowS = 0.25;
+constexpr double kBaseFollowS = 1.0;
 
 bool IsField(std::string_view name) {
   return std::find(std::begin(kFields), std::end(kFields), name) != std::end(kFields);

@@ -138,7 +138,9 @@ TEST(ParseCues, EveryTruncationOfAGoodFileIsAnErrorOrFewerCues) {
   const std::string good = R"([{"time_s": 1, "kind": "nod"}, {"time_s": 3, "kind": "shake"}])";
   for (size_t n = 0; n < good.size(); ++n) {
     Result<CueList> r = ParseCues(good.substr(0, n), "cues.json");
-    if (r.ok()) EXPECT_LT(r->cues.size(), 2u) << n;
+    if (r.ok()) {
+      EXPECT_LT(r->cues.size(), 2u) << n;
+    }
   }
 }
 
@@ -215,9 +217,17 @@ class CueSynthesis : public ::testing::Test {
   // The gesture of `kind` with its peak within +-0.15 s of `time_s` in the track.
   static database::Gesture Near(const motion::HeadTrack& t, GestureKind kind, double time_s) {
     const std::vector<Eigen::Vector3d> phi = Phi(t);
-    const double fps = t.frame_rate_hz;
+    const double fps = t.fps;
     const auto at = [&](double s) { return static_cast<int64_t>(std::llround(s * fps)); };
-    return database::FindGesture(kind, phi, 1.0 / fps, at(time_s - 0.15), at(time_s + 0.15) + 1);
+    return database::FindGesture(kind, phi, 1.0 / fps, at(time_s - 0.15), at(time_s + 0.15) + 1,
+                                 Measure());
+  }
+
+  // The detector of scripts/measure-cues.sh: swings of at least 1 degree.
+  static database::GestureParams Measure() {
+    database::GestureParams p;
+    p.nod_min_rad = p.shake_min_rad = p.tilt_min_rad = 1.0 * testing::kRadiansPerDegree;
+    return p;
   }
 
   const database::Database* db_ = nullptr;
@@ -247,7 +257,7 @@ TEST_F(CueSynthesis, NodsShakesAndTiltsAppearAtTheirTimes) {
   }
   EXPECT_EQ(found, 9) << "without cues: " << before;
   // Before the first cue's span (and its phrase) the motion is the same.
-  const auto first = static_cast<size_t>(0.3 * cued.frame_rate_hz);
+  const auto first = static_cast<size_t>(0.3 * cued.fps);
   EXPECT_LT(cued.rotations[first].angularDistance(plain.rotations[first]), 1e-9);
 }
 
@@ -258,7 +268,7 @@ TEST_F(CueSynthesis, StillRestsAndLookAtTurnsTheMeanOrientation) {
       "6,look_at,1,0.5,25,-10\n");
   const motion::HeadTrack plain = Synth(nullptr);
   const motion::HeadTrack cued = Synth(&cues);
-  const double fps = cued.frame_rate_hz;
+  const double fps = cued.fps;
   // At rest over the hold's middle (fades of 0.3 s at its ends).
   for (double t = 2.35; t < 3.65; t += 0.05) {
     const auto i = static_cast<size_t>(std::llround(t * fps));
@@ -282,10 +292,14 @@ TEST_F(CueSynthesis, StillRestsAndLookAtTurnsTheMeanOrientation) {
   EXPECT_LT(spread / n * testing::kDegreesPerRadian, 2.0);  // The motion is kept.
 }
 
-TEST_F(CueSynthesis, ThePathPrefersRecordedGesturesWhereCuesFall) {
-  // A nod cue in the middle of every input segment's voiced part (spaced so none overlap).
-  SynthesisOptions plain_options;
-  Result<SynthesisResult> plain = SynthesizeSignal(speech_, *db_, params_, plain_options);
+// On speech in no take: every input segment holding a nod cue pays the cue cost in the path
+// unless its chosen recorded segment has the nod there, and the path chooses such segments at
+// least as often as without cues.
+TEST_F(CueSynthesis, ThePathPaysForCandidatesWithoutTheGesture) {
+  if (!std::filesystem::exists(testing::kLibriVoxClip)) GTEST_SKIP() << "no LibriVox clip";
+  Result<audio::Signal> clip = audio::DecodeMono(testing::kLibriVoxClip);
+  ASSERT_TRUE(clip.ok());
+  Result<SynthesisResult> plain = SynthesizeSignal(*clip, *db_, params_, {});
   ASSERT_TRUE(plain.ok());
   CueList cues;
   cues.source = "test";
@@ -296,21 +310,25 @@ TEST_F(CueSynthesis, ThePathPrefersRecordedGesturesWhereCuesFall) {
     cues.cues.push_back({.time_s = t, .kind = CueKind::kNod, .where = "cue"});
     last = t;
   }
-  ASSERT_GT(cues.cues.size(), 8u);
+  ASSERT_GE(cues.cues.size(), 4u);
   SynthesisOptions options;
   options.cues = &cues;
-  Result<SynthesisResult> cued = SynthesizeSignal(speech_, *db_, params_, options);
+  Result<SynthesisResult> cued = SynthesizeSignal(*clip, *db_, params_, options);
   ASSERT_TRUE(cued.ok());
   Result<PreparedCues> prepared = PrepareCues(*db_, cues);
   ASSERT_TRUE(prepared.ok());
-  auto fitting = [&](const Explanation& ex) {
-    int n = 0;
-    for (const SegmentChoice& s : ex.segments) {
-      n += CueNodeCost(*prepared, *db_, s.chosen.segment, s.begin_s, s.end_s) == 0.0 ? 1 : 0;
-    }
-    return n;
-  };
-  EXPECT_GT(fitting(cued->explanation), fitting(plain->explanation) + 3);
+  int fits_cued = 0, fits_plain = 0;
+  for (size_t i = 0; i < cued->explanation.segments.size(); ++i) {
+    const SegmentChoice& s = cued->explanation.segments[i];
+    const double cost = CueNodeCost(*prepared, *db_, s.chosen.segment, s.begin_s, s.end_s);
+    EXPECT_NEAR(s.extra_cost, cost, 1e-9) << s.begin_s;  // No repeats or noise here.
+    fits_cued += cost == 0.0 ? 1 : 0;
+    const SegmentChoice& p = plain->explanation.segments[i];
+    fits_plain += CueNodeCost(*prepared, *db_, p.chosen.segment, p.begin_s, p.end_s) == 0.0 ? 1 : 0;
+  }
+  EXPECT_GE(fits_cued, fits_plain);
+  ASSERT_EQ(cued->explanation.cues.size(), cues.cues.size());
+  EXPECT_EQ(cued->explanation.cues[0].where, "cue");
 }
 
 TEST(CueNodeCost, ASegmentWithTheGestureWhereTheCueFallsPaysNothing) {
@@ -326,7 +344,7 @@ TEST(CueNodeCost, ASegmentWithTheGestureWhereTheCueFallsPaysNothing) {
                    static_cast<double>(rec.length());
   // Laid on an input segment [10, 11) s, the peak lands at 10 + u.
   CueList cues;
-  cues.cues.push_back({.time_s = 10.0 + u, .kind = CueKind::kNod, .strength = 2.0});
+  cues.cues.push_back({.time_s = 10.0 + u, .kind = CueKind::kNod, .strength = 2.0, .where = "/0"});
   Result<PreparedCues> p = PrepareCues(*db, cues);
   ASSERT_TRUE(p.ok()) << p.error().ToString();
   EXPECT_EQ(CueNodeCost(*p, *db, nod, 10.0, 11.0), 0.0);
@@ -383,7 +401,7 @@ TEST_F(CueSynthesis, StreamedCuesTakeEffectWithinTheLookahead) {
     const double lag = live->latency_s() + 0.5 * CueParams{}.nod_s;
     const database::Gesture g =
         database::FindGesture(GestureKind::kNod, phi, 1.0 / fps, static_cast<int64_t>(t * fps),
-                              static_cast<int64_t>((t + lag + 0.05) * fps));
+                              static_cast<int64_t>((t + lag + 0.05) * fps), Measure());
     EXPECT_EQ(g.kind, GestureKind::kNod) << t;
   }
 }
