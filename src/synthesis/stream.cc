@@ -373,7 +373,7 @@ struct StreamSynthesizer::State {
   int64_t idle_after = -1;       // Frame from which a finished phrase fades to idle.
   Blend blend_phi, blend_pos;
   History hist_phi, hist_pos;
-  CueStream cues;  // PushCue; shapes each final frame (cues.h).
+  CueStream cues;                                   // PushCue; shapes each final frame (cues.h).
   std::deque<std::pair<Vector3d, Vector3d>> curve;  // Final frames not yet needed by poses.
   int64_t curve_first = 0;                           // Frame index of curve.front().
 

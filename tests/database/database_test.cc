@@ -324,7 +324,8 @@ TEST(Database, StoresStyleTagsAndReadsVersionTwoFilesWithoutThem) {
 TEST(Database, ReadsVersionThreeFilesWithoutGestureLabels) {
   const Database db = SyntheticDatabase(false);
   EXPECT_TRUE(db.has_gestures());
-  Result<Database> v3 = Load(Rewrite(db, "", [](std::string&) {}, 3));
+  Result<Database> v3 = Load(Rewrite(
+      db, "", [](std::string&) {}, 3));
   ASSERT_TRUE(v3.ok()) << v3.error().ToString();
   EXPECT_FALSE(v3->has_gestures());
   for (size_t s = 0; s < v3->segment_count(); ++s) {
