@@ -431,6 +431,8 @@ struct StreamSynthesizer::State {
                static_cast<double>(continue_tolerance);
   }
   void EmitPoses(bool all);
+  // Shapes by the cues the frames of `curve` from index `first` on.
+  void ShapeFrom(size_t first);
   static int64_t SeamDelay(double lookahead_s, double step_s) {
     const int64_t total = std::max<int64_t>(0, std::llround(lookahead_s / step_s));
     const int64_t pitch = std::llround(kPitchLookaheadS / step_s);
@@ -489,6 +491,7 @@ struct StreamSynthesizer::State {
   Blend blend_phi, blend_pos;
   History hist_phi, hist_pos;
   SeamSmoother smoother;
+  CueStream cues;  // PushCue; shapes each frame the smoother gives out (cues.h).
   std::deque<std::pair<Vector3d, Vector3d>> curve;  // Final frames not yet needed by poses.
   int64_t curve_first = 0;                          // Frame index of curve.front().
 
@@ -818,7 +821,18 @@ void StreamSynthesizer::State::MotionFrame(int64_t j) {
   pos += blend_pos.At(j);
   hist_phi.Push(phi);
   hist_pos.Push(pos);
+  const size_t before = curve.size();
   smoother.Push({phi, pos}, curve);
+  ShapeFrom(before);
+}
+
+void StreamSynthesizer::State::ShapeFrom(size_t first) {
+  // Cues shape what is output; the joining continues from the unshaped motion.
+  for (size_t k = first; k < curve.size(); ++k) {
+    const double t =
+        first_frame_s + static_cast<double>(curve_first + static_cast<int64_t>(k)) * step;
+    cues.Shape(t, curve[k].first, curve[k].second);
+  }
 }
 
 void StreamSynthesizer::State::EmitPoses(bool all) {
@@ -904,12 +918,21 @@ Status StreamSynthesizer::Finish() {
     s.cleaner.Clean(s.range.range(), s.frames_final, true);
     for (int64_t j = s.frames_final; j < s.frames_in; ++j) s.FinalizeFrame(j);
   }
+  const size_t before = s.curve.size();
   s.smoother.Finish(s.curve);
+  s.ShapeFrom(before);
   s.EmitPoses(true);
   if (s.log != nullptr && !s.log->empty() && s.log->back().end_s < s.log->back().begin_s) {
     s.log->back().end_s = s.first_frame_s + static_cast<double>(s.frames_final) * s.step;
   }
   return Status::Ok();
+}
+
+Status StreamSynthesizer::PushCue(const Cue& cue) {
+  State& s = *state_;
+  // Frames are final once the seam smoothing has given them out.
+  const double final_s = s.first_frame_s + static_cast<double>(s.smoother.done()) * s.step;
+  return s.cues.Push(*s.db, cue, final_s);
 }
 
 void StreamSynthesizer::LogChoices(std::vector<SegmentChoice>* log) { state_->log = log; }
