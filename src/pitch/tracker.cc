@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <numbers>
@@ -346,7 +347,8 @@ Status CheckFrameCount(double duration_s, const PitchParams& params) {
                    "a time step of " + FormatDouble(params.time_step_s, 6) + " s gives " +
                        FormatDouble(frames, 3) + " frames for " + FormatDouble(duration_s, 6) +
                        " s of audio, more than the limit of 20 million (use a time step of at "
-                       "least " + FormatDouble(duration_s / kMaxFrames, 3) + " s)");
+                       "least " +
+                       FormatDouble(duration_s / kMaxFrames, 3) + " s)");
 }
 
 Error TooShort(double duration_s, const PitchParams& params) {
@@ -436,34 +438,63 @@ class ParallelRangeAnalyzer {
     return first_->Needs(grid, k0, k1, total);
   }
 
-  // Frames [k0, k1) of `grid` into `frames` (resized to k1 - k0).
+  // Frames [k0, k1) of `grid` into `frames` (resized to k1 - k0). `ready(from, to)`, when
+  // given, runs on the calling thread while the threads work, once for each run of frames
+  // [from, to) (indices into `frames`) that has become complete, in order, covering all.
   void Analyze(const SampleSpan& x, double global_peak, const FrameGrid& grid, int64_t k0,
-               int64_t k1, std::vector<FrameAnalysis>& frames) {
+               int64_t k1, std::vector<FrameAnalysis>& frames,
+               const std::function<void(size_t, size_t)>& ready = {}) {
     const int64_t count = k1 - k0;
     headmotion::internal::AssignLarge(frames, static_cast<size_t>(count), FrameAnalysis{});
     const int threads = ResolveJobs(jobs_);
     // Several blocks per thread, so that a thread slowed by other work on its core does not
-    // hold up the others at the end; large enough that handing them out costs nothing.
+    // hold up the others at the end; large enough that handing them out costs nothing. A
+    // search that follows the analysis (`ready`) waits only for the last block: smaller
+    // blocks then.
+    const int64_t most = ready ? 256 : 1024;
     const int64_t block =
         threads == 1 ? count
-                     : std::clamp<int64_t>((count + 8 * threads - 1) / (8 * threads), 32, 1024);
+                     : std::clamp<int64_t>((count + 8 * threads - 1) / (8 * threads), 32, most);
     const auto blocks = static_cast<size_t>((count + block - 1) / block);
-    ForEach(blocks, [&](size_t b, RangeAnalyzer& analyzer) {
-      const int64_t from = k0 + static_cast<int64_t>(b) * block;
-      const int64_t to = std::min(k1, from + block);
-      analyzer.Analyze(x, global_peak, grid, from, to, frames.data() + (from - k0));
-    });
+    // Blocks are handed out in order and finish in about that order: the complete prefix
+    // grows as they do.
+    std::vector<char> finished;
+    size_t prefix = 0;
+    std::function<void(size_t)> done;
+    if (ready) {
+      finished.assign(blocks, 0);
+      done = [&](size_t b) {
+        finished[b] = 1;
+        const size_t from = prefix;
+        while (prefix < blocks && finished[prefix]) ++prefix;
+        if (prefix == from) return;
+        ready(from * static_cast<size_t>(block),
+              std::min(prefix * static_cast<size_t>(block), static_cast<size_t>(count)));
+      };
+    }
+    ForEach(
+        blocks,
+        [&](size_t b, RangeAnalyzer& analyzer) {
+          const int64_t from = k0 + static_cast<int64_t>(b) * block;
+          const int64_t to = std::min(k1, from + block);
+          analyzer.Analyze(x, global_peak, grid, from, to, frames.data() + (from - k0));
+        },
+        done);
   }
 
-  // work(i, analyzer) for every i in [0, count), on up to `jobs` threads.
+  // work(i, analyzer) for every i in [0, count), on up to `jobs` threads; done(i) on the
+  // calling thread after each (ParallelFor).
   template <typename Work>
-  void ForEach(size_t count, Work&& work) {
-    ParallelFor(count, jobs_, [&](size_t i) {
-      std::unique_ptr<RangeAnalyzer> analyzer = Take();
-      work(i, *analyzer);
-      std::lock_guard<std::mutex> lock(mutex_);
-      idle_.push_back(std::move(analyzer));
-    });
+  void ForEach(size_t count, Work&& work, const std::function<void(size_t)>& done = {}) {
+    ParallelFor(
+        count, jobs_,
+        [&](size_t i) {
+          std::unique_ptr<RangeAnalyzer> analyzer = Take();
+          work(i, *analyzer);
+          std::lock_guard<std::mutex> lock(mutex_);
+          idle_.push_back(std::move(analyzer));
+        },
+        done);
   }
 
  private:
@@ -564,6 +595,18 @@ std::vector<int> ChoosePath(const std::vector<FrameAnalysis>& analysis, const Pi
   return Backtrack(RunForward(BuildLattice(analysis, params)));
 }
 
+// Frames [k0, k1) of `grid` analysed into `frames` and the best path through them
+// (ChoosePath's), searched on the calling thread as the threads finish blocks of frames.
+std::vector<int> AnalyzeAndChoose(ParallelRangeAnalyzer& analyzers, const SampleSpan& x,
+                                  double global_peak, const FrameGrid& grid, int64_t k0, int64_t k1,
+                                  const PitchParams& params, std::vector<FrameAnalysis>& frames) {
+  ForwardSearch search(params, k1 - k0);
+  analyzers.Analyze(x, global_peak, grid, k0, k1, frames, [&](size_t from, size_t to) {
+    for (size_t k = from; k < to; ++k) search.Add(frames[k]);
+  });
+  return Backtrack(search.Finish());
+}
+
 // PitchParams::speaker_range (pitch/speaker_range.h).
 constexpr double kMinVoicedS = 0.25;      // Voiced time the first pass needs to narrow the range.
 constexpr double kFirstPassMostS = 60.0;  // Frames the first pass analyses at most...
@@ -584,10 +627,9 @@ std::vector<std::pair<int64_t, int64_t>> FirstPassPieces(const FrameGrid& grid) 
   return pieces;
 }
 
-// Appends the voiced F0 of the best path through `frames` to `f0`.
-void AppendVoicedF0(const std::vector<FrameAnalysis>& frames, const PitchParams& params,
+// Appends the voiced F0 of the path `chosen` through `frames` to `f0`.
+void AppendVoicedF0(const std::vector<FrameAnalysis>& frames, const std::vector<int>& chosen,
                     std::vector<float>& f0) {
-  const std::vector<int> chosen = ChoosePath(frames, params);
   for (size_t k = 0; k < frames.size(); ++k) {
     const float hz = frames[k].candidates[static_cast<size_t>(chosen[k])].frequency_hz;
     if (hz > 0.0f) f0.push_back(hz);
@@ -608,8 +650,8 @@ Result<std::vector<float>> FirstPassF0(const PitchParams& params, double fs, dou
     const auto [from, to] = analyzers.Needs(grid, k0, k1, total);
     Result<SampleSpan> x = hold(from, to);
     if (!x) return x.error();
-    analyzers.Analyze(*x, global_peak, grid, k0, k1, frames);
-    AppendVoicedF0(frames, params, f0);
+    AppendVoicedF0(frames,
+                   AnalyzeAndChoose(analyzers, *x, global_peak, grid, k0, k1, params, frames), f0);
   }
   return f0;
 }
@@ -629,7 +671,7 @@ std::vector<float> FirstPassF0(const PitchParams& params, double fs, double glob
     const auto [k0, k1] = pieces[i];
     std::vector<FrameAnalysis> frames(static_cast<size_t>(k1 - k0));
     analyzer.Analyze(all, global_peak, grid, k0, k1, frames.data());
-    AppendVoicedF0(frames, params, piece_f0[i]);
+    AppendVoicedF0(frames, ChoosePath(frames, params), piece_f0[i]);
   });
   std::vector<float> f0;
   for (const std::vector<float>& p : piece_f0) f0.insert(f0.end(), p.begin(), p.end());
@@ -751,8 +793,8 @@ Result<PitchTrack> TrackPitch(const audio::Signal& signal, const PitchParams& pa
   track.search_ceiling_hz = search.ceiling_hz;
   ParallelRangeAnalyzer analyzers(search, fs, options.jobs);
   std::vector<FrameAnalysis> analysis;
-  analyzers.Analyze(whole->all, whole->global_peak, track.grid, 0, track.grid.count, analysis);
-  const std::vector<int> chosen = ChoosePath(analysis, search);
+  const std::vector<int> chosen = AnalyzeAndChoose(
+      analyzers, whole->all, whole->global_peak, track.grid, 0, track.grid.count, search, analysis);
   headmotion::internal::ReserveLarge(track.frames, analysis.size());
   AppendChosen(analysis, chosen, 0, analysis.size(), track.frames);
   if (options.keep_candidates) track.analysis = std::move(analysis);
@@ -858,8 +900,8 @@ Result<bool> PitchFileStream::Next(std::vector<PitchFrame>& out) {
   const auto [need_from, need_to] = s.analyzers.Needs(grid, a, b, s.window.total);
   Result<SampleSpan> x = s.window.Hold(need_from, need_to);
   if (!x) return x.error();
-  s.analyzers.Analyze(*x, s.global_peak, grid, a, b, s.analysis);
-  const std::vector<int> chosen = ChoosePath(s.analysis, s.search);
+  const std::vector<int> chosen =
+      AnalyzeAndChoose(s.analyzers, *x, s.global_peak, grid, a, b, s.search, s.analysis);
   AppendChosen(s.analysis, chosen, static_cast<size_t>(k0 - a), static_cast<size_t>(k1 - a), out);
   s.next = k1;
   return true;

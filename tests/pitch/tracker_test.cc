@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -276,6 +277,35 @@ TEST(PathFinderTest, TiesBreakTowardTheLowestIndex) {
   auto path = Backtrack(RunForward(BuildLattice(frames, p)));
   EXPECT_EQ(path, std::vector<int>{0});
   EXPECT_TRUE(Backtrack(RunForward(BuildLattice({}, p))).empty());
+}
+
+TEST(PathFinderTest, ForwardSearchFedFrameByFrameIsTheWholeLatticesPass) {
+  if (!std::filesystem::exists(testing::kLibriVoxClip)) GTEST_SKIP() << "no LibriVox clip";
+  Result<audio::Signal> signal = audio::DecodeMono(testing::kLibriVoxClip);
+  ASSERT_TRUE(signal.ok()) << signal.error().ToString();
+  PitchParams p;
+  Result<std::vector<FrameAnalysis>> frames = AnalyzeFrames(*signal, p, nullptr, 1);
+  ASSERT_TRUE(frames.ok());
+  ASSERT_GT(frames->size(), 500u);
+  const ForwardPass whole = RunForward(BuildLattice(*frames, p));
+  ForwardSearch search(p, static_cast<int64_t>(frames->size()));
+  for (const FrameAnalysis& f : *frames) search.Add(f);
+  EXPECT_EQ(search.added(), static_cast<int64_t>(frames->size()));
+  const ForwardPass fed = search.Finish();
+  EXPECT_EQ(fed.frames, whole.frames);
+  EXPECT_EQ(fed.width, whole.width);
+  EXPECT_EQ(fed.back, whole.back);
+  ASSERT_EQ(fed.last_score.size(), whole.last_score.size());
+  for (size_t j = 0; j < whole.last_score.size(); ++j) {
+    // Bit for bit, the unused nodes' -infinity included.
+    EXPECT_EQ(std::memcmp(&fed.last_score[j], &whole.last_score[j], sizeof(double)), 0) << j;
+  }
+  // One frame, and none.
+  ForwardSearch one(p, 1);
+  one.Add((*frames)[400]);
+  EXPECT_EQ(Backtrack(one.Finish()), Backtrack(RunForward(BuildLattice({(*frames)[400]}, p))));
+  ForwardSearch none(p, 0);
+  EXPECT_TRUE(Backtrack(none.Finish()).empty());
 }
 
 // --- Real utterances with laryngograph reference (FDA-UE): per-file accuracy floors. ---

@@ -49,4 +49,29 @@ float TransitionCost(const PathLattice& lattice, float f1, float f2);
 ForwardPass RunForward(const PathLattice& lattice);
 std::vector<int> Backtrack(const ForwardPass& pass);
 
+// RunForward(BuildLattice(frames, params)) fed one frame at a time, in order, so that the
+// search can run while later frames are still being analysed: the same back pointers and
+// scores (the same step, on the same numbers), holding two frames of the lattice instead of
+// all of it.
+class ForwardSearch {
+ public:
+  // A search through `frames` frames; `params` gives the costs and the width.
+  ForwardSearch(const PitchParams& params, int64_t frames);
+
+  // The next frame (at most the `frames` of the constructor).
+  void Add(const FrameAnalysis& frame);
+  int64_t added() const { return added_; }
+
+  // The pass, once every frame has been added; the search is empty after it.
+  ForwardPass Finish();
+
+ private:
+  PitchParams params_;
+  float octave_jump_cost_ = 0.0f, voiced_unvoiced_cost_ = 0.0f;
+  int64_t added_ = 0;
+  ForwardPass pass_;
+  std::vector<float> frequency_, score_;  // The last two frames' nodes.
+  std::vector<double> prev_, cur_;        // Best scores into them.
+};
+
 }  // namespace headmotion::pitch
