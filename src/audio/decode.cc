@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -56,6 +57,33 @@ Error NotFiniteError(const std::string& name, int64_t index, double sample_rate)
   return AudioError(ErrorCode::kData, name,
                     "sample " + std::to_string(index) + " (at " + std::to_string(t) +
                         " s) is not a finite number (NaN or infinity)");
+}
+
+// 16-bit samples as libsndfile's normalised floats: v / 32768, which float holds exactly.
+void Pcm16ToFloat(const int16_t* in, size_t count, float* out) {
+  constexpr float kScale = 1.0f / 32768.0f;
+  for (size_t i = 0; i < count; ++i) out[i] = static_cast<float>(in[i]) * kScale;
+}
+
+// The index of the first NaN or infinity in x[0, n), or n: the exponent bits of each block
+// are tested without a branch per sample, and a block that holds one is searched.
+int64_t FirstNotFinite(const float* x, int64_t n) {
+  constexpr int64_t kBlock = 256;
+  constexpr uint32_t kExponent = 0x7f800000u;
+  for (int64_t from = 0; from < n; from += kBlock) {
+    const int64_t to = std::min(n, from + kBlock);
+    uint32_t any = 0;
+    for (int64_t i = from; i < to; ++i) {
+      uint32_t bits = 0;
+      std::memcpy(&bits, x + i, sizeof bits);
+      any |= static_cast<uint32_t>((bits & kExponent) == kExponent);
+    }
+    if (any == 0) continue;
+    for (int64_t i = from; i < to; ++i) {
+      if (!std::isfinite(x[i])) return i;
+    }
+  }
+  return n;
 }
 
 // Streams resampled output into `out`.
@@ -243,6 +271,7 @@ struct MonoStream::State {
   double rate = 0.0;
   std::optional<StreamResampler> resampler;
   std::vector<float> interleaved;
+  std::vector<int16_t> pcm16;  // 16-bit PCM is read as integers into this, then converted.
   std::vector<float> mono;
   int64_t block = 0;
   int64_t total = 0;
@@ -275,7 +304,10 @@ Result<MonoStream> MonoStream::Start(std::unique_ptr<State> state, const DecodeO
   }
   state->block = std::max<int64_t>(options.block_frames, 1);
   state->interleaved.resize(static_cast<size_t>(state->block * state->info.channels));
-  state->mono.resize(static_cast<size_t>(state->block));
+  if ((state->info.format & SF_FORMAT_SUBMASK) == SF_FORMAT_PCM_16) {
+    state->pcm16.resize(state->interleaved.size());
+  }
+  if (state->info.channels > 1) state->mono.resize(static_cast<size_t>(state->block));
   MonoStream stream;
   stream.state_ = std::move(state);
   return stream;
@@ -312,18 +344,33 @@ Result<bool> MonoStream::Read(std::vector<float>& out) {
   if (s.done) return false;
   const std::string& name = s.source.path;
   const int channels = s.info.channels;
-  const sf_count_t got = sf_readf_float(s.file.get(), s.interleaved.data(), s.block);
+  // 16-bit PCM: the integers, converted here to the floats libsndfile gives (v / 32768, exact),
+  // which are finite; other encodings as libsndfile's floats.
+  const bool pcm16 = !s.pcm16.empty();
+  const sf_count_t got = pcm16 ? sf_readf_short(s.file.get(), s.pcm16.data(), s.block)
+                               : sf_readf_float(s.file.get(), s.interleaved.data(), s.block);
   if (got > 0) {
-    const float scale = 1.0f / static_cast<float>(channels);
-    for (sf_count_t i = 0; i < got; ++i) {
-      const float v = MixFrame(s.interleaved.data() + i * channels, channels, scale);
-      if (!std::isfinite(v)) return NotFiniteError(name, s.total + i, s.info.samplerate);
-      s.mono[static_cast<size_t>(i)] = v;
+    if (pcm16)
+      Pcm16ToFloat(s.pcm16.data(), static_cast<size_t>(got * channels), s.interleaved.data());
+    // One channel is its own mix: the block read is the mono block.
+    const float* mono = s.interleaved.data();
+    if (channels == 1) {
+      if (const int64_t bad = pcm16 ? got : FirstNotFinite(mono, got); bad < got) {
+        return NotFiniteError(name, s.total + bad, s.info.samplerate);
+      }
+    } else {
+      const float scale = 1.0f / static_cast<float>(channels);
+      for (sf_count_t i = 0; i < got; ++i) {
+        const float v = MixFrame(s.interleaved.data() + i * channels, channels, scale);
+        if (!std::isfinite(v)) return NotFiniteError(name, s.total + i, s.info.samplerate);
+        s.mono[static_cast<size_t>(i)] = v;
+      }
+      mono = s.mono.data();
     }
     if (s.resampler) {
-      HM_RETURN_IF_ERROR(s.resampler->Push(s.mono.data(), static_cast<size_t>(got), out));
+      HM_RETURN_IF_ERROR(s.resampler->Push(mono, static_cast<size_t>(got), out));
     } else {
-      out.insert(out.end(), s.mono.begin(), s.mono.begin() + got);
+      out.insert(out.end(), mono, mono + got);
     }
     s.total += got;
     return true;

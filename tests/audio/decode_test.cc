@@ -4,9 +4,12 @@
 #include <sndfile.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <numbers>
+#include <utility>
 
 #include "support/test_audio.h"
 #include "support/test_support.h"
@@ -169,6 +172,75 @@ TEST(DecodeTest, MixesChannelsToMono) {
   ASSERT_EQ(signal->samples.size(), left.size());
   for (size_t i = 0; i < left.size(); i += 97)
     EXPECT_NEAR(signal->samples[i], 0.25f * left[i], 1e-6);
+}
+
+// libsndfile's own float reading of a file, mixed to mono as MixFrame does.
+std::vector<float> LibsndfileMono(const std::string& path) {
+  SF_INFO info{};
+  SNDFILE* f = sf_open(path.c_str(), SFM_READ, &info);
+  if (!f) return {};
+  std::vector<float> interleaved(static_cast<size_t>(info.frames * info.channels));
+  const sf_count_t got = sf_readf_float(f, interleaved.data(), info.frames);
+  sf_close(f);
+  std::vector<float> mono(static_cast<size_t>(got));
+  const float scale = 1.0f / static_cast<float>(info.channels);
+  for (size_t i = 0; i < mono.size(); ++i) {
+    float sum = 0.0f;
+    for (int c = 0; c < info.channels; ++c) sum += interleaved[i * info.channels + c];
+    mono[i] = info.channels == 1 ? sum : sum * scale;
+  }
+  return mono;
+}
+
+// Writes 16-bit samples as they are (libsndfile's float writing scales by 32767).
+bool WritePcm16(const std::string& path, const std::vector<int16_t>& interleaved, int channels,
+                int format) {
+  SF_INFO info{};
+  info.samplerate = 16000;
+  info.channels = channels;
+  info.format = format;
+  SNDFILE* f = sf_open(path.c_str(), SFM_WRITE, &info);
+  if (!f) return false;
+  const auto frames = static_cast<sf_count_t>(interleaved.size()) / channels;
+  const bool written = sf_writef_short(f, interleaved.data(), frames) == frames;
+  return sf_close(f) == 0 && written;
+}
+
+TEST(DecodeTest, Pcm16DecodesAsLibsndfilesFloatsBitForBit) {
+  // 16-bit PCM is read as integers and converted by the decoder: the same floats as
+  // libsndfile's float reading, the extremes of the range included.
+  const auto dir = TempDir();
+  std::vector<int16_t> x;
+  for (float v : Tone(230, 16000, 0.7, 0.9)) x.push_back(static_cast<int16_t>(v * 32767.0f));
+  x[10] = -32768;
+  x[11] = 32767;
+  x[12] = -1;
+  for (int channels : {1, 2}) {
+    std::vector<int16_t> interleaved;
+    for (int16_t v : x) {
+      for (int c = 0; c < channels; ++c) {
+        interleaved.push_back(c == 0 ? v : static_cast<int16_t>(-(v / 2)));
+      }
+    }
+    for (const auto& [name, format] : {std::pair{"wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16},
+                                       std::pair{"aiff", SF_FORMAT_AIFF | SF_FORMAT_PCM_16},
+                                       std::pair{"flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_16}}) {
+      const std::string path = (dir / ("pcm16_" + std::to_string(channels) + "." + name)).string();
+      ASSERT_TRUE(WritePcm16(path, interleaved, channels, format)) << path;
+      const std::vector<float> reference = LibsndfileMono(path);
+      ASSERT_EQ(reference.size(), x.size()) << path;
+      Result<Signal> signal = DecodeMono(path);
+      ASSERT_TRUE(signal.ok()) << signal.error().ToString();
+      ASSERT_EQ(signal->samples.size(), reference.size()) << path;
+      EXPECT_EQ(
+          std::memcmp(signal->samples.data(), reference.data(), reference.size() * sizeof(float)),
+          0)
+          << path;
+      EXPECT_EQ(signal->samples[10], channels == 1 ? -1.0f : -0.25f) << path;
+      EXPECT_EQ(signal->samples[11], channels == 1 ? 32767.0f / 32768.0f : 16384.0f / 65536.0f)
+          << path;
+    }
+  }
 }
 
 TEST(DecodeTest, StreamingBlockSizeDoesNotChangeTheResult) {
@@ -393,11 +465,15 @@ TEST(DecodeBadInputTest, NanAndInfinitySamples) {
   auto dir = TempDir();
   for (float bad :
        {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
-    std::vector<float> x = Tone(200, 16000, 0.3);
-    x[1234] = bad;
-    auto path = (dir / "nan.wav").string();
-    ASSERT_TRUE(WriteAudio(path, x, 16000, 1, SF_FORMAT_WAV | SF_FORMAT_FLOAT));
-    ExpectFails(path, "sample 1234");
+    // Anywhere in a block of the decoder's scan, the first of several reported.
+    for (size_t at : {0, 255, 256, 1234, 4799}) {
+      std::vector<float> x = Tone(200, 16000, 0.3);
+      x[at] = bad;
+      x[4799] = bad;
+      auto path = (dir / "nan.wav").string();
+      ASSERT_TRUE(WriteAudio(path, x, 16000, 1, SF_FORMAT_WAV | SF_FORMAT_FLOAT));
+      ExpectFails(path, "sample " + std::to_string(at) + " ");
+    }
   }
 }
 
