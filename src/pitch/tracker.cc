@@ -91,12 +91,19 @@ class FrameLevels {
                                     }) /
                          shape_.sum;
     // Local peak of the windowed frame within half a longest period of the centre.
-    double peak = 0.0;
-    int lo = std::max(0, shape_.half - shape_.half_period);
-    int hi = std::min(shape_.n, shape_.half + shape_.half_period);
-    for (int i = lo; i < hi; ++i) {
-      peak = std::max(peak, std::abs((x[i] - mean) * shape_.window[i]));
+    // In four running maxima (the same maximum in any order), so that the comparisons do
+    // not wait on each other.
+    const int lo = std::max(0, shape_.half - shape_.half_period);
+    const int hi = std::min(shape_.n, shape_.half + shape_.half_period);
+    double lane[4] = {0.0, 0.0, 0.0, 0.0};
+    int i = lo;
+    for (; i + 4 <= hi; i += 4) {
+      for (int j = 0; j < 4; ++j) {
+        lane[j] = std::max(lane[j], std::abs((x[i + j] - mean) * w[i + j]));
+      }
     }
+    for (; i < hi; ++i) lane[0] = std::max(lane[0], std::abs((x[i] - mean) * w[i]));
+    const double peak = std::max(std::max(lane[0], lane[1]), std::max(lane[2], lane[3]));
     out.intensity_db =
         power > 0.0 ? std::max(kMinIntensityDb,
                                static_cast<float>(10.0 * std::log10(power / kReferencePower)))
