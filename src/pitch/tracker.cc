@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -551,6 +552,63 @@ double GlobalPeak(double mean, float lo, float hi) {
   return std::max(static_cast<double>(hi) - mean, mean - static_cast<double>(lo));
 }
 
+// MeasureLevels of a signal that arrives in blocks of any size, with the same bits as one
+// call over all of it: ChainedSum's four running sums carry over from block to block (a
+// quad that a block leaves incomplete waits for the next), and the last samples that make
+// no quad go to the first sum at the end, as ChainedSum's tail does.
+class LevelMeter {
+ public:
+  void Add(const float* x, int64_t n) {
+    if (n <= 0) return;
+    if (count_ == 0) lo_ = hi_ = x[0];
+    int64_t i = 0;
+    for (; i < n && pending_ > 0 && pending_ < 4; ++i) Take(x[i], quad_[pending_++]);
+    if (pending_ == 4) Flush();
+    if (pending_ == 0) {
+      float lo = lo_, hi = hi_;
+      for (; i + 4 <= n; i += 4) {
+        for (int j = 0; j < 4; ++j) {
+          lo = std::min(lo, x[i + j]);
+          hi = std::max(hi, x[i + j]);
+          part_[j] += static_cast<double>(x[i + j]);
+        }
+      }
+      lo_ = lo;
+      hi_ = hi;
+    }
+    for (; i < n; ++i) Take(x[i], quad_[pending_++]);
+    if (pending_ == 4) Flush();
+    count_ += n;
+  }
+
+  SignalLevels Levels() const {
+    double first = part_[0];
+    for (int j = 0; j < pending_; ++j) first += static_cast<double>(quad_[j]);
+    SignalLevels levels;
+    levels.sum += (first + part_[1]) + (part_[2] + part_[3]);
+    levels.lo = lo_;
+    levels.hi = hi_;
+    return levels;
+  }
+
+ private:
+  void Take(float v, float& slot) {
+    lo_ = std::min(lo_, v);
+    hi_ = std::max(hi_, v);
+    slot = v;
+  }
+  void Flush() {
+    for (int j = 0; j < 4; ++j) part_[j] += static_cast<double>(quad_[j]);
+    pending_ = 0;
+  }
+
+  double part_[4] = {0.0, 0.0, 0.0, 0.0};
+  float quad_[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  int pending_ = 0;  // Samples in quad_.
+  int64_t count_ = 0;
+  float lo_ = 0.0f, hi_ = 0.0f;
+};
+
 }  // namespace
 
 // The per-frame analysis of RangeAnalyzer for pitch/frame_analyzer.h.
@@ -753,16 +811,18 @@ struct WholeSignal {
   SampleSpan all;
 };
 
-Result<WholeSignal> Prepare(const audio::Signal& signal, const PitchParams& params) {
+// `levels`, when given, are MeasureLevels' of the whole signal, measured as it was decoded.
+Result<WholeSignal> Prepare(const audio::Signal& signal, const PitchParams& params,
+                            const SignalLevels* levels = nullptr) {
   HM_RETURN_IF_ERROR(params.Validate(signal.sample_rate));
   const auto n = static_cast<int64_t>(signal.samples.size());
   HM_RETURN_IF_ERROR(CheckFrameCount(signal.duration_s(), params));
   WholeSignal whole;
   whole.grid = MakeFrameGrid(signal.duration_s(), params.window_s(), params.time_step_s);
   if (whole.grid.count == 0) return TooShort(signal.duration_s(), params);
-  const SignalLevels levels = MeasureLevels(signal.samples.data(), n);
-  const double mean = levels.sum / static_cast<double>(std::max<int64_t>(n, 1));
-  whole.global_peak = GlobalPeak(mean, levels.lo, levels.hi);
+  const SignalLevels measured = levels ? *levels : MeasureLevels(signal.samples.data(), n);
+  const double mean = measured.sum / static_cast<double>(std::max<int64_t>(n, 1));
+  whole.global_peak = GlobalPeak(mean, measured.lo, measured.hi);
   whole.all = {signal.samples.data(), 0, n, n};
   return whole;
 }
@@ -781,9 +841,11 @@ Result<std::vector<FrameAnalysis>> AnalyzeFrames(const audio::Signal& signal,
   return frames;
 }
 
-Result<PitchTrack> TrackPitch(const audio::Signal& signal, const PitchParams& params,
-                              const TrackOptions& options) {
-  Result<WholeSignal> whole = Prepare(signal, params);
+namespace {
+
+Result<PitchTrack> TrackWhole(const audio::Signal& signal, const PitchParams& params,
+                              const TrackOptions& options, const SignalLevels* levels) {
+  Result<WholeSignal> whole = Prepare(signal, params, levels);
   if (!whole) return whole.error().InFile(signal.source.path);
   const double fs = signal.sample_rate;
   PitchTrack track;
@@ -806,6 +868,48 @@ Result<PitchTrack> TrackPitch(const audio::Signal& signal, const PitchParams& pa
   AppendChosen(analysis, chosen, 0, analysis.size(), track.frames);
   if (options.keep_candidates) track.analysis = std::move(analysis);
   return track;
+}
+
+// A file decoded whole (audio::DecodeMono's signal) with its levels measured block by block
+// as it is read, while each block is still in the cache, instead of in a pass of their own.
+struct MeasuredSignal {
+  audio::Signal signal;
+  SignalLevels levels;
+};
+
+Result<MeasuredSignal> DecodeMeasured(const std::string& path, const audio::DecodeOptions& decode) {
+  Result<audio::MonoStream> stream = audio::MonoStream::Open(path, decode);
+  if (!stream) return stream.error();
+  MeasuredSignal out;
+  audio::Signal& signal = out.signal;
+  signal.sample_rate = stream->sample_rate();
+  // As DecodeMono: the header's frame count is a hint, at most what the bytes could hold.
+  std::error_code ec;
+  uint64_t bytes = std::filesystem::file_size(path, ec);
+  if (ec) bytes = 0;
+  const audio::AudioInfo& info = stream->source();
+  auto hint = std::min<uint64_t>(static_cast<uint64_t>(info.frames), bytes * 16 + 1024);
+  hint = static_cast<uint64_t>(static_cast<double>(hint) * signal.sample_rate / info.sample_rate) +
+         1024;
+  headmotion::internal::ReserveLarge(signal.samples, static_cast<size_t>(hint));
+  LevelMeter meter;
+  while (true) {
+    const size_t before = signal.samples.size();
+    Result<bool> more = stream->Read(signal.samples);
+    if (!more) return more.error();
+    if (!*more) break;
+    meter.Add(signal.samples.data() + before, static_cast<int64_t>(signal.samples.size() - before));
+  }
+  signal.source = stream->source();
+  out.levels = meter.Levels();
+  return out;
+}
+
+}  // namespace
+
+Result<PitchTrack> TrackPitch(const audio::Signal& signal, const PitchParams& params,
+                              const TrackOptions& options) {
+  return TrackWhole(signal, params, options, nullptr);
 }
 
 struct PitchFileStream::State {
@@ -919,11 +1023,11 @@ Result<PitchTrack> TrackPitchFile(const std::string& path, const PitchParams& pa
   Result<audio::AudioInfo> info = audio::Probe(path, options.decode);
   if (!info) return info.error();
   if (info->duration_s() <= options.whole_below_s) {
-    Result<audio::Signal> signal = audio::DecodeMono(path, options.decode);
-    if (!signal) return signal.error();
+    Result<MeasuredSignal> decoded = DecodeMeasured(path, options.decode);
+    if (!decoded) return decoded.error();
     TrackOptions track_options;
     track_options.jobs = options.jobs;
-    return TrackPitch(*signal, params, track_options);
+    return TrackWhole(decoded->signal, params, track_options, &decoded->levels);
   }
   Result<PitchFileStream> stream = PitchFileStream::Open(path, params, options);
   if (!stream) return stream.error();

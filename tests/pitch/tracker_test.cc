@@ -513,6 +513,32 @@ TEST(TrackerRealDataTest, TracksAlikeOnAnyNumberOfThreads) {
 }
 
 // A streamed file's pieces (and its first pass's) are analysed by the threads too.
+// A file tracked whole measures its levels (the global peak) block by block as it is
+// decoded: the track is that of the decoded signal, whatever the blocks (odd sizes, and the
+// resampler's).
+TEST(TrackerRealDataTest, FileTrackedWholeIsItsDecodedSignalsTrack) {
+  if (!testing::HaveShared()) GTEST_SKIP() << "shared data not present";
+  std::vector<std::string> paths = {testing::SharedPath("corpus/beat2/2_scott_0_1_1.wav")};
+  if (std::filesystem::exists(testing::kLibriVoxClip)) paths.push_back(testing::kLibriVoxClip);
+  std::vector<audio::DecodeOptions> decodes(3);
+  decodes[1].block_frames = 1001;
+  decodes[2].target_rate_hz = 22050.0;
+  decodes[2].block_frames = 777;
+  for (const std::string& path : paths) {
+    for (size_t d = 0; d < decodes.size(); ++d) {
+      Result<audio::Signal> signal = audio::DecodeMono(path, decodes[d]);
+      ASSERT_TRUE(signal.ok()) << signal.error().ToString();
+      Result<PitchTrack> reference = TrackPitch(*signal, PitchParams{});
+      ASSERT_TRUE(reference.ok());
+      FileTrackOptions options;
+      options.decode = decodes[d];
+      Result<PitchTrack> file = TrackPitchFile(path, PitchParams{}, options);
+      ASSERT_TRUE(file.ok()) << file.error().ToString();
+      ExpectSameTrack(*reference, *file, path + ", decoding " + std::to_string(d));
+    }
+  }
+}
+
 TEST(TrackerRealDataTest, StreamedFileTracksAlikeOnAnyNumberOfThreads) {
   if (!testing::HaveShared()) GTEST_SKIP() << "shared data not present";
   const std::string path = testing::SharedPath("corpus/beat2/2_scott_0_1_1.wav");
