@@ -1,8 +1,12 @@
 #include "headmotion/pitch/pitch_io.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "headmotion/core/atomic_file.h"
+#include "headmotion/core/parallel.h"
 #include "headmotion/core/text.h"
 
 namespace headmotion::pitch {
@@ -15,20 +19,41 @@ Result<PitchFormat> ParsePitchFormat(const std::string& name) {
                    "unknown pitch format '" + name + "' (expected csv, json or pitchtier)");
 }
 
+namespace {
+
+// The CSV lines of frames [from, to) appended to `text`.
+void AppendCsvLines(const std::vector<PitchFrame>& frames, size_t from, size_t to,
+                    std::string& text) {
+  for (size_t k = from; k < to; ++k) {
+    const PitchFrame& f = frames[k];
+    text += FormatDouble(f.time_s, 10);
+    text += ',';
+    text += FormatDouble(f.f0_hz, 8);
+    text += ',';
+    text += FormatDouble(f.strength, 6);
+    text += ',';
+    text += FormatDouble(f.intensity_db, 6);
+    text += '\n';
+  }
+}
+
+}  // namespace
+
 void WriteCsv(const PitchTrack& track, std::ostream& out) {
   out << "time_s,f0_hz,strength,intensity_db\n";
-  std::string line;
-  for (const PitchFrame& f : track.frames) {
-    line.clear();
-    line += FormatDouble(f.time_s, 10);
-    line += ',';
-    line += FormatDouble(f.f0_hz, 8);
-    line += ',';
-    line += FormatDouble(f.strength, 6);
-    line += ',';
-    line += FormatDouble(f.intensity_db, 6);
-    line += '\n';
-    out << line;
+  // Blocks of lines formatted on the threads (ParallelFor with jobs 0) and written in order,
+  // a bounded number at a time (memory for about 64k lines, whatever the length).
+  constexpr size_t kBlock = 4096, kBlocksAtOnce = 16;
+  const size_t count = track.frames.size();
+  std::vector<std::string> text(kBlocksAtOnce);
+  for (size_t first = 0; first < count; first += kBlock * kBlocksAtOnce) {
+    const size_t blocks = std::min(kBlocksAtOnce, (count - first + kBlock - 1) / kBlock);
+    ParallelFor(blocks, 0, [&](size_t b) {
+      const size_t from = first + b * kBlock;
+      text[b].clear();
+      AppendCsvLines(track.frames, from, std::min(count, from + kBlock), text[b]);
+    });
+    for (size_t b = 0; b < blocks; ++b) out << text[b];
   }
 }
 

@@ -39,6 +39,32 @@ TEST(PitchIoTest, CsvHasTheContractHeaderAndOneRowPerFrame) {
   EXPECT_EQ(rows, 3);
 }
 
+TEST(PitchIoTest, CsvOfALongTrackHasEveryRowInOrder) {
+  // More frames than the writer formats at once (on the threads, in blocks): every row once,
+  // in order, each as a row of its own would be written.
+  PitchTrack t;
+  t.sample_rate = 16000;
+  for (int k = 0; k < 150001; ++k) {
+    t.frames.push_back({0.01 * k, k % 7 == 0 ? 0.0 : 80.0 + 0.001 * k, 0.5f + 1e-6f * (k % 1000),
+                        static_cast<float>(k % 90)});
+  }
+  std::ostringstream out;
+  WriteCsv(t, out);
+  std::istringstream in(out.str());
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "time_s,f0_hz,strength,intensity_db");
+  size_t k = 0;
+  for (; std::getline(in, line); ++k) {
+    ASSERT_LT(k, t.frames.size());
+    const PitchFrame& f = t.frames[k];
+    ASSERT_EQ(line, FormatDouble(f.time_s, 10) + "," + FormatDouble(f.f0_hz, 8) + "," +
+                        FormatDouble(f.strength, 6) + "," + FormatDouble(f.intensity_db, 6))
+        << k;
+  }
+  EXPECT_EQ(k, t.frames.size());
+}
+
 TEST(PitchIoTest, JsonCarriesFramesAndParameters) {
   std::ostringstream out;
   WriteJson(SmallTrack(), "x.wav", out);
