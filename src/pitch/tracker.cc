@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -552,9 +553,9 @@ double GlobalPeak(double mean, float lo, float hi) {
   return std::max(static_cast<double>(hi) - mean, mean - static_cast<double>(lo));
 }
 
-// MeasureLevels of a signal that arrives in blocks of any size, with the same bits as one
-// call over all of it: ChainedSum's four running sums carry over from block to block (a
-// quad that a block leaves incomplete waits for the next), and the last samples that make
+// MeasureLevels of a decoded signal that arrives in blocks of any size, with the same numbers
+// as one call over all of it: ChainedSum's four running sums carry over from block to block
+// (a quad that a block leaves incomplete waits for the next), and the last samples that make
 // no quad go to the first sum at the end, as ChainedSum's tail does.
 class LevelMeter {
  public:
@@ -564,17 +565,32 @@ class LevelMeter {
     int64_t i = 0;
     for (; i < n && pending_ > 0 && pending_ < 4; ++i) Take(x[i], quad_[pending_++]);
     if (pending_ == 4) Flush();
-    if (pending_ == 0) {
-      float lo = lo_, hi = hi_;
+    if (pending_ == 0 && i + 4 <= n) {
+      // The four sums in the lanes of two vectors (each lane adds its terms in order), the
+      // extremes per lane and then across (the same extremes in any order: decoded samples
+      // are finite, and the sign of a zero extreme does not change the global peak); 16-byte
+      // vectors, which the baseline instruction set keeps in registers.
+      using V2D = double __attribute__((vector_size(16)));
+      using V2F = float __attribute__((vector_size(8)));
+      using V4F = float __attribute__((vector_size(16)));
+      V2D part01 = {part_[0], part_[1]}, part23 = {part_[2], part_[3]};
+      V4F lo = {lo_, lo_, lo_, lo_}, hi = {hi_, hi_, hi_, hi_};
       for (; i + 4 <= n; i += 4) {
-        for (int j = 0; j < 4; ++j) {
-          lo = std::min(lo, x[i + j]);
-          hi = std::max(hi, x[i + j]);
-          part_[j] += static_cast<double>(x[i + j]);
-        }
+        V4F v;
+        std::memcpy(&v, x + i, sizeof v);
+        const V2F v01 = __builtin_shufflevector(v, v, 0, 1);
+        const V2F v23 = __builtin_shufflevector(v, v, 2, 3);
+        part01 += __builtin_convertvector(v01, V2D);
+        part23 += __builtin_convertvector(v23, V2D);
+        lo = v < lo ? v : lo;
+        hi = hi < v ? v : hi;
       }
-      lo_ = lo;
-      hi_ = hi;
+      const double part[4] = {part01[0], part01[1], part23[0], part23[1]};
+      for (int j = 0; j < 4; ++j) {
+        part_[j] = part[j];
+        lo_ = std::min(lo_, lo[j]);
+        hi_ = std::max(hi_, hi[j]);
+      }
     }
     for (; i < n; ++i) Take(x[i], quad_[pending_++]);
     if (pending_ == 4) Flush();
