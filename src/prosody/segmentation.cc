@@ -288,16 +288,21 @@ Result<CleanPitch> CleanTrack(const pitch::PitchTrack& track, const Segmentation
   if (half > 0) {
     std::vector<size_t> outliers;
     std::vector<double> window;
+    // log2 F0 of each in-range frame, taken once instead of once per window it falls in.
+    std::vector<double> log_f0(n, 0.0);
+    for (size_t i = 0; i < n; ++i) {
+      if (f0[i] > 0.0) log_f0[i] = std::log2(f0[i]);
+    }
     for (size_t i = 0; i < n; ++i) {
       if (f0[i] <= 0.0) continue;
       window.clear();
       size_t from = i >= static_cast<size_t>(half) ? i - static_cast<size_t>(half) : 0;
       size_t to = std::min(n, i + static_cast<size_t>(half) + 1);
       for (size_t j = from; j < to; ++j) {
-        if (f0[j] > 0.0) window.push_back(std::log2(f0[j]));
+        if (f0[j] > 0.0) window.push_back(log_f0[j]);
       }
       if (window.size() < 3) continue;  // Too little context to call anything an error.
-      if (std::abs(std::log2(f0[i]) - Median(window)) > params.octave_outlier_octaves) {
+      if (std::abs(log_f0[i] - Median(window)) > params.octave_outlier_octaves) {
         outliers.push_back(i);
       }
     }
