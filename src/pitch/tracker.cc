@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <numbers>
@@ -90,12 +93,19 @@ class FrameLevels {
                                     }) /
                          shape_.sum;
     // Local peak of the windowed frame within half a longest period of the centre.
-    double peak = 0.0;
-    int lo = std::max(0, shape_.half - shape_.half_period);
-    int hi = std::min(shape_.n, shape_.half + shape_.half_period);
-    for (int i = lo; i < hi; ++i) {
-      peak = std::max(peak, std::abs((x[i] - mean) * shape_.window[i]));
+    // In four running maxima (the same maximum in any order), so that the comparisons do
+    // not wait on each other.
+    const int lo = std::max(0, shape_.half - shape_.half_period);
+    const int hi = std::min(shape_.n, shape_.half + shape_.half_period);
+    double lane[4] = {0.0, 0.0, 0.0, 0.0};
+    int i = lo;
+    for (; i + 4 <= hi; i += 4) {
+      for (int j = 0; j < 4; ++j) {
+        lane[j] = std::max(lane[j], std::abs((x[i + j] - mean) * w[i + j]));
+      }
     }
+    for (; i < hi; ++i) lane[0] = std::max(lane[0], std::abs((x[i] - mean) * w[i]));
+    const double peak = std::max(std::max(lane[0], lane[1]), std::max(lane[2], lane[3]));
     out.intensity_db =
         power > 0.0 ? std::max(kMinIntensityDb,
                                static_cast<float>(10.0 * std::log10(power / kReferencePower)))
@@ -346,7 +356,8 @@ Status CheckFrameCount(double duration_s, const PitchParams& params) {
                    "a time step of " + FormatDouble(params.time_step_s, 6) + " s gives " +
                        FormatDouble(frames, 3) + " frames for " + FormatDouble(duration_s, 6) +
                        " s of audio, more than the limit of 20 million (use a time step of at "
-                       "least " + FormatDouble(duration_s / kMaxFrames, 3) + " s)");
+                       "least " +
+                       FormatDouble(duration_s / kMaxFrames, 3) + " s)");
 }
 
 Error TooShort(double duration_s, const PitchParams& params) {
@@ -436,34 +447,63 @@ class ParallelRangeAnalyzer {
     return first_->Needs(grid, k0, k1, total);
   }
 
-  // Frames [k0, k1) of `grid` into `frames` (resized to k1 - k0).
+  // Frames [k0, k1) of `grid` into `frames` (resized to k1 - k0). `ready(from, to)`, when
+  // given, runs on the calling thread while the threads work, once for each run of frames
+  // [from, to) (indices into `frames`) that has become complete, in order, covering all.
   void Analyze(const SampleSpan& x, double global_peak, const FrameGrid& grid, int64_t k0,
-               int64_t k1, std::vector<FrameAnalysis>& frames) {
+               int64_t k1, std::vector<FrameAnalysis>& frames,
+               const std::function<void(size_t, size_t)>& ready = {}) {
     const int64_t count = k1 - k0;
     headmotion::internal::AssignLarge(frames, static_cast<size_t>(count), FrameAnalysis{});
     const int threads = ResolveJobs(jobs_);
     // Several blocks per thread, so that a thread slowed by other work on its core does not
-    // hold up the others at the end; large enough that handing them out costs nothing.
+    // hold up the others at the end; large enough that handing them out costs nothing. A
+    // search that follows the analysis (`ready`) waits only for the last block: smaller
+    // blocks then.
+    const int64_t most = ready ? 256 : 1024;
     const int64_t block =
         threads == 1 ? count
-                     : std::clamp<int64_t>((count + 8 * threads - 1) / (8 * threads), 32, 1024);
+                     : std::clamp<int64_t>((count + 8 * threads - 1) / (8 * threads), 32, most);
     const auto blocks = static_cast<size_t>((count + block - 1) / block);
-    ForEach(blocks, [&](size_t b, RangeAnalyzer& analyzer) {
-      const int64_t from = k0 + static_cast<int64_t>(b) * block;
-      const int64_t to = std::min(k1, from + block);
-      analyzer.Analyze(x, global_peak, grid, from, to, frames.data() + (from - k0));
-    });
+    // Blocks are handed out in order and finish in about that order: the complete prefix
+    // grows as they do.
+    std::vector<char> finished;
+    size_t prefix = 0;
+    std::function<void(size_t)> done;
+    if (ready) {
+      finished.assign(blocks, 0);
+      done = [&](size_t b) {
+        finished[b] = 1;
+        const size_t from = prefix;
+        while (prefix < blocks && finished[prefix]) ++prefix;
+        if (prefix == from) return;
+        ready(from * static_cast<size_t>(block),
+              std::min(prefix * static_cast<size_t>(block), static_cast<size_t>(count)));
+      };
+    }
+    ForEach(
+        blocks,
+        [&](size_t b, RangeAnalyzer& analyzer) {
+          const int64_t from = k0 + static_cast<int64_t>(b) * block;
+          const int64_t to = std::min(k1, from + block);
+          analyzer.Analyze(x, global_peak, grid, from, to, frames.data() + (from - k0));
+        },
+        done);
   }
 
-  // work(i, analyzer) for every i in [0, count), on up to `jobs` threads.
+  // work(i, analyzer) for every i in [0, count), on up to `jobs` threads; done(i) on the
+  // calling thread after each (ParallelFor).
   template <typename Work>
-  void ForEach(size_t count, Work&& work) {
-    ParallelFor(count, jobs_, [&](size_t i) {
-      std::unique_ptr<RangeAnalyzer> analyzer = Take();
-      work(i, *analyzer);
-      std::lock_guard<std::mutex> lock(mutex_);
-      idle_.push_back(std::move(analyzer));
-    });
+  void ForEach(size_t count, Work&& work, const std::function<void(size_t)>& done = {}) {
+    ParallelFor(
+        count, jobs_,
+        [&](size_t i) {
+          std::unique_ptr<RangeAnalyzer> analyzer = Take();
+          work(i, *analyzer);
+          std::lock_guard<std::mutex> lock(mutex_);
+          idle_.push_back(std::move(analyzer));
+        },
+        done);
   }
 
  private:
@@ -512,6 +552,78 @@ SignalLevels MeasureLevels(const float* x, int64_t n, SignalLevels levels = {}, 
 double GlobalPeak(double mean, float lo, float hi) {
   return std::max(static_cast<double>(hi) - mean, mean - static_cast<double>(lo));
 }
+
+// MeasureLevels of a decoded signal that arrives in blocks of any size, with the same numbers
+// as one call over all of it: ChainedSum's four running sums carry over from block to block
+// (a quad that a block leaves incomplete waits for the next), and the last samples that make
+// no quad go to the first sum at the end, as ChainedSum's tail does.
+class LevelMeter {
+ public:
+  void Add(const float* x, int64_t n) {
+    if (n <= 0) return;
+    if (count_ == 0) lo_ = hi_ = x[0];
+    int64_t i = 0;
+    for (; i < n && pending_ > 0 && pending_ < 4; ++i) Take(x[i], quad_[pending_++]);
+    if (pending_ == 4) Flush();
+    if (pending_ == 0 && i + 4 <= n) {
+      // The four sums in the lanes of two vectors (each lane adds its terms in order), the
+      // extremes per lane and then across (the same extremes in any order: decoded samples
+      // are finite, and the sign of a zero extreme does not change the global peak); 16-byte
+      // vectors, which the baseline instruction set keeps in registers.
+      using V2D = double __attribute__((vector_size(16)));
+      using V2F = float __attribute__((vector_size(8)));
+      using V4F = float __attribute__((vector_size(16)));
+      V2D part01 = {part_[0], part_[1]}, part23 = {part_[2], part_[3]};
+      V4F lo = {lo_, lo_, lo_, lo_}, hi = {hi_, hi_, hi_, hi_};
+      for (; i + 4 <= n; i += 4) {
+        V4F v;
+        std::memcpy(&v, x + i, sizeof v);
+        const V2F v01 = __builtin_shufflevector(v, v, 0, 1);
+        const V2F v23 = __builtin_shufflevector(v, v, 2, 3);
+        part01 += __builtin_convertvector(v01, V2D);
+        part23 += __builtin_convertvector(v23, V2D);
+        lo = v < lo ? v : lo;
+        hi = hi < v ? v : hi;
+      }
+      const double part[4] = {part01[0], part01[1], part23[0], part23[1]};
+      for (int j = 0; j < 4; ++j) {
+        part_[j] = part[j];
+        lo_ = std::min(lo_, lo[j]);
+        hi_ = std::max(hi_, hi[j]);
+      }
+    }
+    for (; i < n; ++i) Take(x[i], quad_[pending_++]);
+    if (pending_ == 4) Flush();
+    count_ += n;
+  }
+
+  SignalLevels Levels() const {
+    double first = part_[0];
+    for (int j = 0; j < pending_; ++j) first += static_cast<double>(quad_[j]);
+    SignalLevels levels;
+    levels.sum += (first + part_[1]) + (part_[2] + part_[3]);
+    levels.lo = lo_;
+    levels.hi = hi_;
+    return levels;
+  }
+
+ private:
+  void Take(float v, float& slot) {
+    lo_ = std::min(lo_, v);
+    hi_ = std::max(hi_, v);
+    slot = v;
+  }
+  void Flush() {
+    for (int j = 0; j < 4; ++j) part_[j] += static_cast<double>(quad_[j]);
+    pending_ = 0;
+  }
+
+  double part_[4] = {0.0, 0.0, 0.0, 0.0};
+  float quad_[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  int pending_ = 0;  // Samples in quad_.
+  int64_t count_ = 0;
+  float lo_ = 0.0f, hi_ = 0.0f;
+};
 
 }  // namespace
 
@@ -564,6 +676,18 @@ std::vector<int> ChoosePath(const std::vector<FrameAnalysis>& analysis, const Pi
   return Backtrack(RunForward(BuildLattice(analysis, params)));
 }
 
+// Frames [k0, k1) of `grid` analysed into `frames` and the best path through them
+// (ChoosePath's), searched on the calling thread as the threads finish blocks of frames.
+std::vector<int> AnalyzeAndChoose(ParallelRangeAnalyzer& analyzers, const SampleSpan& x,
+                                  double global_peak, const FrameGrid& grid, int64_t k0, int64_t k1,
+                                  const PitchParams& params, std::vector<FrameAnalysis>& frames) {
+  ForwardSearch search(params, k1 - k0);
+  analyzers.Analyze(x, global_peak, grid, k0, k1, frames, [&](size_t from, size_t to) {
+    for (size_t k = from; k < to; ++k) search.Add(frames[k]);
+  });
+  return Backtrack(search.Finish());
+}
+
 // PitchParams::speaker_range (pitch/speaker_range.h).
 constexpr double kMinVoicedS = 0.25;      // Voiced time the first pass needs to narrow the range.
 constexpr double kFirstPassMostS = 60.0;  // Frames the first pass analyses at most...
@@ -584,10 +708,9 @@ std::vector<std::pair<int64_t, int64_t>> FirstPassPieces(const FrameGrid& grid) 
   return pieces;
 }
 
-// Appends the voiced F0 of the best path through `frames` to `f0`.
-void AppendVoicedF0(const std::vector<FrameAnalysis>& frames, const PitchParams& params,
+// Appends the voiced F0 of the path `chosen` through `frames` to `f0`.
+void AppendVoicedF0(const std::vector<FrameAnalysis>& frames, const std::vector<int>& chosen,
                     std::vector<float>& f0) {
-  const std::vector<int> chosen = ChoosePath(frames, params);
   for (size_t k = 0; k < frames.size(); ++k) {
     const float hz = frames[k].candidates[static_cast<size_t>(chosen[k])].frequency_hz;
     if (hz > 0.0f) f0.push_back(hz);
@@ -608,8 +731,8 @@ Result<std::vector<float>> FirstPassF0(const PitchParams& params, double fs, dou
     const auto [from, to] = analyzers.Needs(grid, k0, k1, total);
     Result<SampleSpan> x = hold(from, to);
     if (!x) return x.error();
-    analyzers.Analyze(*x, global_peak, grid, k0, k1, frames);
-    AppendVoicedF0(frames, params, f0);
+    AppendVoicedF0(frames,
+                   AnalyzeAndChoose(analyzers, *x, global_peak, grid, k0, k1, params, frames), f0);
   }
   return f0;
 }
@@ -629,7 +752,7 @@ std::vector<float> FirstPassF0(const PitchParams& params, double fs, double glob
     const auto [k0, k1] = pieces[i];
     std::vector<FrameAnalysis> frames(static_cast<size_t>(k1 - k0));
     analyzer.Analyze(all, global_peak, grid, k0, k1, frames.data());
-    AppendVoicedF0(frames, params, piece_f0[i]);
+    AppendVoicedF0(frames, ChoosePath(frames, params), piece_f0[i]);
   });
   std::vector<float> f0;
   for (const std::vector<float>& p : piece_f0) f0.insert(f0.end(), p.begin(), p.end());
@@ -704,16 +827,18 @@ struct WholeSignal {
   SampleSpan all;
 };
 
-Result<WholeSignal> Prepare(const audio::Signal& signal, const PitchParams& params) {
+// `levels`, when given, are MeasureLevels' of the whole signal, measured as it was decoded.
+Result<WholeSignal> Prepare(const audio::Signal& signal, const PitchParams& params,
+                            const SignalLevels* levels = nullptr) {
   HM_RETURN_IF_ERROR(params.Validate(signal.sample_rate));
   const auto n = static_cast<int64_t>(signal.samples.size());
   HM_RETURN_IF_ERROR(CheckFrameCount(signal.duration_s(), params));
   WholeSignal whole;
   whole.grid = MakeFrameGrid(signal.duration_s(), params.window_s(), params.time_step_s);
   if (whole.grid.count == 0) return TooShort(signal.duration_s(), params);
-  const SignalLevels levels = MeasureLevels(signal.samples.data(), n);
-  const double mean = levels.sum / static_cast<double>(std::max<int64_t>(n, 1));
-  whole.global_peak = GlobalPeak(mean, levels.lo, levels.hi);
+  const SignalLevels measured = levels ? *levels : MeasureLevels(signal.samples.data(), n);
+  const double mean = measured.sum / static_cast<double>(std::max<int64_t>(n, 1));
+  whole.global_peak = GlobalPeak(mean, measured.lo, measured.hi);
   whole.all = {signal.samples.data(), 0, n, n};
   return whole;
 }
@@ -732,9 +857,11 @@ Result<std::vector<FrameAnalysis>> AnalyzeFrames(const audio::Signal& signal,
   return frames;
 }
 
-Result<PitchTrack> TrackPitch(const audio::Signal& signal, const PitchParams& params,
-                              const TrackOptions& options) {
-  Result<WholeSignal> whole = Prepare(signal, params);
+namespace {
+
+Result<PitchTrack> TrackWhole(const audio::Signal& signal, const PitchParams& params,
+                              const TrackOptions& options, const SignalLevels* levels) {
+  Result<WholeSignal> whole = Prepare(signal, params, levels);
   if (!whole) return whole.error().InFile(signal.source.path);
   const double fs = signal.sample_rate;
   PitchTrack track;
@@ -751,12 +878,54 @@ Result<PitchTrack> TrackPitch(const audio::Signal& signal, const PitchParams& pa
   track.search_ceiling_hz = search.ceiling_hz;
   ParallelRangeAnalyzer analyzers(search, fs, options.jobs);
   std::vector<FrameAnalysis> analysis;
-  analyzers.Analyze(whole->all, whole->global_peak, track.grid, 0, track.grid.count, analysis);
-  const std::vector<int> chosen = ChoosePath(analysis, search);
+  const std::vector<int> chosen = AnalyzeAndChoose(
+      analyzers, whole->all, whole->global_peak, track.grid, 0, track.grid.count, search, analysis);
   headmotion::internal::ReserveLarge(track.frames, analysis.size());
   AppendChosen(analysis, chosen, 0, analysis.size(), track.frames);
   if (options.keep_candidates) track.analysis = std::move(analysis);
   return track;
+}
+
+// A file decoded whole (audio::DecodeMono's signal) with its levels measured block by block
+// as it is read, while each block is still in the cache, instead of in a pass of their own.
+struct MeasuredSignal {
+  audio::Signal signal;
+  SignalLevels levels;
+};
+
+Result<MeasuredSignal> DecodeMeasured(const std::string& path, const audio::DecodeOptions& decode) {
+  Result<audio::MonoStream> stream = audio::MonoStream::Open(path, decode);
+  if (!stream) return stream.error();
+  MeasuredSignal out;
+  audio::Signal& signal = out.signal;
+  signal.sample_rate = stream->sample_rate();
+  // As DecodeMono: the header's frame count is a hint, at most what the bytes could hold.
+  std::error_code ec;
+  uint64_t bytes = std::filesystem::file_size(path, ec);
+  if (ec) bytes = 0;
+  const audio::AudioInfo& info = stream->source();
+  auto hint = std::min<uint64_t>(static_cast<uint64_t>(info.frames), bytes * 16 + 1024);
+  hint = static_cast<uint64_t>(static_cast<double>(hint) * signal.sample_rate / info.sample_rate) +
+         1024;
+  headmotion::internal::ReserveLarge(signal.samples, static_cast<size_t>(hint));
+  LevelMeter meter;
+  while (true) {
+    const size_t before = signal.samples.size();
+    Result<bool> more = stream->Read(signal.samples);
+    if (!more) return more.error();
+    if (!*more) break;
+    meter.Add(signal.samples.data() + before, static_cast<int64_t>(signal.samples.size() - before));
+  }
+  signal.source = stream->source();
+  out.levels = meter.Levels();
+  return out;
+}
+
+}  // namespace
+
+Result<PitchTrack> TrackPitch(const audio::Signal& signal, const PitchParams& params,
+                              const TrackOptions& options) {
+  return TrackWhole(signal, params, options, nullptr);
 }
 
 struct PitchFileStream::State {
@@ -858,8 +1027,8 @@ Result<bool> PitchFileStream::Next(std::vector<PitchFrame>& out) {
   const auto [need_from, need_to] = s.analyzers.Needs(grid, a, b, s.window.total);
   Result<SampleSpan> x = s.window.Hold(need_from, need_to);
   if (!x) return x.error();
-  s.analyzers.Analyze(*x, s.global_peak, grid, a, b, s.analysis);
-  const std::vector<int> chosen = ChoosePath(s.analysis, s.search);
+  const std::vector<int> chosen =
+      AnalyzeAndChoose(s.analyzers, *x, s.global_peak, grid, a, b, s.search, s.analysis);
   AppendChosen(s.analysis, chosen, static_cast<size_t>(k0 - a), static_cast<size_t>(k1 - a), out);
   s.next = k1;
   return true;
@@ -870,11 +1039,11 @@ Result<PitchTrack> TrackPitchFile(const std::string& path, const PitchParams& pa
   Result<audio::AudioInfo> info = audio::Probe(path, options.decode);
   if (!info) return info.error();
   if (info->duration_s() <= options.whole_below_s) {
-    Result<audio::Signal> signal = audio::DecodeMono(path, options.decode);
-    if (!signal) return signal.error();
+    Result<MeasuredSignal> decoded = DecodeMeasured(path, options.decode);
+    if (!decoded) return decoded.error();
     TrackOptions track_options;
     track_options.jobs = options.jobs;
-    return TrackPitch(*signal, params, track_options);
+    return TrackWhole(decoded->signal, params, track_options, &decoded->levels);
   }
   Result<PitchFileStream> stream = PitchFileStream::Open(path, params, options);
   if (!stream) return stream.error();

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -278,6 +279,35 @@ TEST(PathFinderTest, TiesBreakTowardTheLowestIndex) {
   EXPECT_TRUE(Backtrack(RunForward(BuildLattice({}, p))).empty());
 }
 
+TEST(PathFinderTest, ForwardSearchFedFrameByFrameIsTheWholeLatticesPass) {
+  if (!std::filesystem::exists(testing::kLibriVoxClip)) GTEST_SKIP() << "no LibriVox clip";
+  Result<audio::Signal> signal = audio::DecodeMono(testing::kLibriVoxClip);
+  ASSERT_TRUE(signal.ok()) << signal.error().ToString();
+  PitchParams p;
+  Result<std::vector<FrameAnalysis>> frames = AnalyzeFrames(*signal, p, nullptr, 1);
+  ASSERT_TRUE(frames.ok());
+  ASSERT_GT(frames->size(), 500u);
+  const ForwardPass whole = RunForward(BuildLattice(*frames, p));
+  ForwardSearch search(p, static_cast<int64_t>(frames->size()));
+  for (const FrameAnalysis& f : *frames) search.Add(f);
+  EXPECT_EQ(search.added(), static_cast<int64_t>(frames->size()));
+  const ForwardPass fed = search.Finish();
+  EXPECT_EQ(fed.frames, whole.frames);
+  EXPECT_EQ(fed.width, whole.width);
+  EXPECT_EQ(fed.back, whole.back);
+  ASSERT_EQ(fed.last_score.size(), whole.last_score.size());
+  for (size_t j = 0; j < whole.last_score.size(); ++j) {
+    // Bit for bit, the unused nodes' -infinity included.
+    EXPECT_EQ(std::memcmp(&fed.last_score[j], &whole.last_score[j], sizeof(double)), 0) << j;
+  }
+  // One frame, and none.
+  ForwardSearch one(p, 1);
+  one.Add((*frames)[400]);
+  EXPECT_EQ(Backtrack(one.Finish()), Backtrack(RunForward(BuildLattice({(*frames)[400]}, p))));
+  ForwardSearch none(p, 0);
+  EXPECT_TRUE(Backtrack(none.Finish()).empty());
+}
+
 // --- Real utterances with laryngograph reference (FDA-UE): per-file accuracy floors. ---
 
 struct FdaUeScore {
@@ -483,6 +513,32 @@ TEST(TrackerRealDataTest, TracksAlikeOnAnyNumberOfThreads) {
 }
 
 // A streamed file's pieces (and its first pass's) are analysed by the threads too.
+// A file tracked whole measures its levels (the global peak) block by block as it is
+// decoded: the track is that of the decoded signal, whatever the blocks (odd sizes, and the
+// resampler's).
+TEST(TrackerRealDataTest, FileTrackedWholeIsItsDecodedSignalsTrack) {
+  if (!testing::HaveShared()) GTEST_SKIP() << "shared data not present";
+  std::vector<std::string> paths = {testing::SharedPath("corpus/beat2/2_scott_0_1_1.wav")};
+  if (std::filesystem::exists(testing::kLibriVoxClip)) paths.push_back(testing::kLibriVoxClip);
+  std::vector<audio::DecodeOptions> decodes(3);
+  decodes[1].block_frames = 1001;
+  decodes[2].target_rate_hz = 22050.0;
+  decodes[2].block_frames = 777;
+  for (const std::string& path : paths) {
+    for (size_t d = 0; d < decodes.size(); ++d) {
+      Result<audio::Signal> signal = audio::DecodeMono(path, decodes[d]);
+      ASSERT_TRUE(signal.ok()) << signal.error().ToString();
+      Result<PitchTrack> reference = TrackPitch(*signal, PitchParams{});
+      ASSERT_TRUE(reference.ok());
+      FileTrackOptions options;
+      options.decode = decodes[d];
+      Result<PitchTrack> file = TrackPitchFile(path, PitchParams{}, options);
+      ASSERT_TRUE(file.ok()) << file.error().ToString();
+      ExpectSameTrack(*reference, *file, path + ", decoding " + std::to_string(d));
+    }
+  }
+}
+
 TEST(TrackerRealDataTest, StreamedFileTracksAlikeOnAnyNumberOfThreads) {
   if (!testing::HaveShared()) GTEST_SKIP() << "shared data not present";
   const std::string path = testing::SharedPath("corpus/beat2/2_scott_0_1_1.wav");
