@@ -12,7 +12,7 @@ WERROR    := $(if $(filter true 1 yes,$(CI)),ON,OFF)
 DEMO_WAV  ?= /usr/share/pocketsphinx/test/data/librivox/sense_and_sensibility_01_austen_64kb-0870.wav
 DEMO_OUT  := build/demo
 
-.PHONY: all deps viewer-deps configure build demo python test test-release test-asan test-fuzz bench clean
+.PHONY: all deps viewer-deps facemesh-deps configure build demo python test test-release test-asan test-fuzz bench clean
 
 all: build
 
@@ -22,6 +22,10 @@ deps:
 # npm packages of the browser viewer (viewer/): three, and playwright-core for its test.
 viewer-deps:
 	@scripts/viewer-deps.sh
+
+# npm packages of the video importer (facemesh/): MediaPipe Face Mesh and playwright-core.
+facemesh-deps:
+	@scripts/facemesh-deps.sh
 
 configure: deps
 	cmake --preset release -DHEADMOTION_WERROR=$(WERROR)
@@ -57,7 +61,7 @@ python: configure
 	$(SUDO) cmake --install build/release --component python
 	cd / && /usr/bin/python3 -c "import headmotion; print('python3: headmotion', headmotion.__version__, 'from', headmotion.__file__)"
 
-test-release: build viewer-deps
+test-release: build viewer-deps facemesh-deps
 	ctest --preset release -j $(JOBS)
 
 test-asan: deps

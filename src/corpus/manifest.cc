@@ -384,6 +384,7 @@ Result<motion::HeadTrack> ImportTakeMotion(const Manifest& manifest, const Take&
     case MotionFormat::kHeadTrackCsv:
     case MotionFormat::kMotionJson:
     case MotionFormat::kGltf:
+    case MotionFormat::kVideo:
     case MotionFormat::kAuto:
       // take.options.format names the format; the dispatcher takes it from there.
       track = motion::ImportHeadTrack(p, take.options);

@@ -11,3 +11,7 @@ if(HEADMOTION_MOTION_SOURCES)
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/formats/gltf/tinygltf_impl.cc
                               PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
+# The video importer's face tracker (facemesh/track.mjs and its npm packages), run from the
+# source tree; HEADMOTION_FACEMESH_DIR in the environment overrides it.
+target_compile_definitions(headmotion_motion PRIVATE
+    HEADMOTION_FACEMESH_DIR="${PROJECT_SOURCE_DIR}/facemesh")

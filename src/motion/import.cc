@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "headmotion/core/text.h"
+#include "headmotion/motion/formats/video/video.h"
 #include "headmotion/motion/rotation.h"
 
 namespace headmotion::motion {
@@ -22,6 +23,7 @@ constexpr MotionFormat kConcreteFormats[] = {
     MotionFormat::kBvh,          MotionFormat::kC3d,        MotionFormat::kSmplxNpz,
     MotionFormat::k3dmmMat,      MotionFormat::kArkitCsv,   MotionFormat::kOpenFaceCsv,
     MotionFormat::kHeadTrackCsv, MotionFormat::kMotionJson, MotionFormat::kGltf,
+    MotionFormat::kVideo,
 };
 
 // A readable regular file, or a located reason why not.
@@ -145,6 +147,8 @@ const char* MotionFormatName(MotionFormat format) {
       return "motion-json";
     case MotionFormat::kGltf:
       return "gltf";
+    case MotionFormat::kVideo:
+      return "video";
   }
   return "unknown";
 }
@@ -202,6 +206,7 @@ Result<MotionFormat> DetectMotionFormat(const std::string& path) {
   if (extension == ".npz") return MotionFormat::kSmplxNpz;
   if (extension == ".mat") return MotionFormat::k3dmmMat;
   if (extension == ".gltf" || extension == ".glb") return MotionFormat::kGltf;
+  if (LooksLikeVideo(bytes, extension)) return MotionFormat::kVideo;
   if (extension == ".csv") {
     return MakeError(ErrorCode::kUnsupported, path, "line 1",
                      "CSV header has neither HeadYaw (ARKit), pose_Rx (OpenFace) nor "
@@ -210,7 +215,7 @@ Result<MotionFormat> DetectMotionFormat(const std::string& path) {
   return MakeError(ErrorCode::kUnsupported, path, "",
                    "cannot tell the motion format from the content or the extension; give it "
                    "with --format (bvh, c3d, smplx-npz, 3dmm-mat, arkit-csv, openface-csv, "
-                   "head-track-csv, motion-json, gltf)");
+                   "head-track-csv, motion-json, gltf, video)");
 }
 
 namespace {
@@ -242,6 +247,8 @@ Result<HeadTrack> Dispatch(MotionFormat format, const std::string& path,
       return ImportMotionJson(path, options);
     case MotionFormat::kGltf:
       return ImportGltf(path, options);
+    case MotionFormat::kVideo:
+      return ImportVideo(path, options);
     case MotionFormat::kAuto:
       break;
   }
@@ -285,6 +292,8 @@ Result<InspectReport> InspectMotionFile(const std::string& path, const ImportOpt
         return InspectMotionJson(path, options);
       case MotionFormat::kGltf:
         return InspectGltf(path, options);
+      case MotionFormat::kVideo:
+        return InspectVideo(path, options);
       case MotionFormat::kAuto:
         break;
     }

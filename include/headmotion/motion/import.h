@@ -30,10 +30,11 @@ enum class MotionFormat {
   kHeadTrackCsv,  // head_track_csv.h
   kMotionJson,    // motion_json.h
   kGltf,          // gltf.h: .gltf and .glb
+  kVideo,         // formats/video/video.h: any video ffmpeg reads (mp4, mov, mkv, webm, ...)
 };
 
 // "auto", "bvh", "c3d", "smplx-npz", "3dmm-mat", "arkit-csv", "openface-csv",
-// "head-track-csv", "motion-json", "gltf".
+// "head-track-csv", "motion-json", "gltf", "video".
 const char* MotionFormatName(MotionFormat format);
 Result<MotionFormat> ParseMotionFormat(const std::string& name);
 // Detects the format from content (magic bytes, header row) and falls back on the extension.
@@ -83,6 +84,9 @@ Result<HeadTrack> ImportOpenFaceCsv(const std::string& path, const ImportOptions
 Result<HeadTrack> ImportHeadTrackCsv(const std::string& path, const ImportOptions& options);
 Result<HeadTrack> ImportMotionJson(const std::string& path, const ImportOptions& options);
 Result<HeadTrack> ImportGltf(const std::string& path, const ImportOptions& options);
+// A video: head pose from face landmarks (formats/video/video.h); fps resamples, reference,
+// head and markers are refused.
+Result<HeadTrack> ImportVideo(const std::string& path, const ImportOptions& options);
 
 // What a user needs before importing: printed by `headmotion inspect`.
 struct InspectReport {
@@ -118,5 +122,6 @@ Result<InspectReport> InspectOpenFaceCsv(const std::string& path, const ImportOp
 Result<InspectReport> InspectHeadTrackCsv(const std::string& path, const ImportOptions& options);
 Result<InspectReport> InspectMotionJson(const std::string& path, const ImportOptions& options);
 Result<InspectReport> InspectGltf(const std::string& path, const ImportOptions& options);
+Result<InspectReport> InspectVideo(const std::string& path, const ImportOptions& options);
 
 }  // namespace headmotion::motion
