@@ -34,6 +34,7 @@ set(cli_test_deps_synth_cli_test headmotion::database)
 set(cli_test_deps_direction_cli_test headmotion::motion)
 set(cli_test_deps_play_cli_test headmotion::motion)
 set(cli_test_deps_live_cli_test headmotion::motion headmotion::audio)
+set(cli_test_deps_video_cli_test headmotion::motion)
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cc)
 foreach(test_source ${cli_tests})
   get_filename_component(test_name ${test_source} NAME_WE)
@@ -42,6 +43,10 @@ foreach(test_source ${cli_tests})
                   LABELS cli)
   add_dependencies(cli_${test_name} headmotion_cli)
 endforeach()
+# The video tests skip without the face tracker's npm packages (make facemesh-deps).
+target_compile_definitions(cli_video_cli_test PRIVATE
+    HEADMOTION_FACEMESH_DIR="${PROJECT_SOURCE_DIR}/facemesh")
+set_tests_properties(cli_video_cli_test PROPERTIES LABELS "cli;video")
 # Blender's own importers read the exported files: label blender too, so that the sanitizer
 # run can leave out this check of file compatibility (the exporters run under the sanitizers in
 # motion_test, export_test.cc), which spends its minute and a half in Blender, not in headmotion.

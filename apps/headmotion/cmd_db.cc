@@ -1,4 +1,5 @@
 // `headmotion db build MANIFEST [-o DB] [--no-mirror] [--exclude ID...] [--jobs N]`
+// `headmotion db build --videos DIR [-o DB] ...` (every video in DIR; unusable ones left out)
 // `headmotion db info [DB] [--json]`
 // Builds a motion database from a corpus manifest; describes one (the default without DB).
 #include <unistd.h>
@@ -25,6 +26,7 @@ struct DbArgs {
   CLI::App* build = nullptr;
   CLI::App* info = nullptr;
   std::string manifest;
+  std::string videos;
   std::string output = "motion.hmdb";
   std::vector<std::string> exclude;
   bool no_mirror = false;
@@ -36,10 +38,17 @@ struct DbArgs {
 
 int RunBuild(const DbArgs& args) {
   const auto start = std::chrono::steady_clock::now();
-  cli::SetSubject(args.manifest);
-  Result<corpus::Manifest> manifest = corpus::ReadManifest(args.manifest);
+  const bool from_videos = !args.videos.empty();
+  if (from_videos == !args.manifest.empty()) {
+    std::cerr << "headmotion: error: db build takes a MANIFEST or --videos DIR (one of them)\n";
+    return 2;
+  }
+  cli::SetSubject(from_videos ? args.videos : args.manifest);
+  Result<corpus::Manifest> manifest = from_videos ? corpus::ManifestFromVideoFolder(args.videos)
+                                                  : corpus::ReadManifest(args.manifest);
   if (!manifest) return cli::ReportError(manifest.error());
-  std::vector<FileUse> files = {{args.manifest, "the manifest", false}};
+  std::vector<FileUse> files;
+  if (!from_videos) files.push_back({args.manifest, "the manifest", false});
   for (const corpus::Take& t : manifest->takes) {
     files.push_back({t.audio_path, "the audio of take " + t.id, false});
     files.push_back({t.motion_path, "the motion of take " + t.id, false});
@@ -61,8 +70,16 @@ int RunBuild(const DbArgs& args) {
     };
   }
   options.output = args.output;
+  options.skip_unusable_takes = from_videos;
+  if (terminal && from_videos) {
+    std::fprintf(stderr, "%zu videos in %s: tracking faces...\n", manifest->takes.size(),
+                 args.videos.c_str());
+  }
   Result<database::BuildResult> built = database::BuildDatabase(*manifest, params, options);
   if (!built) return cli::ReportError(built.error());
+  for (const std::string& why : built->skipped) {
+    std::cerr << "headmotion: left out " << why << "\n";
+  }
   if (!args.quiet) {
     for (const std::string& note : built->notes) std::cerr << "headmotion: note: " << note << "\n";
   }
@@ -99,7 +116,11 @@ HM_REGISTER_COMMAND(db, [](CLI::App& app) -> headmotion::cli::CommandRunner {
   auto* db = app.add_subcommand("db", "Build or describe a motion database");
   db->require_subcommand(1);
   args->build = db->add_subcommand("build", "Build a motion database from a corpus manifest");
-  args->build->add_option("manifest", args->manifest, "Corpus manifest (JSON)")->required();
+  args->build->add_option("manifest", args->manifest, "Corpus manifest (JSON)");
+  args->build->add_option("--videos", args->videos,
+                          "Build from every video in this folder (one speaker; the sound from "
+                          "the video or a same-named audio file beside it); videos without a "
+                          "face or without sound are reported and left out");
   args->build->add_option("-o,--output", args->output, "Database file to write")
       ->capture_default_str();
   args->build->add_option("--exclude", args->exclude, "Leave out these take ids");

@@ -10,7 +10,7 @@ void AddMotionOptions(CLI::App* command, MotionArgs* args) {
   command
       ->add_option("--format", args->format,
                    "auto|bvh|c3d|smplx-npz|3dmm-mat|arkit-csv|openface-csv|head-track-csv|"
-                   "motion-json|gltf")
+                   "motion-json|gltf|video")
       ->capture_default_str();
   command->add_option("--reference", args->reference,
                       "Joint the head orientation is relative to, or 'world' (default: the "

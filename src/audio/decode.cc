@@ -2,15 +2,20 @@
 
 #include <sndfile.h>
 #include <soxr.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <memory>
 #include <optional>
 
 #include "core/large_buffer.h"
+#include "headmotion/core/child_process.h"
+#include "headmotion/core/file_safety.h"
 #include "headmotion/core/text.h"
 
 namespace headmotion::audio {
@@ -216,6 +221,43 @@ Status DescribeRawPcm(const std::string& path, uint64_t size, const RawPcm& raw,
   return Status::Ok();
 }
 
+// The first audio stream of a file libsndfile cannot read, decoded by the ffmpeg program (a
+// child process, never linked) into a temporary 32-bit float WAV (RF64 beyond 4 GiB) that is
+// opened and removed at once. kUnsupported when ffmpeg is missing or cannot read the file
+// either (the caller then reports libsndfile's reason); kNotFound for a file whose streams
+// ffmpeg reads but that holds no audio (a silent video).
+Result<SndfilePtr> OpenThroughFfmpeg(const std::string& path, SF_INFO& info) {
+  Result<std::string> ffmpeg = FindProgram("ffmpeg");
+  if (!ffmpeg) return MakeError(ErrorCode::kUnsupported, "no ffmpeg");
+  const char* tmpdir = std::getenv("TMPDIR");
+  std::string pattern =
+      std::string(tmpdir && *tmpdir ? tmpdir : "/tmp") + "/headmotion-audio-XXXXXX";
+  int fd = mkstemp(pattern.data());
+  if (fd < 0)
+    return AudioError(ErrorCode::kIo, path, std::string("temporary file: ") + std::strerror(errno));
+  close(fd);
+  RemoveOnInterrupt remove(pattern);
+  Result<CapturedRun> run =
+      RunCapture({*ffmpeg,
+                  {"-nostdin", "-v", "error", "-y", "-i", path, "-map", "0:a:0", "-vn", "-c:a",
+                   "pcm_f32le", "-rf64", "auto", "-f", "wav", pattern}},
+                 1 << 20);
+  SNDFILE* f = nullptr;
+  if (run && run->outcome.exit_code == 0) f = sf_open(pattern.c_str(), SFM_READ, &info);
+  std::remove(pattern.c_str());
+  remove.Release();
+  if (!run) return run.error().InFile(path);
+  if (run->outcome.exit_code != 0) {
+    const std::string why = run->outcome.LastErrorLine();
+    if (why.find("matches no streams") != std::string::npos) {
+      return MakeError(ErrorCode::kNotFound, "no audio stream");
+    }
+    return MakeError(ErrorCode::kUnsupported, "ffmpeg: " + why);
+  }
+  if (!f) return AudioError(ErrorCode::kFormat, path, "ffmpeg's decoded audio is unreadable");
+  return SndfilePtr(f);
+}
+
 Result<SndfilePtr> OpenFile(const std::string& path, SF_INFO& info,
                             const std::optional<RawPcm>& raw) {
   HM_RETURN_IF_ERROR(CheckPath(path));
@@ -228,6 +270,17 @@ Result<SndfilePtr> OpenFile(const std::string& path, SF_INFO& info,
   SNDFILE* f = sf_open(path.c_str(), SFM_READ, &info);
   if (!f) {
     std::string why = sf_strerror(nullptr);
+    if (!raw) {
+      // A video, or a codec libsndfile lacks (AAC, ...): ffmpeg extracts the first audio stream.
+      Result<SndfilePtr> extracted = OpenThroughFfmpeg(path, info);
+      if (extracted) return extracted;
+      if (extracted.error().code == ErrorCode::kNotFound) {
+        return AudioError(ErrorCode::kFormat, path,
+                          "not a readable audio file: ffmpeg reads it but finds no audio stream "
+                          "(a video without sound?)");
+      }
+      if (extracted.error().code != ErrorCode::kUnsupported) return extracted;
+    }
     return AudioError(ErrorCode::kFormat, path, "not a readable audio file (" + why + ")");
   }
   return SndfilePtr(f);

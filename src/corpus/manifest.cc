@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -12,6 +13,7 @@
 #include "core/json_text.h"
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
+#include "headmotion/motion/formats/video/video.h"
 
 namespace headmotion::corpus {
 namespace {
@@ -342,6 +344,66 @@ Result<Manifest> ReadManifest(const std::string& path) {
   Result<std::string> text = ReadFileBytes(path);
   if (!text) return text.error();
   return ParseManifest(*text, path);
+}
+
+Result<Manifest> ManifestFromVideoFolder(const std::string& folder) {
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) {
+    return MakeError(ErrorCode::kNotFound, folder, "", "not a folder");
+  }
+  std::vector<fs::path> files;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->is_regular_file(ec)) files.push_back(it->path());
+  }
+  if (ec) return MakeError(ErrorCode::kIo, folder, "", "cannot list: " + ec.message());
+  std::sort(files.begin(), files.end());
+  Manifest manifest;
+  manifest.path = (fs::path(folder) / "manifest.json").string();
+  manifest.folder = folder;
+  std::string speaker = fs::path(folder).lexically_normal().filename().string();
+  if (speaker.empty() || speaker == ".") {
+    speaker = fs::absolute(folder, ec).lexically_normal().parent_path().filename().string();
+  }
+  if (speaker.empty()) speaker = "video";
+  manifest.name = "videos in " + folder;
+  for (const fs::path& file : files) {
+    std::ifstream in(file, std::ios::binary);
+    std::string head(512, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<size_t>(std::max<std::streamsize>(0, in.gcount())));
+    const std::string extension = ToLower(file.extension().string());
+    static const char* kAudioExtensions[] = {".wav", ".flac", ".ogg", ".mp3", ".opus"};
+    bool audio_only = false;
+    for (const char* e : kAudioExtensions) audio_only = audio_only || extension == e;
+    if (audio_only || !motion::LooksLikeVideo(head, extension)) continue;
+    Take take;
+    take.index = manifest.takes.size();
+    take.id = file.stem().string();
+    if (manifest.Find(take.id) != nullptr) take.id = file.filename().string();  // a.mp4, a.mkv
+    take.speaker = speaker;
+    take.capture = "monocular video, MediaPipe Face Mesh landmarks";
+    take.motion = file.filename().string();
+    take.motion_path = file.string();
+    take.motion_format_name = motion::MotionFormatName(motion::MotionFormat::kVideo);
+    take.motion_format = motion::MotionFormat::kVideo;
+    take.options.format = take.motion_format;
+    take.audio = take.motion;
+    take.audio_path = take.motion_path;
+    for (const char* e : kAudioExtensions) {
+      fs::path beside = file;
+      beside.replace_extension(e);
+      if (fs::is_regular_file(beside, ec)) {
+        take.audio = beside.filename().string();
+        take.audio_path = beside.string();
+        break;
+      }
+    }
+    manifest.takes.push_back(std::move(take));
+  }
+  if (manifest.takes.empty()) {
+    return MakeError(ErrorCode::kNotFound, folder, "", "no video files in the folder");
+  }
+  return manifest;
 }
 
 Status CheckTakeFiles(const Manifest& manifest) {

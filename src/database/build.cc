@@ -139,6 +139,11 @@ Result<AnalyzedTake> AnalyzeRecording(const std::string& audio_path, const motio
 
 Result<AnalyzedTake> AnalyzeTake(const corpus::Manifest& manifest, const corpus::Take& take,
                                  const BuildParams& params) {
+  if (take.motion_format == motion::MotionFormat::kVideo) {
+    // The sound is checked before the (slow) face tracking: a silent video fails at once.
+    Result<audio::AudioInfo> sound = audio::Probe(take.audio_path);
+    if (!sound) return sound.error();
+  }
   Result<motion::HeadTrack> track = corpus::ImportTakeMotion(manifest, take);
   if (!track) return track.error();
   Result<AnalyzedTake> analyzed = AnalyzeRecording(take.audio_path, *track, InfoOf(take), params);
@@ -399,11 +404,20 @@ Result<BuildResult> BuildDatabase(const corpus::Manifest& manifest, const BuildP
         if (options.progress) options.progress({done, selected.size(), selected[i]->id});
       });
   std::vector<const AnalyzedTake*> takes;
+  std::vector<std::string> skipped;
   for (size_t i = 0; i < selected.size(); ++i) {
     const Result<AnalyzedTake>& a = *analyzed[i];
+    if (!a && options.skip_unusable_takes) {
+      skipped.push_back(selected[i]->id + ": " + a.error().ToString());
+      continue;
+    }
     if (!a) return a.error();
     takes.push_back(&*a);
     for (const std::string& note : a->notes) notes.push_back(selected[i]->id + ": " + note);
+  }
+  if (takes.empty()) {
+    return MakeError(ErrorCode::kData, manifest.path, "",
+                     "no usable takes (" + std::to_string(skipped.size()) + " left out)");
   }
   std::error_code ec;
   const std::filesystem::path where = std::filesystem::weakly_canonical(manifest.path, ec);
@@ -412,7 +426,7 @@ Result<BuildResult> BuildDatabase(const corpus::Manifest& manifest, const BuildP
                             ? AssembleDatabase(takes, params, source)
                             : AssembleDatabaseFile(takes, params, source, options.output);
   if (!db) return db.error();
-  return BuildResult{std::move(*db), std::move(notes)};
+  return BuildResult{std::move(*db), std::move(notes), std::move(skipped)};
 }
 
 }  // namespace headmotion::database

@@ -31,9 +31,9 @@ inline constexpr int kManifestVersion = 1;
 // One take. Required in the file: id, speaker, audio, motion, motion_format; the rest is
 // optional.
 struct Take {
-  size_t index = 0;                // Position in `takes`, for messages ("takes[3]").
-  std::string id;                  // Unique within the manifest.
-  std::string speaker;             // Takes of one speaker share it.
+  size_t index = 0;     // Position in `takes`, for messages ("takes[3]").
+  std::string id;       // Unique within the manifest.
+  std::string speaker;  // Takes of one speaker share it.
   // Style tags ("style": a string or an array of strings): a delivery, an emotion, a manner
   // (ZEGGS's style names, "calm", ...). Each is non-empty, unique within the take, of letters,
   // digits, '-', '_', '.' and ':' (no ',' or space: synth --style lists them with commas).
@@ -78,6 +78,14 @@ struct Manifest {
 // Parses and validates manifest text; `path` names it in errors and gives the base folder.
 Result<Manifest> ParseManifest(std::string_view json_text, const std::string& path);
 Result<Manifest> ReadManifest(const std::string& path);
+
+// A manifest for every video in a folder (`headmotion db build --videos DIR`): files whose
+// content or extension says video (motion::LooksLikeVideo), in name order, each a take with
+// id = the file's stem, speaker = the folder's name, motion = the video (format "video") and
+// audio = a file beside it with the same stem and an audio extension (.wav, .flac, .ogg, .mp3,
+// .opus) if there is one, else the video itself (its sound track, extracted by ffmpeg).
+// Fails when the folder cannot be read or holds no video.
+Result<Manifest> ManifestFromVideoFolder(const std::string& folder);
 
 // Fails on the first take whose audio or motion file does not exist.
 Status CheckTakeFiles(const Manifest& manifest);

@@ -78,11 +78,16 @@ struct BuildOptions {
   // When set, the database is written to this file (atomically) and opened from it, mapped
   // (AssembleDatabaseFile); otherwise it is built in memory.
   std::string output;
+  // Takes whose analysis fails (a video without a face or without sound, an unreadable file)
+  // are left out with a note, and the others built, instead of failing the build.
+  bool skip_unusable_takes = false;
 };
 
 struct BuildResult {
   Database database;
   std::vector<std::string> notes;  // Skipped duplicates and per-take notes, in take order.
+  // With skip_unusable_takes: "ID: why" for each take left out.
+  std::vector<std::string> skipped;
 };
 
 // Steps 1 and 2 for every primary take of a manifest (takes with duplicate_of are skipped
