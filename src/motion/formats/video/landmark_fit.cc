@@ -213,6 +213,29 @@ std::vector<int> TrackSubject(const std::vector<LandmarkFrame>& frames, double w
   return chosen;
 }
 
+// A zero-phase [1 2 1] / 4 filter over each frame whose two neighbours are valid: it removes
+// part of the frame-to-frame jitter of both the landmarks and the fit without delaying the
+// motion (a symmetric kernel has no lag); a straight-line motion passes unchanged.
+void SmoothWithoutLag(HeadTrack& track) {
+  const int64_t n = track.size();
+  if (n < 3) return;
+  const std::vector<Eigen::Quaterniond> rotations = track.rotations;
+  const std::vector<Eigen::Vector3d> translations = track.translations_m;
+  for (int64_t i = 1; i + 1 < n; ++i) {
+    if (!track.is_valid(i - 1) || !track.is_valid(i) || !track.is_valid(i + 1)) continue;
+    Eigen::Vector4d sum = 2.0 * rotations[i].coeffs();
+    for (int64_t j : {i - 1, i + 1}) {
+      // The same hemisphere as the centre frame: q and -q are one rotation.
+      const double sign = rotations[j].coeffs().dot(rotations[i].coeffs()) < 0 ? -1.0 : 1.0;
+      sum += sign * rotations[j].coeffs();
+    }
+    track.rotations[i].coeffs() = sum.normalized();
+    if (track.rotations[i].w() < 0) track.rotations[i].coeffs() *= -1.0;
+    track.translations_m[i] =
+        0.25 * (translations[i - 1] + 2.0 * translations[i] + translations[i + 1]);
+  }
+}
+
 }  // namespace
 
 const std::vector<int>& StableFaceLandmarks() {
@@ -424,6 +447,7 @@ Result<HeadTrack> FitLandmarkTrack(const std::vector<LandmarkFrame>& frames,
     track.residual_mm[k] = static_cast<float>((1.0 - u) * residual[i] + u * residual[i + 1]);
     track.valid[k] = 1;
   }
+  if (options.smooth) SmoothWithoutLag(track);
   if (report_out) *report_out = report;
   return track;
 }
