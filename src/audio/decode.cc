@@ -249,7 +249,7 @@ Result<SndfilePtr> OpenThroughFfmpeg(const std::string& path, SF_INFO& info) {
   if (!run) return run.error().InFile(path);
   if (run->outcome.exit_code != 0) {
     const std::string why = run->outcome.LastErrorLine();
-    if (why.find("matches no streams") != std::string::npos) {
+    if (run->outcome.error_output.find("matches no streams") != std::string::npos) {
       return MakeError(ErrorCode::kNotFound, "no audio stream");
     }
     return MakeError(ErrorCode::kUnsupported, "ffmpeg: " + why);

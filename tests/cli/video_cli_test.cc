@@ -216,7 +216,8 @@ TEST(VideoCliTest, MissingChromiumOrPackageIsOneLineNamingWhatToInstall) {
 
 TEST(VideoCliTest, DbBuildFromVideosLeavesOutTheSilentAndTheFaceless) {
   SKIP_WITHOUT_TRACKER();
-  const fs::path dir = TempDir() / "speaker";
+  const fs::path root = TempDir();
+  const fs::path dir = root / "speaker";
   fs::create_directories(dir);
   Clip(dir, "talk.mp4", true);
   Clip(dir, "silent.mp4", false);
@@ -225,7 +226,7 @@ TEST(VideoCliTest, DbBuildFromVideosLeavesOutTheSilentAndTheFaceless) {
       "sine=frequency=180:duration=1 -c:v libx264 -preset ultrafast -c:a aac '" +
       (dir / "pattern.mkv").string() + "'");
   testing::WriteFile(dir / "notes.txt", "not a video\n");
-  const fs::path db = TempDir() / "videos.hmdb";
+  const fs::path db = root / "videos.hmdb";
   CommandResult r = RunCli({"db", "build", "--videos", dir.string(), "-o", db.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("left out silent: "), std::string::npos) << r.err;
@@ -240,7 +241,7 @@ TEST(VideoCliTest, DbBuildFromVideosLeavesOutTheSilentAndTheFaceless) {
 
   // Nothing usable: an error, and no database.
   fs::remove(dir / "talk.mp4");
-  const fs::path none = TempDir() / "none.hmdb";
+  const fs::path none = root / "none.hmdb";
   r = RunCli({"db", "build", "--videos", dir.string(), "-o", none.string()});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("no usable takes"), std::string::npos) << r.err;
