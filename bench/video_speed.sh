@@ -6,9 +6,9 @@
 #
 #   steady x real time = (frames / 30) / (wall - start-up wall)
 #
-# CPU time is that of the import and every descendant it waited for (ffmpeg, node and the
-# browser processes node reaped), from /usr/bin/time: on a shared machine it says more than the
-# wall time does.
+# CPU time is that of the import and all its descendants (ffmpeg, node, every Chromium
+# process), summed from /proc every 0.2 s while it runs (bench/proc_cpu.py): on a shared machine
+# it says more than the wall time does.
 #
 #   bench/video_speed.sh [BUILD_DIR] [SHARED_DIR] [SECONDS]   (default 10 s of video)
 set -euo pipefail
@@ -25,9 +25,8 @@ trap 'rm -rf "$work"' EXIT
 
 frames=$((seconds * 30))
 run() {  # run NAME VIDEO -> "wall cpu"
-  /usr/bin/time -f "%e %U %S" -o "$work/$1.time" "$bin" import "$2" -o "$work/$1.csv" \
-    >/dev/null 2>"$work/$1.log" || { cat "$work/$1.log" >&2; exit 1; }
-  awk '{printf "%s %.2f\n", $1, $2 + $3}' "$work/$1.time"
+  /usr/bin/python3 "$root/bench/proc_cpu.py" "$bin" import "$2" -o "$work/$1.csv" \
+    2>"$work/$1.log" || { cat "$work/$1.log" >&2; exit 1; }
 }
 printf '| size | frames | wall s | start-up s | x real time | steady x real time | CPU ms / frame |\n'
 printf '|---|---|---|---|---|---|---|\n'
