@@ -115,13 +115,22 @@ def summary(report):
     s = report["summary"]
     return s["headmotion"] if isinstance(s, dict) and "headmotion" in s else s
 a, b = summary(reports["mat"]), summary(reports["video"])
-print("| metric | 3DMM database | video database |")
-print("|---|---|---|")
+print("| metric | 3DMM database | video database | difference / std |")
+print("|---|---|---|---|")
+def cell(entry):
+    if not isinstance(entry, dict) or entry.get("mean") is None:
+        return "n/a", None, None
+    m, sd = entry["mean"], entry.get("std")
+    return (f"{m:.3f}" if sd is None else f"{m:.3f} ± {sd:.3f}"), m, sd
 for metric in a:
-    va = a[metric].get("mean") if isinstance(a[metric], dict) else a[metric]
-    vb = b[metric].get("mean") if isinstance(b.get(metric), dict) else b.get(metric)
-    fmt = lambda v: "n/a" if v is None else f"{v:.3f}"
-    print(f"| {metric} | {fmt(va)} | {fmt(vb)} |")
+    ta, ma, sa = cell(a[metric])
+    tb, mb, sb = cell(b.get(metric))
+    ratio = "n/a"
+    if None not in (ma, mb) and sa and sb:
+        ratio = f"{(mb - ma) / ((sa * sa + sb * sb) / 2) ** 0.5:+.2f}"
+    print(f"| {metric} | {ta} | {tb} | {ratio} |")
+print("\nMean ± sample standard deviation over the seven held-out takes; the last column is the")
+print("difference (video - 3DMM) in units of the pooled standard deviation.")
 EOF
 tmp="$out.tmp.$$"
 cp "$work/video-results.md" "$tmp" && mv "$tmp" "$out"
