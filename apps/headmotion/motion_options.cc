@@ -4,8 +4,10 @@ namespace headmotion::cli {
 
 void AddMotionOptions(CLI::App* command, MotionArgs* args) {
   command
-      ->add_option("MOTION", args->input,
-                   "Motion file (BVH, C3D, SMPL-X .npz, 3DMM .mat, CSV, motion JSON, glTF/GLB)")
+      ->add_option(
+          "MOTION", args->input,
+          "Motion file (BVH, C3D, SMPL-X .npz, 3DMM .mat, CSV, motion JSON, glTF/GLB, or a "
+          "video)")
       ->required();
   command
       ->add_option("--format", args->format,
