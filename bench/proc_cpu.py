@@ -5,7 +5,8 @@ descendants are found by walking /proc every 0.2 s and each one's last seen time
 process's own time is counted (not its reaped children's, which are counted themselves), up to
 its last sample: a process that lives less than 0.2 s may be missed; the browser's processes
 live the whole run.
-The command's standard output is discarded, its standard error passed on."""
+The command's standard output is discarded, its standard error passed on. With
+PROC_CPU_BREAKDOWN=1 the CPU seconds per process name go to standard error."""
 import os
 import subprocess
 import sys
@@ -25,7 +26,8 @@ def table():
         except OSError:
             continue
         fields = text[text.rfind(")") + 2:].split()
-        out[int(name)] = (int(fields[1]), (int(fields[11]) + int(fields[12])) / TICK)
+        comm = text[text.find("(") + 1:text.rfind(")")]
+        out[int(name)] = (int(fields[1]), (int(fields[11]) + int(fields[12])) / TICK, comm)
     return out
 
 
@@ -39,16 +41,22 @@ def main():
         grew = True
         while grew:
             grew = False
-            for pid, (ppid, _) in procs.items():
+            for pid, (ppid, _, _) in procs.items():
                 if ppid in family and pid not in family:
                     family.add(pid)
                     grew = True
         for pid in family:
             if pid in procs:
-                seen[pid] = procs[pid][1]
+                seen[pid] = procs[pid][1:]
         time.sleep(0.2)
     wall = time.monotonic() - start
-    print(f"{wall:.2f} {sum(seen.values()):.2f}")
+    print(f"{wall:.2f} {sum(cpu for cpu, _ in seen.values()):.2f}")
+    if os.environ.get("PROC_CPU_BREAKDOWN"):
+        by_name = {}
+        for cpu, comm in seen.values():
+            by_name[comm] = by_name.get(comm, 0.0) + cpu
+        print(" ".join(f"{k}={v:.2f}" for k, v in sorted(by_name.items(), key=lambda x: -x[1])),
+              file=sys.stderr)
     sys.exit(child.returncode)
 
 

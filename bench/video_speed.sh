@@ -5,6 +5,8 @@
 # that Chromium's start-up is separated from the per-frame cost:
 #
 #   steady x real time = (frames / 30) / (wall - start-up wall)
+#   steady CPU per frame = (CPU - start-up CPU) / (frames - 1); frames / CPU s is its inverse:
+#   above 30 (60), the work of a frame fits in real time (twice) on one free core.
 #
 # CPU time is that of the import and all its descendants (ffmpeg, node, every Chromium
 # process), summed from /proc every 0.2 s while it runs (bench/proc_cpu.py): on a shared machine
@@ -28,8 +30,8 @@ run() {  # run NAME VIDEO -> "wall cpu"
   /usr/bin/python3 "$root/bench/proc_cpu.py" "$bin" import "$2" -o "$work/$1.csv" \
     2>"$work/$1.log" || { cat "$work/$1.log" >&2; exit 1; }
 }
-printf '| size | frames | wall s | start-up s | x real time | steady x real time | CPU ms / frame |\n'
-printf '|---|---|---|---|---|---|---|\n'
+printf '| size | frames | wall s | start-up wall s | x real time | steady x real time | CPU s | start-up CPU s | steady CPU ms / frame | frames / CPU s |\n'
+printf '|---|---|---|---|---|---|---|---|---|---|\n'
 for size in 256x256 640x480; do
   w="${size%x*}"; h="${size#*x}"
   filter="scale=-2:$h,pad=$w:$h:(ow-iw)/2:(oh-ih)/2"
@@ -38,11 +40,12 @@ for size in 256x256 640x480; do
   ffmpeg -nostdin -v error -y -stream_loop -1 -i "$source_clip" -t "$seconds" -r 30 \
     -vf "$filter" -c:v libx264 -preset veryfast -crf 18 -pix_fmt yuv420p "$work/$size.mp4"
   ffmpeg -nostdin -v error -y -i "$work/$size.mp4" -frames:v 1 -c:v libx264 "$work/$size-1.mp4"
-  read -r start_wall _ < <(run "$size-1" "$work/$size-1.mp4")
+  read -r start_wall start_cpu < <(run "$size-1" "$work/$size-1.mp4")
   read -r wall cpu < <(run "$size" "$work/$size.mp4")
-  awk -v s="$size" -v n="$frames" -v w="$wall" -v s0="$start_wall" -v c="$cpu" -v t="$seconds" \
-    'BEGIN { printf "| %s | %d | %.1f | %.1f | %.2f | %.2f | %.1f |\n", s, n, w, s0, t / w,
-             t / (w - s0), 1000 * c / n }'
+  awk -v s="$size" -v n="$frames" -v w="$wall" -v s0="$start_wall" -v c="$cpu" -v c0="$start_cpu" \
+    -v t="$seconds" 'BEGIN { per = (c - c0) / (n - 1);
+      printf "| %s | %d | %.1f | %.1f | %.2f | %.2f | %.1f | %.1f | %.1f | %.1f |\n", s, n, w, s0,
+             t / w, t / (w - s0), c, c0, 1000 * per, 1 / per }'
 done
 echo
 echo "load average at the end: $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores"

@@ -11,6 +11,8 @@
 // software renderer. The page fetches frames from, and posts landmarks to, a server on
 // 127.0.0.1 that lives as long as this process.
 //
+// HEADMOTION_FACEMESH_TIMING=1 prints where the page's time went (ms per frame) at the end.
+//
 // Exit codes: 0 done; 2 bad arguments; 3 a prerequisite missing (one line on standard error
 // naming what to install); 4 the browser or the face mesh failed.
 import fs from 'node:fs';
@@ -58,6 +60,9 @@ for (const [dir, name] of [[meshDir, '@mediapipe/face_mesh'],
 // Frames from standard input, handed out one at a time; reading pauses while a few wait.
 
 const frameBytes = width * height * 4;
+// Frames go to the page, and landmarks come back, in batches: a round trip between the page
+// and this process costs tens of milliseconds on a loaded machine, more than a frame's work.
+const kBatch = 8;
 const waiting = [];  // Complete frames not yet fetched by the page.
 let partial = [];
 let partialBytes = 0;
@@ -69,9 +74,10 @@ function deliver() {
   if (waiting.length > 0) {
     const res = pendingFetch;
     pendingFetch = null;
+    const batch = waiting.splice(0, kBatch);
     res.writeHead(200, { 'Content-Type': 'application/octet-stream' });
-    res.end(waiting.shift());
-    if (waiting.length < 4) process.stdin.resume();
+    res.end(Buffer.concat(batch));
+    if (waiting.length < 2 * kBatch) process.stdin.resume();
   } else if (inputEnded) {
     const res = pendingFetch;
     pendingFetch = null;
@@ -93,7 +99,7 @@ process.stdin.on('data', (chunk) => {
       partialBytes = 0;
     }
   }
-  if (waiting.length >= 8) process.stdin.pause();
+  if (waiting.length >= 4 * kBatch) process.stdin.pause();
   deliver();
 });
 process.stdin.on('end', () => {
@@ -126,6 +132,9 @@ const page = `<!doctype html><html><head><meta charset="utf-8">
   canvas.width = ${width}; canvas.height = ${height};
   const context = canvas.getContext('2d', { willReadFrequently: true });
   let latest = null;
+  const spent = { wait: 0, draw: 0, send: 0, post: 0, frames: 0 };
+  let clock = performance.now();
+  const lap = (key) => { const now = performance.now(); spent[key] += now - clock; clock = now; };
   const mesh = new FaceMesh({ locateFile: (file) => '/mesh/' + file });
   // minDetectionConfidence is left at its default: setting it aborts the first send() in this
   // release (a RET_CHECK in tensors_to_detections_calculator).
@@ -135,25 +144,40 @@ const page = `<!doctype html><html><head><meta charset="utf-8">
   try {
     await mesh.initialize();
     let next = fetch('/frame');
+    let posted = Promise.resolve();
+    const frameBytes = ${width} * ${height} * 4;
     for (;;) {
       const response = await next;
       if (response.status === 204) break;
-      const pixels = new Uint8ClampedArray(await response.arrayBuffer());
+      const bytes = await response.arrayBuffer();
       next = fetch('/frame');
-      context.putImageData(new ImageData(pixels, ${width}, ${height}), 0, 0);
-      latest = null;
-      await mesh.send({ image: canvas });
-      const faces = [];
-      for (const face of (latest && latest.multiFaceLandmarks) || []) {
-        const flat = new Array(face.length * 3);
-        for (let i = 0; i < face.length; ++i) {
-          flat[3 * i] = face[i].x; flat[3 * i + 1] = face[i].y; flat[3 * i + 2] = face[i].z;
+      lap('wait');
+      const results = [];
+      for (let offset = 0; offset + frameBytes <= bytes.byteLength; offset += frameBytes) {
+        const pixels = new Uint8ClampedArray(bytes, offset, frameBytes);
+        context.putImageData(new ImageData(pixels, ${width}, ${height}), 0, 0);
+        lap('draw');
+        latest = null;
+        await mesh.send({ image: canvas });
+        lap('send');
+        const faces = [];
+        for (const face of (latest && latest.multiFaceLandmarks) || []) {
+          const flat = new Array(face.length * 3);
+          for (let i = 0; i < face.length; ++i) {
+            flat[3 * i] = face[i].x; flat[3 * i + 1] = face[i].y; flat[3 * i + 2] = face[i].z;
+          }
+          faces.push(flat);
         }
-        faces.push(flat);
+        results.push({ faces });
+        spent.frames += 1;
       }
-      await fetch('/result', { method: 'POST', body: JSON.stringify({ faces }) });
+      // In order: each batch's landmarks are posted after the previous batch's arrived.
+      await posted;
+      posted = fetch('/result', { method: 'POST', body: JSON.stringify(results) });
+      lap('post');
     }
-    await fetch('/done', { method: 'POST', body: '{}' });
+    await posted;
+    await fetch('/done', { method: 'POST', body: JSON.stringify({ spent }) });
   } catch (e) {
     await fetch('/error', { method: 'POST', body: JSON.stringify({ message: String(e) }) });
   }
@@ -181,12 +205,20 @@ const server = http.createServer((req, res) => {
     const chunks = [];
     req.on('data', (c) => chunks.push(c));
     req.on('end', () => {
-      const body = JSON.parse(Buffer.concat(chunks).toString() || '{}');
+      const body = JSON.parse(Buffer.concat(chunks).toString() || '{}');  // From our own page.
       const reply = () => { res.writeHead(200); res.end(); };
       if (url === '/result') {
-        if (writeResult(body)) reply(); else process.stdout.once('drain', reply);
+        let flowing = true;
+        for (const result of body) flowing = writeResult(result);
+        if (flowing) reply(); else process.stdout.once('drain', reply);
       } else {
         reply();
+        if (url === '/done' && process.env.HEADMOTION_FACEMESH_TIMING && body.spent) {
+          // Where the page's time went, ms per frame (wall time in the page).
+          const { frames, ...stages } = body.spent;
+          const parts = Object.entries(stages).map(([k, v]) => `${k} ${(v / Math.max(1, frames)).toFixed(1)}`);
+          process.stderr.write(`facemesh: ${frames} frames, ms per frame: ${parts.join(', ')}\n`);
+        }
         finish(url === '/done' ? null : body.message || 'unknown error');
       }
     });
