@@ -276,14 +276,13 @@ TEST_F(CueSynthesis, StillRestsAndLookAtTurnsTheMeanOrientation) {
     EXPECT_LT(cued.translations_m[i].norm(), 1e-9) << t;
   }
   // From 6.5 s on the mean yaw and pitch are the target's, the motion riding on top.
-  double yaw = 0.0, pitch = 0.0, yaw0 = 0.0, spread = 0.0;
+  double yaw = 0.0, pitch = 0.0, spread = 0.0;
   int n = 0;
   for (size_t i = static_cast<size_t>(6.6 * fps); i < cued.rotations.size(); ++i, ++n) {
     const motion::YawPitchRoll a = motion::ToYawPitchRoll(cued.rotations[i]);
     const motion::YawPitchRoll b = motion::ToYawPitchRoll(plain.rotations[i]);
     yaw += a.yaw - b.yaw;
     pitch += a.pitch - b.pitch;
-    yaw0 += b.yaw;
     spread += std::abs(a.yaw - b.yaw - 25.0 * testing::kRadiansPerDegree);
   }
   ASSERT_GT(n, 100);
