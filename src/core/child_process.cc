@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -58,15 +59,35 @@ void EndAll(std::vector<Child>& children, int& output_fd) {
 Status Spawn(const ChildCommand& command, int input_fd, int output_fd, Child& child) {
   int error_pipe[2];
   if (pipe2(error_pipe, O_CLOEXEC) != 0) return MakeError(ErrorCode::kIo, ErrnoText("pipe"));
+  Result<StartedChild> started = StartChild(command, input_fd, output_fd, error_pipe[1]);
+  close(error_pipe[1]);
+  if (!started) {
+    close(error_pipe[0]);
+    return started.error();
+  }
+  child.pid = started->pid;
+  child.kill_on_interrupt = std::move(started->kill_on_interrupt);
+  child.error_fd = error_pipe[0];
+  fcntl(child.error_fd, F_SETFL, fcntl(child.error_fd, F_GETFL) | O_NONBLOCK);
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<StartedChild> StartChild(const ChildCommand& command, int input_fd, int output_fd,
+                                int error_fd) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  if (input_fd >= 0) {
-    posix_spawn_file_actions_adddup2(&actions, input_fd, STDIN_FILENO);
-  } else {
-    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  const std::array<std::pair<int, int>, 3> streams = {
+      {{input_fd, STDIN_FILENO}, {output_fd, STDOUT_FILENO}, {error_fd, STDERR_FILENO}}};
+  for (const auto& [fd, target] : streams) {
+    if (fd >= 0) {
+      posix_spawn_file_actions_adddup2(&actions, fd, target);
+    } else {
+      posix_spawn_file_actions_addopen(&actions, target, "/dev/null",
+                                       target == STDIN_FILENO ? O_RDONLY : O_WRONLY, 0);
+    }
   }
-  posix_spawn_file_actions_adddup2(&actions, output_fd, STDOUT_FILENO);
-  posix_spawn_file_actions_adddup2(&actions, error_pipe[1], STDERR_FILENO);
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
   sigset_t defaults, empty;
@@ -84,29 +105,25 @@ Status Spawn(const ChildCommand& command, int input_fd, int output_fd, Child& ch
   argv.push_back(const_cast<char*>(command.executable.c_str()));
   for (const std::string& a : command.args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  StartedChild child;
   pid_t pid = -1;
   int rc = 0;
   {
-    // A SIGINT / SIGTERM between the start and the registration waits for the registration.
+    // A SIGINT / SIGTERM between the start and the registration waits for the registration,
+    // so that the cleanup kills the child before removing its output.
     DeferInterrupts hold;
     rc = posix_spawn(&pid, command.executable.c_str(), &actions, &attr, argv.data(), environ);
     if (rc == 0) child.kill_on_interrupt = std::make_unique<KillOnInterrupt>(pid);
   }
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
-  close(error_pipe[1]);
   if (rc != 0) {
-    close(error_pipe[0]);
     return MakeError(ErrorCode::kIo, command.executable, "",
                      std::string("cannot start: ") + std::strerror(rc));
   }
   child.pid = pid;
-  child.error_fd = error_pipe[0];
-  fcntl(child.error_fd, F_SETFL, fcntl(child.error_fd, F_GETFL) | O_NONBLOCK);
-  return Status::Ok();
+  return child;
 }
-
-}  // namespace
 
 Result<std::string> FindProgram(const std::string& name) {
   if (name.empty()) return MakeError(ErrorCode::kInvalidArgument, "empty program name");

@@ -3,20 +3,18 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
-#include <optional>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 
+#include "headmotion/core/child_process.h"
 #include "headmotion/core/text.h"
-
-extern char** environ;
 
 namespace headmotion::render {
 namespace {
@@ -26,21 +24,6 @@ constexpr size_t kMaxErrorOutput = 64 * 1024;
 std::string Errno(const char* what) { return std::string(what) + ": " + std::strerror(errno); }
 
 }  // namespace
-
-Result<std::string> FindExecutable(const std::string& name) {
-  if (name.empty()) return MakeError(ErrorCode::kInvalidArgument, "empty program name");
-  if (name.find('/') != std::string::npos) {
-    if (access(name.c_str(), X_OK) == 0) return name;
-    return MakeError(ErrorCode::kNotFound, name, "", "program not found or not executable");
-  }
-  const char* path = std::getenv("PATH");
-  std::string dirs = path ? path : "/usr/local/bin:/usr/bin:/bin";
-  for (std::string_view dir : Split(dirs, ':')) {
-    std::string candidate = (dir.empty() ? std::string(".") : std::string(dir)) + "/" + name;
-    if (access(candidate.c_str(), X_OK) == 0) return candidate;
-  }
-  return MakeError(ErrorCode::kNotFound, "'" + name + "' not found on PATH");
-}
 
 Subprocess::~Subprocess() {
   if (pid_ > 0) Kill();
@@ -64,50 +47,20 @@ Status Subprocess::Start(const std::string& executable, const std::vector<std::s
     close(input[1]);
     return e;
   }
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, input[0], STDIN_FILENO);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_adddup2(&actions, error_pipe[1], STDERR_FILENO);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  // The child starts with default signal handling and an empty mask, whatever this process set.
-  sigset_t defaults, empty;
-  sigemptyset(&defaults);
-  sigaddset(&defaults, SIGPIPE);
-  sigaddset(&defaults, SIGINT);
-  sigaddset(&defaults, SIGTERM);
-  sigemptyset(&empty);
-  posix_spawnattr_setsigdefault(&attr, &defaults);
-  posix_spawnattr_setsigmask(&attr, &empty);
-  posix_spawnattr_setpgroup(&attr, 0);
-  posix_spawnattr_setflags(&attr,
-                           POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETPGROUP);
-
-  std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(executable.c_str()));
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  // A SIGINT / SIGTERM between the start of the child and its registration below waits for
-  // the registration, so that the cleanup kills the child before removing its output.
-  std::optional<DeferInterrupts> hold(std::in_place);
-  const int rc = posix_spawn(&pid, executable.c_str(), &actions, &attr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attr);
+  // The child only reads its standard input; its standard output goes to /dev/null. SIGINT /
+  // SIGTERM of this process end the child too (StartChild registers it): it runs in its own
+  // process group, out of reach of a terminal's Ctrl-C, and would otherwise finish writing
+  // its output.
+  Result<StartedChild> started = StartChild({executable, args}, input[0], -1, error_pipe[1]);
   close(input[0]);
   close(error_pipe[1]);
-  if (rc != 0) {
+  if (!started) {
     close(input[1]);
     close(error_pipe[0]);
-    return MakeError(ErrorCode::kIo, executable, "",
-                     std::string("cannot start: ") + std::strerror(rc));
+    return started.error();
   }
-  pid_ = pid;
-  // SIGINT / SIGTERM of this process end the child too: it runs in its own process group,
-  // out of reach of a terminal's Ctrl-C, and would otherwise finish writing its output.
-  kill_on_interrupt_ = std::make_unique<KillOnInterrupt>(pid);
-  hold.reset();
+  pid_ = started->pid;
+  kill_on_interrupt_ = std::move(started->kill_on_interrupt);
   input_fd_ = input[1];
   // Non-blocking, so that a child that stops reading is noticed by the timeout in Write.
   fcntl(input_fd_, F_SETFL, fcntl(input_fd_, F_GETFL) | O_NONBLOCK);

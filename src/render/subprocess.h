@@ -23,10 +23,6 @@
 
 namespace headmotion::render {
 
-// The executable `name` would run as: itself when it holds a '/', else the first match on
-// PATH. kNotFound when there is none.
-Result<std::string> FindExecutable(const std::string& name);
-
 class Subprocess {
  public:
   Subprocess() = default;

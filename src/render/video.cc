@@ -13,6 +13,7 @@
 
 #include "headmotion/audio/decode.h"
 #include "headmotion/core/atomic_file.h"
+#include "headmotion/core/child_process.h"
 #include "headmotion/core/text.h"
 #include "render/subprocess.h"
 
@@ -124,7 +125,7 @@ Result<VideoReport> WriteVideo(std::vector<motion::HeadTrack> tracks, const std:
     }
     report.has_audio = true;
   }
-  Result<std::string> ffmpeg = FindExecutable(options.ffmpeg);
+  Result<std::string> ffmpeg = FindProgram(options.ffmpeg);
   if (!ffmpeg) {
     Error e = ffmpeg.error();
     e.message += " (video encoding runs the ffmpeg program; install Debian's ffmpeg package)";

@@ -1,7 +1,7 @@
 // The child process behind the video writer (render/subprocess.h), driven through /bin/sh:
-// finding programs, feeding standard input, collecting standard error, exit codes and signals,
-// and every way a child can misbehave (exits early, stops reading, never exits, leaves a
-// grandchild) ending in an error with no process left behind.
+// finding programs (core FindProgram), feeding standard input, collecting standard error, exit
+// codes and signals, and every way a child can misbehave (exits early, stops reading, never exits,
+// leaves a grandchild) ending in an error with no process left behind.
 #include "render/subprocess.h"
 
 #include <gtest/gtest.h>
@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "headmotion/core/child_process.h"
 #include "support/test_support.h"
 
 namespace headmotion::render {
@@ -40,22 +41,22 @@ std::string FailedWriteMessage(Subprocess& child, const std::string& script, dou
   return written.error().message;
 }
 
-TEST(FindExecutable, SearchesPathForBareNames) {
-  Result<std::string> sh = FindExecutable("sh");
+TEST(FindProgram, SearchesPathForBareNames) {
+  Result<std::string> sh = FindProgram("sh");
   ASSERT_TRUE(sh.ok()) << sh.error().ToString();
   EXPECT_EQ(fs::path(*sh).filename(), "sh");
   EXPECT_EQ(access(sh->c_str(), X_OK), 0);
-  Result<std::string> none = FindExecutable("headmotion-no-such-program");
+  Result<std::string> none = FindProgram("headmotion-no-such-program");
   ASSERT_FALSE(none.ok());
   EXPECT_EQ(none.error().code, ErrorCode::kNotFound);
   EXPECT_NE(none.error().message.find("'headmotion-no-such-program' not found on PATH"),
             std::string::npos);
-  Result<std::string> empty = FindExecutable("");
+  Result<std::string> empty = FindProgram("");
   ASSERT_FALSE(empty.ok());
   EXPECT_EQ(empty.error().code, ErrorCode::kInvalidArgument);
 }
 
-TEST(FindExecutable, FollowsPathInOrder) {
+TEST(FindProgram, FollowsPathInOrder) {
   const fs::path dir = headmotion::testing::TempDir();
   for (const char* sub : {"first", "second"}) {
     fs::create_directories(dir / sub);
@@ -69,17 +70,17 @@ TEST(FindExecutable, FollowsPathInOrder) {
             (dir / "second").string())
                .c_str(),
            1);
-  Result<std::string> found = FindExecutable("tool");
+  Result<std::string> found = FindProgram("tool");
   ::setenv("PATH", saved.c_str(), 1);
   ASSERT_TRUE(found.ok()) << found.error().ToString();
   EXPECT_EQ(*found, (dir / "second" / "tool").string());
 }
 
-TEST(FindExecutable, APathIsTakenAsItIsWhenExecutable) {
-  EXPECT_EQ(*FindExecutable("/bin/sh"), "/bin/sh");
+TEST(FindProgram, APathIsTakenAsItIsWhenExecutable) {
+  EXPECT_EQ(*FindProgram("/bin/sh"), "/bin/sh");
   const fs::path plain = headmotion::testing::TempDir() / "plain";
   headmotion::testing::WriteFile(plain, "data");
-  Result<std::string> r = FindExecutable(plain.string());
+  Result<std::string> r = FindProgram(plain.string());
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, ErrorCode::kNotFound);
   EXPECT_EQ(r.error().file, plain.string());

@@ -15,11 +15,13 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "headmotion/core/file_safety.h"
 #include "headmotion/core/result.h"
 
 namespace headmotion {
@@ -32,6 +34,22 @@ struct ChildCommand {
   std::string executable;  // A path (FindProgram).
   std::vector<std::string> args;
 };
+
+// A started child: its process id and its registration with the interrupt cleanup.
+struct StartedChild {
+  int pid = -1;
+  std::unique_ptr<KillOnInterrupt> kill_on_interrupt;
+};
+
+// Starts `command` in a process group of its own (so that ending it ends what it started),
+// with the default handling of SIGPIPE, SIGINT and SIGTERM and an empty signal mask whatever
+// this process set, its standard input, output and error on the given descriptors (-1:
+// /dev/null), and registered with the interrupt cleanup (file_safety.h) before a SIGINT or
+// SIGTERM of this process can act. The descriptors stay open in this process. Fails (kIo,
+// naming the executable) when it cannot be started. RunPipeline and the video writer of
+// render start their children with it.
+Result<StartedChild> StartChild(const ChildCommand& command, int input_fd, int output_fd,
+                                int error_fd);
 
 struct ChildOutcome {
   int exit_code = 0;         // 128 + signal when a signal ended it.
