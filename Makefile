@@ -21,11 +21,11 @@ deps:
 
 # npm packages of the browser viewer (viewer/): three, and playwright-core for its test.
 viewer-deps:
-	@scripts/viewer-deps.sh
+	@scripts/npm-deps.sh viewer
 
 # npm packages of the video importer (facemesh/): MediaPipe Face Mesh and playwright-core.
 facemesh-deps:
-	@scripts/facemesh-deps.sh
+	@scripts/npm-deps.sh facemesh
 
 configure: deps
 	cmake --preset release -DHEADMOTION_WERROR=$(WERROR)
