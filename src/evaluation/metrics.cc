@@ -263,12 +263,17 @@ double LowFrequencyShare(const std::vector<std::vector<double>>& axes, double fp
     // Bins k = 1 .. below the cutoff and below Nyquist; each stands for itself and n - k.
     for (size_t k = 1; 2 * k < n; ++k) {
       if (static_cast<double>(k) * fps / static_cast<double>(n) >= cutoff_hz) break;
-      double re = 0.0, im = 0.0;
+      // The bin's phasor exp(-i w t) advanced by one rotation per sample, not a cosine and a
+      // sine per sample (the drift over a take's samples is far below the metric's digits).
       const double w = 2.0 * M_PI * static_cast<double>(k) / static_cast<double>(n);
+      const double step_re = std::cos(w), step_im = -std::sin(w);
+      double re = 0.0, im = 0.0, p_re = 1.0, p_im = 0.0;
       for (size_t i = 0; i < n; ++i) {
-        const double a = w * static_cast<double>(i);
-        re += (x[i] - mean) * std::cos(a);
-        im -= (x[i] - mean) * std::sin(a);
+        re += (x[i] - mean) * p_re;
+        im += (x[i] - mean) * p_im;
+        const double next_re = p_re * step_re - p_im * step_im;
+        p_im = p_re * step_im + p_im * step_re;
+        p_re = next_re;
       }
       low += 2.0 * (re * re + im * im) / static_cast<double>(n);
     }
