@@ -25,6 +25,37 @@ find_package(websocketpp REQUIRED)
 find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)
 # Microphone input of `headmotion live --mic` (portaudio19-dev, MIT): linked into the CLI only.
 pkg_check_modules(PORTAUDIO REQUIRED IMPORTED_TARGET portaudio-2.0)
+
+# matio, cairo and PortAudio are opened at run time, by the code that needs them, instead of
+# being linked (src/core/system_library.h says why): only their headers are used at build
+# time, and the shared object's SONAME, read from the library found here, is what the code
+# opens. headmotion_system_library(<target> <PREFIX>) gives a target the headers (the include
+# directories of pkg_check_modules' <PREFIX>) and, with SONAME, the definitions
+# HEADMOTION_<PREFIX>_SONAME and HEADMOTION_<PREFIX>_PACKAGE (the Debian package that has it).
+function(headmotion_find_system_library prefix name package)
+  find_library(HEADMOTION_${prefix}_LIBRARY ${name} HINTS ${${prefix}_LIBRARY_DIRS} REQUIRED)
+  execute_process(COMMAND ${CMAKE_OBJDUMP} -p ${HEADMOTION_${prefix}_LIBRARY}
+                  OUTPUT_VARIABLE dump RESULT_VARIABLE failed ERROR_QUIET)
+  string(REGEX MATCH "SONAME +([^ \n]+)" found "${dump}")
+  if(failed OR NOT CMAKE_MATCH_1)
+    message(FATAL_ERROR "headmotion: no SONAME in ${HEADMOTION_${prefix}_LIBRARY} (${CMAKE_OBJDUMP} -p)")
+  endif()
+  set(HEADMOTION_${prefix}_SONAME ${CMAKE_MATCH_1} CACHE INTERNAL "")
+  set(HEADMOTION_${prefix}_PACKAGE ${package} CACHE INTERNAL "")
+endfunction()
+headmotion_find_system_library(MATIO matio libmatio11)
+headmotion_find_system_library(CAIRO cairo libcairo2)
+headmotion_find_system_library(PORTAUDIO portaudio libportaudio2)
+function(headmotion_system_library target prefix)
+  cmake_parse_arguments(L "SONAME" "" "" ${ARGN})
+  target_include_directories(${target} SYSTEM PRIVATE ${${prefix}_INCLUDE_DIRS})
+  if(L_SONAME)
+    target_compile_definitions(${target} PRIVATE
+        HEADMOTION_${prefix}_SONAME="${HEADMOTION_${prefix}_SONAME}"
+        HEADMOTION_${prefix}_PACKAGE="${HEADMOTION_${prefix}_PACKAGE}")
+    target_link_libraries(${target} PRIVATE ${CMAKE_DL_LIBS})
+  endif()
+endfunction()
 if(HEADMOTION_TESTS)
   find_package(GTest REQUIRED)
 endif()

@@ -24,6 +24,8 @@ endforeach()
 
 # The overlay test draws into cairo surfaces itself.
 target_link_libraries(render_test PRIVATE PkgConfig::CAIRO)
+# The MATLAB importer's test writes its files with matio.
+target_link_libraries(motion_test PRIVATE PkgConfig::MATIO)
 
 # CLI tests run the built binary and check output files and exit codes: they need the core and
 # the test support, and the stage of the files they read back.

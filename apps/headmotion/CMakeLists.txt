@@ -5,8 +5,8 @@ set_target_properties(headmotion_cli PROPERTIES OUTPUT_NAME headmotion)
 target_compile_options(headmotion_cli PRIVATE ${HEADMOTION_WARNINGS})
 target_compile_definitions(headmotion_cli PRIVATE HEADMOTION_VERSION="${PROJECT_VERSION}")
 headmotion_unity(headmotion_cli)
-target_link_libraries(headmotion_cli PRIVATE headmotion::headmotion CLI11::CLI11 Threads::Threads
-                      PkgConfig::PORTAUDIO)
+target_link_libraries(headmotion_cli PRIVATE headmotion::headmotion CLI11::CLI11 Threads::Threads)
+headmotion_system_library(headmotion_cli PORTAUDIO SONAME)
 # Every command file includes CLI11 (header-only, about half of each file's compile time) and
 # most of them Eigen through the motion headers: parsed once for all of them.
 if(HEADMOTION_PCH)

@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "headmotion/audio/decode.h"
+#include "headmotion/core/system_library.h"
 #include "headmotion/core/text.h"
 #include "stop_request.h"
 
@@ -199,23 +200,61 @@ Error NoDevice(const std::string& why) {
   return MakeError(ErrorCode::kNotFound, "no audio input device (" + why + ")");
 }
 
+// PortAudio, opened when a microphone is first asked for (headmotion/core/system_library.h).
+#define HEADMOTION_PORTAUDIO_FUNCTIONS(X)                                                 \
+  X(Pa_AbortStream)                                                                       \
+  X(Pa_CloseStream)                                                                       \
+  X(Pa_GetDefaultInputDevice) X(Pa_GetDeviceCount) X(Pa_GetDeviceInfo) X(Pa_GetErrorText) \
+      X(Pa_GetHostApiInfo) X(Pa_Initialize) X(Pa_IsFormatSupported) X(Pa_OpenStream)      \
+          X(Pa_ReadStream) X(Pa_StartStream) X(Pa_Terminate)
+
+struct PortAudioLibrary {
+#define HEADMOTION_PORTAUDIO_SLOT(name) decltype(&::name) name = nullptr;
+  HEADMOTION_PORTAUDIO_FUNCTIONS(HEADMOTION_PORTAUDIO_SLOT)
+#undef HEADMOTION_PORTAUDIO_SLOT
+};
+
+Result<PortAudioLibrary> OpenPortAudio() {
+  Result<headmotion::internal::SystemLibrary> library = headmotion::internal::SystemLibrary::Open(
+      HEADMOTION_PORTAUDIO_SONAME, HEADMOTION_PORTAUDIO_PACKAGE);
+  if (!library) return library.error();
+  PortAudioLibrary functions;
+#define HEADMOTION_PORTAUDIO_BIND(name) \
+  if (Status bound = library->Bind(#name, functions.name); !bound) return bound.error();
+  HEADMOTION_PORTAUDIO_FUNCTIONS(HEADMOTION_PORTAUDIO_BIND)
+#undef HEADMOTION_PORTAUDIO_BIND
+  return functions;
+}
+
+// Opened once per process; later calls give the first call's outcome.
+const Result<PortAudioLibrary>& LoadPortAudio() {
+  static const Result<PortAudioLibrary> library = OpenPortAudio();
+  return library;
+}
+
+// The functions; only called once a PortAudioSession has started, which loaded them.
+const PortAudioLibrary& Pa() { return *LoadPortAudio(); }
+
 // One Pa_Initialize, matched by its Pa_Terminate.
 class PortAudioSession {
  public:
   static Result<std::unique_ptr<PortAudioSession>> Start() {
+    if (const Result<PortAudioLibrary>& library = LoadPortAudio(); !library) {
+      return NoDevice(library.error().message);
+    }
     PaError e;
     {
       QuietStderr quiet;
-      e = Pa_Initialize();
+      e = Pa().Pa_Initialize();
     }
     if (e != paNoError) {
-      return NoDevice(std::string("PortAudio cannot start: ") + Pa_GetErrorText(e));
+      return NoDevice(std::string("PortAudio cannot start: ") + Pa().Pa_GetErrorText(e));
     }
     return std::unique_ptr<PortAudioSession>(new PortAudioSession);
   }
   ~PortAudioSession() {
     QuietStderr quiet;
-    Pa_Terminate();
+    Pa().Pa_Terminate();
   }
   PortAudioSession(const PortAudioSession&) = delete;
   PortAudioSession& operator=(const PortAudioSession&) = delete;
@@ -225,16 +264,16 @@ class PortAudioSession {
 };
 
 Result<std::vector<InputDevice>> InputDevices() {
-  const PaDeviceIndex count = Pa_GetDeviceCount();
+  const PaDeviceIndex count = Pa().Pa_GetDeviceCount();
   if (count < 0) {
-    return NoDevice(std::string("PortAudio cannot list devices: ") + Pa_GetErrorText(count));
+    return NoDevice(std::string("PortAudio cannot list devices: ") + Pa().Pa_GetErrorText(count));
   }
-  const PaDeviceIndex default_input = Pa_GetDefaultInputDevice();
+  const PaDeviceIndex default_input = Pa().Pa_GetDefaultInputDevice();
   std::vector<InputDevice> devices;
   for (PaDeviceIndex i = 0; i < count; ++i) {
-    const PaDeviceInfo* info = Pa_GetDeviceInfo(i);
+    const PaDeviceInfo* info = Pa().Pa_GetDeviceInfo(i);
     if (info == nullptr || info->maxInputChannels < 1) continue;
-    const PaHostApiInfo* api = Pa_GetHostApiInfo(info->hostApi);
+    const PaHostApiInfo* api = Pa().Pa_GetHostApiInfo(info->hostApi);
     devices.push_back({.index = i,
                        .name = info->name ? info->name : "",
                        .host_api = api && api->name ? api->name : "",
@@ -306,8 +345,8 @@ class MicInput final : public LiveInput {
         block_(BlockSamples(sample_rate)) {}
   ~MicInput() override {
     QuietStderr quiet;
-    if (started_) Pa_AbortStream(stream_);
-    Pa_CloseStream(stream_);
+    if (started_) Pa().Pa_AbortStream(stream_);
+    Pa().Pa_CloseStream(stream_);
   }
 
   double sample_rate() const override { return sample_rate_; }
@@ -322,20 +361,20 @@ class MicInput final : public LiveInput {
     if (StopRequested()) return false;
     if (!started_) {
       // Started at the first read, so that nothing overflows while the command sets up.
-      if (PaError e = Pa_StartStream(stream_); e != paNoError) {
+      if (PaError e = Pa().Pa_StartStream(stream_); e != paNoError) {
         return MakeError(ErrorCode::kIo, name_, "",
-                         std::string("cannot start recording: ") + Pa_GetErrorText(e));
+                         std::string("cannot start recording: ") + Pa().Pa_GetErrorText(e));
       }
       started_ = true;
     }
     block.resize(block_);
-    const PaError e = Pa_ReadStream(stream_, block.data(), static_cast<unsigned long>(block_));
+    const PaError e = Pa().Pa_ReadStream(stream_, block.data(), static_cast<unsigned long>(block_));
     if (e == paInputOverflowed) {
       ++overflows_;
     } else if (e != paNoError) {
       if (StopRequested()) return false;  // The wait was interrupted by the stop signal.
       return MakeError(ErrorCode::kIo, name_, "",
-                       std::string("recording failed: ") + Pa_GetErrorText(e));
+                       std::string("recording failed: ") + Pa().Pa_GetErrorText(e));
     }
     return true;
   }
@@ -380,7 +419,7 @@ Result<std::unique_ptr<LiveInput>> OpenMicrophone(const std::string& device, dou
   const std::string name =
       "microphone " + std::to_string(chosen->index) + " '" + chosen->name + "'";
   const double rate = sample_rate > 0.0 ? sample_rate : chosen->default_rate_hz;
-  const PaDeviceInfo* info = Pa_GetDeviceInfo(chosen->index);
+  const PaDeviceInfo* info = Pa().Pa_GetDeviceInfo(chosen->index);
   PaStreamParameters input{};
   input.device = chosen->index;
   input.channelCount = 1;
@@ -390,17 +429,17 @@ Result<std::unique_ptr<LiveInput>> OpenMicrophone(const std::string& device, dou
   PaError e;
   {
     QuietStderr quiet;
-    e = Pa_IsFormatSupported(&input, nullptr, rate);
+    e = Pa().Pa_IsFormatSupported(&input, nullptr, rate);
     if (e == paFormatIsSupported) {
-      e = Pa_OpenStream(&stream, &input, nullptr, rate,
-                        static_cast<unsigned long>(BlockSamples(rate)), paClipOff, nullptr,
-                        nullptr);
+      e = Pa().Pa_OpenStream(&stream, &input, nullptr, rate,
+                             static_cast<unsigned long>(BlockSamples(rate)), paClipOff, nullptr,
+                             nullptr);
     }
   }
   if (e != paNoError) {
     return MakeError(
         ErrorCode::kUnsupported, name, "",
-        "cannot record mono at " + FormatDouble(rate, 6) + " Hz: " + Pa_GetErrorText(e));
+        "cannot record mono at " + FormatDouble(rate, 6) + " Hz: " + Pa().Pa_GetErrorText(e));
   }
   return std::unique_ptr<LiveInput>(new MicInput(std::move(*session), stream, name, rate));
 }

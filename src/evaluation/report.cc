@@ -1,6 +1,4 @@
 // report.json, report.md and the figures of an evaluation.
-#include <cairo.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -12,6 +10,7 @@
 #include "headmotion/core/text.h"
 #include "headmotion/evaluation/evaluate.h"
 #include "headmotion/motion/rotation.h"
+#include "render/cairo_library.h"
 #include "render/plot_kit.h"
 
 namespace headmotion::evaluation {
@@ -107,13 +106,13 @@ void Polyline(cairo_t* cr, const render::PlotArea& area, const std::vector<doubl
     }
     const double v = std::clamp(y[i], area.v0, area.v1);
     if (pen) {
-      cairo_line_to(cr, area.X(x[i]), area.Y(v));
+      render::Cairo().cairo_line_to(cr, area.X(x[i]), area.Y(v));
     } else {
-      cairo_move_to(cr, area.X(x[i]), area.Y(v));
+      render::Cairo().cairo_move_to(cr, area.X(x[i]), area.Y(v));
       pen = true;
     }
   }
-  cairo_stroke(cr);
+  render::Cairo().cairo_stroke(cr);
 }
 
 void Legend(cairo_t* cr, double right, double y) {
@@ -129,8 +128,8 @@ Result<std::string> AngleFigure(const TakeEvaluation& take, render::ImageFormat 
   const int width = std::clamp(static_cast<int>(take.duration_s * 40.0) + 160, 900, 3200);
   const int height = 3 * 240 + 80;
   return render::RenderFigure(format, width, height, [&](cairo_t* cr) {
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
+    render::Cairo().cairo_set_source_rgb(cr, 1, 1, 1);
+    render::Cairo().cairo_paint(cr);
     for (int axis = 0; axis < 3; ++axis) {
       double limit = 1.0;
       for (const AngleSeries& c : take.curves) {
@@ -150,8 +149,8 @@ Result<std::string> AngleFigure(const TakeEvaluation& take, render::ImageFormat 
           t[i] = static_cast<double>(i) / c.fps;
           y[i] = c.ypr[i](axis) * motion::kDegreesPerRadian;
         }
-        cairo_set_source_rgb(cr, d.color.r, d.color.g, d.color.b);
-        cairo_set_line_width(cr, d.system == 0 ? 2.0 : 1.2);
+        render::Cairo().cairo_set_source_rgb(cr, d.color.r, d.color.g, d.color.b);
+        render::Cairo().cairo_set_line_width(cr, d.system == 0 ? 2.0 : 1.2);
         Polyline(cr, area, t, y, &c.valid);
       }
     }
@@ -165,8 +164,8 @@ Result<std::string> KinematicsFigure(const TakeEvaluation& take, render::ImageFo
   const int height = 440;
   const int bins = 41;
   return render::RenderFigure(format, width, height, [&](cairo_t* cr) {
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
+    render::Cairo().cairo_set_source_rgb(cr, 1, 1, 1);
+    render::Cairo().cairo_paint(cr);
     const double panel = (width - 120.0) / 3.0;
     for (int axis = 0; axis < 3; ++axis) {
       std::vector<std::vector<double>> velocity(take.curves.size());
@@ -204,8 +203,8 @@ Result<std::string> KinematicsFigure(const TakeEvaluation& take, render::ImageFo
         std::vector<double> x(bins);
         for (int b = 0; b < bins; ++b)
           x[static_cast<size_t>(b)] = -limit + (b + 0.5) * 2.0 * limit / bins;
-        cairo_set_source_rgb(cr, d.color.r, d.color.g, d.color.b);
-        cairo_set_line_width(cr, d.system == 0 ? 2.0 : 1.2);
+        render::Cairo().cairo_set_source_rgb(cr, d.color.r, d.color.g, d.color.b);
+        render::Cairo().cairo_set_line_width(cr, d.system == 0 ? 2.0 : 1.2);
         Polyline(cr, area, x, density[j], nullptr);
       }
     }

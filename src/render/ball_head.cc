@@ -431,29 +431,29 @@ void BallHeadRenderer::DrawBackground() {
     // 5 cm grid in the plane z = 0 through the rest skull centre, whose two lines are stronger.
     const double step_px = 0.05 / metres_per_px_;
     Mask grid = DrawMask(0, 0, width_, height_, [&](cairo_t* cr) {
-      cairo_set_line_width(cr, 1.0);
+      Cairo().cairo_set_line_width(cr, 1.0);
       for (int k = -400; k <= 400; ++k) {
         const double x = std::round(origin.x() + k * step_px) + 0.5;
         const double y = std::round(origin.y() + k * step_px) + 0.5;
         if (x > 0 && x < width_) {
-          cairo_move_to(cr, x, 0);
-          cairo_line_to(cr, x, height_);
+          Cairo().cairo_move_to(cr, x, 0);
+          Cairo().cairo_line_to(cr, x, height_);
         }
         if (y > 0 && y < height_) {
-          cairo_move_to(cr, 0, y);
-          cairo_line_to(cr, width_, y);
+          Cairo().cairo_move_to(cr, 0, y);
+          Cairo().cairo_line_to(cr, width_, y);
         }
       }
-      cairo_stroke(cr);
+      Cairo().cairo_stroke(cr);
     });
     Blend(grid, kReferenceInk, 0.10, &background_);
     Mask axes = DrawMask(0, 0, width_, height_, [&](cairo_t* cr) {
-      cairo_set_line_width(cr, 1.0);
-      cairo_move_to(cr, std::round(origin.x()) + 0.5, 0);
-      cairo_line_to(cr, std::round(origin.x()) + 0.5, height_);
-      cairo_move_to(cr, 0, std::round(origin.y()) + 0.5);
-      cairo_line_to(cr, width_, std::round(origin.y()) + 0.5);
-      cairo_stroke(cr);
+      Cairo().cairo_set_line_width(cr, 1.0);
+      Cairo().cairo_move_to(cr, std::round(origin.x()) + 0.5, 0);
+      Cairo().cairo_line_to(cr, std::round(origin.x()) + 0.5, height_);
+      Cairo().cairo_move_to(cr, 0, std::round(origin.y()) + 0.5);
+      Cairo().cairo_line_to(cr, width_, std::round(origin.y()) + 0.5);
+      Cairo().cairo_stroke(cr);
     });
     Blend(axes, kReferenceInk, 0.22, &background_);
   }
@@ -488,11 +488,11 @@ void BallHeadRenderer::DrawBackground() {
     const double ring_m = kSkullRadius / std::sqrt(1.0 - (kSkullRadius / d) * (kSkullRadius / d));
     const double ring_px = ring_m / metres_per_px_;
     Mask ring = DrawMask(0, 0, width_, height_, [&](cairo_t* cr) {
-      cairo_set_line_width(cr, 1.6);
+      Cairo().cairo_set_line_width(cr, 1.6);
       const double dash[] = {6.0, 4.0};
-      cairo_set_dash(cr, dash, 2, 0);
-      cairo_arc(cr, origin.x(), origin.y(), ring_px + 1.5, 0, 2 * M_PI);
-      cairo_stroke(cr);
+      Cairo().cairo_set_dash(cr, dash, 2, 0);
+      Cairo().cairo_arc(cr, origin.x(), origin.y(), ring_px + 1.5, 0, 2 * M_PI);
+      Cairo().cairo_stroke(cr);
     });
     Blend(ring, kReferenceInk, 0.55, &background_);
   }

@@ -36,6 +36,7 @@ std::string FormatAngles(const Eigen::Quaterniond& rotation) {
 
 Result<FrameRenderer> FrameRenderer::Create(int width, int height, std::vector<std::string> labels,
                                             const FrameLayoutOptions& options) {
+  if (Status cairo = LoadCairo(); !cairo) return cairo.error();
   const int n = static_cast<int>(labels.size());
   if (n < 1 || n > 16) {
     return MakeError(ErrorCode::kInvalidArgument,
@@ -106,7 +107,7 @@ void FrameRenderer::Render(std::span<const HeadPose> poses, double time_s, Image
       Mask box = DrawMask(
           static_cast<int>(x - 0.35 * text_px_), static_cast<int>(y - 2 * line - 1.1 * text_px_),
           static_cast<int>(box_w + 0.7 * text_px_), static_cast<int>(2 * line + 1.5 * text_px_),
-          [](cairo_t* cr) { cairo_paint(cr); });
+          [](cairo_t* cr) { Cairo().cairo_paint(cr); });
       Blend(box, kPaper, 0.7, image);
       style.color = kInk;
       for (int k = 0; k < 3; ++k) DrawText(image, x, y - (2 - k) * line, lines[k], style);

@@ -1,13 +1,12 @@
 #include "headmotion/render/motion_plot.h"
 
-#include <cairo.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
 
 #include "headmotion/core/atomic_file.h"
+#include "render/cairo_library.h"
 #include "render/plot_kit.h"
 
 namespace headmotion::render {
@@ -100,16 +99,16 @@ void Onsets(cairo_t* cr, const PlotArea& area, const prosody::Segmentation* seg)
   const prosody::CleanPitch& clean = seg->pitch();
   const double half_step = 0.5 * clean.grid().step_s;
   SetPlotColor(cr, kOnsetLine);
-  cairo_set_line_width(cr, 1.0);
+  Cairo().cairo_set_line_width(cr, 1.0);
   const double dash[] = {3.0, 3.0};
-  cairo_set_dash(cr, dash, 2, 0);
+  Cairo().cairo_set_dash(cr, dash, 2, 0);
   for (const prosody::Segment& g : seg->segments()) {
     const double x = std::round(area.X(clean.time_s(g.begin) - half_step)) + 0.5;
-    cairo_move_to(cr, x, area.y);
-    cairo_line_to(cr, x, area.y + area.height);
+    Cairo().cairo_move_to(cr, x, area.y);
+    Cairo().cairo_line_to(cr, x, area.y + area.height);
   }
-  cairo_stroke(cr);
-  cairo_set_dash(cr, nullptr, 0, 0);
+  Cairo().cairo_stroke(cr);
+  Cairo().cairo_set_dash(cr, nullptr, 0, 0);
 }
 
 void SeriesPanel(cairo_t* cr, const motion::HeadTrack& track, const Series& s, PlotArea area,
@@ -119,22 +118,22 @@ void SeriesPanel(cairo_t* cr, const motion::HeadTrack& track, const Series& s, P
   area.v0 = s.lo;
   area.v1 = s.hi;
   DrawPlotAxes(cr, area, title, value_label, time_label);
-  cairo_save(cr);
-  cairo_rectangle(cr, area.x, area.y, area.width, area.height);
-  cairo_clip(cr);
+  Cairo().cairo_save(cr);
+  Cairo().cairo_rectangle(cr, area.x, area.y, area.width, area.height);
+  Cairo().cairo_clip(cr);
   Onsets(cr, area, seg);
   if (area.v0 < 0.0 && area.v1 > 0.0) {
     SetPlotColor(cr, kZero);
-    cairo_set_line_width(cr, 1.0);
-    cairo_move_to(cr, area.x, std::round(area.Y(0.0)) + 0.5);
-    cairo_line_to(cr, area.x + area.width, std::round(area.Y(0.0)) + 0.5);
-    cairo_stroke(cr);
+    Cairo().cairo_set_line_width(cr, 1.0);
+    Cairo().cairo_move_to(cr, area.x, std::round(area.Y(0.0)) + 0.5);
+    Cairo().cairo_line_to(cr, area.x + area.width, std::round(area.Y(0.0)) + 0.5);
+    Cairo().cairo_stroke(cr);
   }
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  Cairo().cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  Cairo().cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
   for (int k = 0; k < 3; ++k) {
     SetPlotColor(cr, kSeries[k]);
-    cairo_set_line_width(cr, 1.8);
+    Cairo().cairo_set_line_width(cr, 1.8);
     const std::vector<double>& v = s.values[k];
     bool drawing = false;
     for (size_t i = 0; i < v.size(); ++i) {
@@ -145,34 +144,32 @@ void SeriesPanel(cairo_t* cr, const motion::HeadTrack& track, const Series& s, P
       const double x = area.X(track.time_s(static_cast<int64_t>(i)));
       const double y = area.Y(v[i]);
       if (drawing) {
-        cairo_line_to(cr, x, y);
+        Cairo().cairo_line_to(cr, x, y);
       } else {
-        cairo_move_to(cr, x, y);
+        Cairo().cairo_move_to(cr, x, y);
         // A lone sample between gaps still shows as a dot.
-        cairo_line_to(cr, x, y);
+        Cairo().cairo_line_to(cr, x, y);
       }
       drawing = true;
     }
-    cairo_stroke(cr);
+    Cairo().cairo_stroke(cr);
   }
-  cairo_restore(cr);
+  Cairo().cairo_restore(cr);
   double legend = area.x + area.width;
   if (seg != nullptr) {
-    DrawLegendItem(cr, &legend, area.y - 8, "segment onset", kOnsetLine,
-                            LegendSwatch::kDashedLine);
+    DrawLegendItem(cr, &legend, area.y - 8, "segment onset", kOnsetLine, LegendSwatch::kDashedLine);
   }
   for (int k = 2; k >= 0; --k) {
-    DrawLegendItem(cr, &legend, area.y - 8, names[k], kSeries[k],
-                            LegendSwatch::kLine);
+    DrawLegendItem(cr, &legend, area.y - 8, names[k], kSeries[k], LegendSwatch::kLine);
   }
 }
 
 }  // namespace
 
 Result<std::string> RenderMotionFigure(const motion::HeadTrack& track,
-                                       const prosody::Segmentation* seg,
-                                       ImageFormat format,
+                                       const prosody::Segmentation* seg, ImageFormat format,
                                        const MotionPlotOptions& options) {
+  if (Status cairo = LoadCairo(); !cairo) return cairo.error();
   HM_RETURN_IF_ERROR(motion::Validate(track));
   const bool translation = options.show_translation && track.has_translation();
   const int panels = 1 + (translation ? 1 : 0) + (seg != nullptr ? 1 : 0);
@@ -197,13 +194,12 @@ Result<std::string> RenderMotionFigure(const motion::HeadTrack& track,
     Limits(&moves, 2.0);
   }
   return RenderFigure(format, width, height, [&](cairo_t* cr) {
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
+    Cairo().cairo_set_source_rgb(cr, 1, 1, 1);
+    Cairo().cairo_paint(cr);
     const double ph = (height - top - bottom - gap * (panels - 1)) / panels;
     SetPlotColor(cr, kPlotInk);
     DrawPlotText(cr, width / 2.0, 26,
-                          options.title.empty() ? std::string("Head motion") : options.title, 0.5,
-                          16, true);
+                 options.title.empty() ? std::string("Head motion") : options.title, 0.5, 16, true);
     PlotArea area{left, top, width - left - right, ph, t0, t1, 0, 1};
     int drawn = 0;
     SeriesPanel(cr, track, angles, area, "Head rotation", "Angle (\u00b0)",

@@ -14,9 +14,9 @@ using SurfacePtr = std::unique_ptr<cairo_surface_t, void (*)(cairo_surface_t*)>;
 using ContextPtr = std::unique_ptr<cairo_t, void (*)(cairo_t*)>;
 
 void SelectFont(cairo_t* cr, const TextStyle& style) {
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
-                         style.bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, style.size_px);
+  Cairo().cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
+                                 style.bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  Cairo().cairo_set_font_size(cr, style.size_px);
 }
 
 }  // namespace
@@ -27,14 +27,16 @@ cairo_status_t AppendCairoBytes(void* closure, const unsigned char* data, unsign
 }
 
 Result<std::string> EncodePng(const Image& image) {
-  SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, image.width, image.height),
-                     cairo_surface_destroy);
-  if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) {
+  if (Status cairo = LoadCairo(); !cairo) return cairo.error();
+  SurfacePtr surface(
+      Cairo().cairo_image_surface_create(CAIRO_FORMAT_RGB24, image.width, image.height),
+      Cairo().cairo_surface_destroy);
+  if (Cairo().cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) {
     return MakeError(ErrorCode::kInternal, "png: cannot create a cairo surface");
   }
-  cairo_surface_flush(surface.get());
-  unsigned char* data = cairo_image_surface_get_data(surface.get());
-  const int stride = cairo_image_surface_get_stride(surface.get());
+  Cairo().cairo_surface_flush(surface.get());
+  unsigned char* data = Cairo().cairo_image_surface_get_data(surface.get());
+  const int stride = Cairo().cairo_image_surface_get_stride(surface.get());
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
       const uint8_t* p = image.pixel(x, y);
@@ -42,9 +44,9 @@ Result<std::string> EncodePng(const Image& image) {
       std::memcpy(data + static_cast<size_t>(y) * static_cast<size_t>(stride) + 4 * x, &v, 4);
     }
   }
-  cairo_surface_mark_dirty(surface.get());
+  Cairo().cairo_surface_mark_dirty(surface.get());
   std::string bytes;
-  if (cairo_surface_write_to_png_stream(surface.get(), AppendCairoBytes, &bytes) !=
+  if (Cairo().cairo_surface_write_to_png_stream(surface.get(), AppendCairoBytes, &bytes) !=
       CAIRO_STATUS_SUCCESS) {
     return MakeError(ErrorCode::kInternal, "png: cairo could not encode the image");
   }
@@ -64,17 +66,17 @@ Mask DrawMask(int x0, int y0, int width, int height, const std::function<void(ca
   mask.width = std::max(width, 0);
   mask.height = std::max(height, 0);
   if (mask.width == 0 || mask.height == 0) return mask;
-  SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_A8, mask.width, mask.height),
-                     cairo_surface_destroy);
-  if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) return mask;
+  SurfacePtr surface(Cairo().cairo_image_surface_create(CAIRO_FORMAT_A8, mask.width, mask.height),
+                     Cairo().cairo_surface_destroy);
+  if (Cairo().cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) return mask;
   {
-    ContextPtr cr(cairo_create(surface.get()), cairo_destroy);
-    cairo_set_source_rgba(cr.get(), 0, 0, 0, 1);
+    ContextPtr cr(Cairo().cairo_create(surface.get()), Cairo().cairo_destroy);
+    Cairo().cairo_set_source_rgba(cr.get(), 0, 0, 0, 1);
     draw(cr.get());
   }
-  cairo_surface_flush(surface.get());
-  const unsigned char* data = cairo_image_surface_get_data(surface.get());
-  const int stride = cairo_image_surface_get_stride(surface.get());
+  Cairo().cairo_surface_flush(surface.get());
+  const unsigned char* data = Cairo().cairo_image_surface_get_data(surface.get());
+  const int stride = Cairo().cairo_image_surface_get_stride(surface.get());
   for (int y = 0; y < mask.height; ++y) {
     for (int x = 0; x < mask.width; ++x) {
       uint8_t a = data[static_cast<size_t>(y) * static_cast<size_t>(stride) + x];
@@ -99,11 +101,12 @@ void Blend(const Mask& mask, const Rgb8& color, double opacity, Image* image) {
 }
 
 double TextWidth(const std::string& text, const TextStyle& style) {
-  SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_A8, 1, 1), cairo_surface_destroy);
-  ContextPtr cr(cairo_create(surface.get()), cairo_destroy);
+  SurfacePtr surface(Cairo().cairo_image_surface_create(CAIRO_FORMAT_A8, 1, 1),
+                     Cairo().cairo_surface_destroy);
+  ContextPtr cr(Cairo().cairo_create(surface.get()), Cairo().cairo_destroy);
   SelectFont(cr.get(), style);
   cairo_text_extents_t e;
-  cairo_text_extents(cr.get(), text.c_str(), &e);
+  Cairo().cairo_text_extents(cr.get(), text.c_str(), &e);
   return e.x_advance;
 }
 
@@ -122,19 +125,19 @@ TextOverlay MakeText(double x, double y, const std::string& text, const TextStyl
   if (style.box_opacity > 0.0) {
     overlay.box = DrawMask(mx, my, mw, mh, [&](cairo_t* cr) {
       const double r = pad, x1 = 0.5, y1 = 0.5, x2 = mw - 1.5, y2 = mh - 1.5;
-      cairo_new_sub_path(cr);
-      cairo_arc(cr, x2 - r, y1 + r, r, -M_PI / 2, 0);
-      cairo_arc(cr, x2 - r, y2 - r, r, 0, M_PI / 2);
-      cairo_arc(cr, x1 + r, y2 - r, r, M_PI / 2, M_PI);
-      cairo_arc(cr, x1 + r, y1 + r, r, M_PI, 1.5 * M_PI);
-      cairo_close_path(cr);
-      cairo_fill(cr);
+      Cairo().cairo_new_sub_path(cr);
+      Cairo().cairo_arc(cr, x2 - r, y1 + r, r, -M_PI / 2, 0);
+      Cairo().cairo_arc(cr, x2 - r, y2 - r, r, 0, M_PI / 2);
+      Cairo().cairo_arc(cr, x1 + r, y2 - r, r, M_PI / 2, M_PI);
+      Cairo().cairo_arc(cr, x1 + r, y1 + r, r, M_PI, 1.5 * M_PI);
+      Cairo().cairo_close_path(cr);
+      Cairo().cairo_fill(cr);
     });
   }
   overlay.glyphs = DrawMask(mx, my, mw, mh, [&](cairo_t* cr) {
     SelectFont(cr, style);
-    cairo_move_to(cr, left - mx, y - my);
-    cairo_show_text(cr, text.c_str());
+    Cairo().cairo_move_to(cr, left - mx, y - my);
+    Cairo().cairo_show_text(cr, text.c_str());
   });
   return overlay;
 }

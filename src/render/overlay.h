@@ -3,14 +3,13 @@
 // into an 8-bit alpha surface and composited here.
 #pragma once
 
-#include <cairo.h>
-
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "headmotion/render/ball_head.h"
+#include "render/cairo_library.h"
 
 namespace headmotion::render {
 

@@ -1,9 +1,3 @@
-#include "render/plot_kit.h"
-#include "headmotion/render/pitch_plot.h"
-
-#include <cairo-svg.h>
-#include <cairo.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,7 +9,10 @@
 
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
+#include "headmotion/render/pitch_plot.h"
+#include "render/cairo_library.h"
 #include "render/overlay.h"
+#include "render/plot_kit.h"
 
 namespace headmotion::render {
 namespace {
@@ -89,7 +86,7 @@ void Draw(cairo_t* cr, const pitch::PitchTrack& track, const Segmentation& seg, 
   auto [low_min, low_max] = AxisLimits(clean.range().floor_hz, clean.range().ceiling_hz, options);
 
   SetPlotColor(cr, {1, 1, 1});
-  cairo_paint(cr);
+  Cairo().cairo_paint(cr);
   const double left = 80, right = 24, top = 58, gap = 78, bottom = 58;
   const double ph = (height - top - gap - bottom) / 2.0;
   PlotArea raw{left, top, width - left - right, ph, t0, t1, raw_min, raw_max};
@@ -104,29 +101,29 @@ void Draw(cairo_t* cr, const pitch::PitchTrack& track, const Segmentation& seg, 
   DrawPlotAxes(cr, raw, "Raw pitch (tracker output)", "F0 (Hz)", false);
 
   // Raw panel: plausible range, then the frames.
-  cairo_save(cr);
-  cairo_rectangle(cr, raw.x, raw.y, raw.width, raw.height);
-  cairo_clip(cr);
+  Cairo().cairo_save(cr);
+  Cairo().cairo_rectangle(cr, raw.x, raw.y, raw.width, raw.height);
+  Cairo().cairo_clip(cr);
   SetPlotColor(cr, kRemoved);
-  cairo_set_line_width(cr, 1.0);
+  Cairo().cairo_set_line_width(cr, 1.0);
   const double dash[] = {6.0, 4.0};
-  cairo_set_dash(cr, dash, 2, 0);
+  Cairo().cairo_set_dash(cr, dash, 2, 0);
   for (double hz : {clean.range().floor_hz, clean.range().ceiling_hz}) {
-    cairo_move_to(cr, raw.x, raw.Y(hz));
-    cairo_line_to(cr, raw.x + raw.width, raw.Y(hz));
+    Cairo().cairo_move_to(cr, raw.x, raw.Y(hz));
+    Cairo().cairo_line_to(cr, raw.x + raw.width, raw.Y(hz));
   }
-  cairo_stroke(cr);
-  cairo_set_dash(cr, nullptr, 0, 0);
+  Cairo().cairo_stroke(cr);
+  Cairo().cairo_set_dash(cr, nullptr, 0, 0);
   for (int64_t i = 0; i < n; ++i) {
     double f = track.frames[static_cast<size_t>(i)].f0_hz;
     if (!(f > 0.0)) continue;
     bool removed = (clean.flags(i) & (prosody::kOutOfRange | prosody::kOctaveOutlier)) != 0;
     bool dropped = (clean.flags(i) & prosody::kDropped) != 0;
     SetPlotColor(cr, removed ? kRemoved : dropped ? kDroppedInk : kRaw);
-    cairo_arc(cr, raw.X(clean.time_s(i)), raw.Y(f), removed ? 2.4 : 1.8, 0, 2 * M_PI);
-    cairo_fill(cr);
+    Cairo().cairo_arc(cr, raw.X(clean.time_s(i)), raw.Y(f), removed ? 2.4 : 1.8, 0, 2 * M_PI);
+    Cairo().cairo_fill(cr);
   }
-  cairo_restore(cr);
+  Cairo().cairo_restore(cr);
   double legend = raw.x + raw.width;
   DrawLegendItem(cr, &legend, raw.y - 8, "plausible range", kRemoved, LegendSwatch::kDashedLine);
   DrawLegendItem(cr, &legend, raw.y - 8, "removed: blip", kDroppedInk, LegendSwatch::kDot);
@@ -136,7 +133,9 @@ void Draw(cairo_t* cr, const pitch::PitchTrack& track, const Segmentation& seg, 
 
 }  // namespace
 
-void SetPlotColor(cairo_t* cr, const PlotColor& c) { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
+void SetPlotColor(cairo_t* cr, const PlotColor& c) {
+  Cairo().cairo_set_source_rgb(cr, c.r, c.g, c.b);
+}
 
 Result<ImageFormat> ImageFormatFromPath(const std::string& path) {
   std::string lower = ToLower(path);
@@ -148,82 +147,83 @@ Result<ImageFormat> ImageFormatFromPath(const std::string& path) {
 
 void DrawPlotText(cairo_t* cr, double x, double y, const std::string& s, double align, double size,
                   bool bold) {
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
-                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
+  Cairo().cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
+                                 bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  Cairo().cairo_set_font_size(cr, size);
   cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  cairo_move_to(cr, x - align * e.x_advance, y);
-  cairo_show_text(cr, s.c_str());
+  Cairo().cairo_text_extents(cr, s.c_str(), &e);
+  Cairo().cairo_move_to(cr, x - align * e.x_advance, y);
+  Cairo().cairo_show_text(cr, s.c_str());
 }
 
 void DrawPlotAxes(cairo_t* cr, const PlotArea& p, const std::string& title,
                   const std::string& value_label, bool time_label) {
   double tstep = NiceStep(p.t1_s - p.t0_s, std::max(4.0, p.width / 90.0));
   double fstep = NiceStep(p.v1 - p.v0, std::max(3.0, p.height / 45.0));
-  cairo_set_line_width(cr, 1.0);
+  Cairo().cairo_set_line_width(cr, 1.0);
   SetPlotColor(cr, kGrid);
   for (double t = std::ceil(p.t0_s / tstep) * tstep; t <= p.t1_s + 1e-9; t += tstep) {
-    cairo_move_to(cr, p.X(t), p.y);
-    cairo_line_to(cr, p.X(t), p.y + p.height);
+    Cairo().cairo_move_to(cr, p.X(t), p.y);
+    Cairo().cairo_line_to(cr, p.X(t), p.y + p.height);
   }
   for (double f = std::ceil(p.v0 / fstep) * fstep; f <= p.v1 + 1e-9; f += fstep) {
-    cairo_move_to(cr, p.x, p.Y(f));
-    cairo_line_to(cr, p.x + p.width, p.Y(f));
+    Cairo().cairo_move_to(cr, p.x, p.Y(f));
+    Cairo().cairo_line_to(cr, p.x + p.width, p.Y(f));
   }
-  cairo_stroke(cr);
+  Cairo().cairo_stroke(cr);
   SetPlotColor(cr, kPlotInk);
-  cairo_rectangle(cr, p.x, p.y, p.width, p.height);
-  cairo_stroke(cr);
+  Cairo().cairo_rectangle(cr, p.x, p.y, p.width, p.height);
+  Cairo().cairo_stroke(cr);
   for (double t = std::ceil(p.t0_s / tstep) * tstep; t <= p.t1_s + 1e-9; t += tstep) {
-    cairo_move_to(cr, p.X(t), p.y + p.height);
-    cairo_line_to(cr, p.X(t), p.y + p.height + 5);
-    cairo_stroke(cr);
+    Cairo().cairo_move_to(cr, p.X(t), p.y + p.height);
+    Cairo().cairo_line_to(cr, p.X(t), p.y + p.height + 5);
+    Cairo().cairo_stroke(cr);
     DrawPlotText(cr, p.X(t), p.y + p.height + 19, Label(t, tstep), 0.5, 12);
   }
   for (double f = std::ceil(p.v0 / fstep) * fstep; f <= p.v1 + 1e-9; f += fstep) {
-    cairo_move_to(cr, p.x - 5, p.Y(f));
-    cairo_line_to(cr, p.x, p.Y(f));
-    cairo_stroke(cr);
+    Cairo().cairo_move_to(cr, p.x - 5, p.Y(f));
+    Cairo().cairo_line_to(cr, p.x, p.Y(f));
+    Cairo().cairo_stroke(cr);
     DrawPlotText(cr, p.x - 8, p.Y(f) + 4, Label(f, fstep), 1.0, 12);
   }
   DrawPlotText(cr, p.x, p.y - 8, title, 0.0, 14, true);
   if (time_label) DrawPlotText(cr, p.x + p.width / 2, p.y + p.height + 38, "Time (s)", 0.5, 13);
-  cairo_save(cr);
-  cairo_translate(cr, p.x - 50, p.y + p.height / 2);
-  cairo_rotate(cr, -M_PI / 2);
+  Cairo().cairo_save(cr);
+  Cairo().cairo_translate(cr, p.x - 50, p.y + p.height / 2);
+  Cairo().cairo_rotate(cr, -M_PI / 2);
   DrawPlotText(cr, 0, 0, value_label, 0.5, 13);
-  cairo_restore(cr);
+  Cairo().cairo_restore(cr);
 }
 
 void DrawLegendItem(cairo_t* cr, double* right, double y, const std::string& text,
                     const PlotColor& color, LegendSwatch swatch) {
-  cairo_set_font_size(cr, 12);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  Cairo().cairo_set_font_size(cr, 12);
+  Cairo().cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
+                                 CAIRO_FONT_WEIGHT_NORMAL);
   cairo_text_extents_t e;
-  cairo_text_extents(cr, text.c_str(), &e);
+  Cairo().cairo_text_extents(cr, text.c_str(), &e);
   double x = *right - e.x_advance;
   SetPlotColor(cr, kPlotInk);
-  cairo_move_to(cr, x, y);
-  cairo_show_text(cr, text.c_str());
+  Cairo().cairo_move_to(cr, x, y);
+  Cairo().cairo_show_text(cr, text.c_str());
   double sx = x - 22;
   SetPlotColor(cr, color);
   if (swatch == LegendSwatch::kDot) {
-    cairo_arc(cr, sx + 8, y - 4, 2.5, 0, 2 * M_PI);
-    cairo_fill(cr);
+    Cairo().cairo_arc(cr, sx + 8, y - 4, 2.5, 0, 2 * M_PI);
+    Cairo().cairo_fill(cr);
   } else if (swatch == LegendSwatch::kLine || swatch == LegendSwatch::kDashedLine) {
-    cairo_set_line_width(cr, 2.0);
+    Cairo().cairo_set_line_width(cr, 2.0);
     if (swatch == LegendSwatch::kDashedLine) {
       const double dash[] = {4.0, 3.0};
-      cairo_set_dash(cr, dash, 2, 0);
+      Cairo().cairo_set_dash(cr, dash, 2, 0);
     }
-    cairo_move_to(cr, sx, y - 4);
-    cairo_line_to(cr, sx + 16, y - 4);
-    cairo_stroke(cr);
-    cairo_set_dash(cr, nullptr, 0, 0);
+    Cairo().cairo_move_to(cr, sx, y - 4);
+    Cairo().cairo_line_to(cr, sx + 16, y - 4);
+    Cairo().cairo_stroke(cr);
+    Cairo().cairo_set_dash(cr, nullptr, 0, 0);
   } else {
-    cairo_rectangle(cr, sx, y - 10, 16, 10);
-    cairo_fill(cr);
+    Cairo().cairo_rectangle(cr, sx, y - 10, 16, 10);
+    Cairo().cairo_fill(cr);
   }
   *right = sx - 16;
 }
@@ -237,22 +237,22 @@ void DrawSegmentedPitchPanel(cairo_t* cr, const Segmentation& seg, PlotArea low,
     std::tie(low.v0, low.v1) = AxisLimits(clean.range().floor_hz, clean.range().ceiling_hz, {});
   }
   // Segment shading below the grid lines' ink.
-  cairo_save(cr);
-  cairo_rectangle(cr, low.x, low.y, low.width, low.height);
-  cairo_clip(cr);
+  Cairo().cairo_save(cr);
+  Cairo().cairo_rectangle(cr, low.x, low.y, low.width, low.height);
+  Cairo().cairo_clip(cr);
   for (size_t s = 0; s < seg.segments().size(); ++s) {
     const Segment& g = seg.segments()[s];
     double xb = low.X(clean.time_s(g.begin) - half_step);
     double xv = low.X(clean.time_s(g.voiced_end) - half_step);
     double xe = low.X(clean.time_s(g.end) - half_step);
     SetPlotColor(cr, kVoicedShade[s % 2]);
-    cairo_rectangle(cr, xb, low.y, xv - xb, low.height);
-    cairo_fill(cr);
+    Cairo().cairo_rectangle(cr, xb, low.y, xv - xb, low.height);
+    Cairo().cairo_fill(cr);
     SetPlotColor(cr, kTailShade);
-    cairo_rectangle(cr, xv, low.y, xe - xv, low.height);
-    cairo_fill(cr);
+    Cairo().cairo_rectangle(cr, xv, low.y, xe - xv, low.height);
+    Cairo().cairo_fill(cr);
   }
-  cairo_restore(cr);
+  Cairo().cairo_restore(cr);
 
   DrawPlotAxes(cr, low, title, "F0 (Hz)", time_label);
   char summary[96];
@@ -262,53 +262,54 @@ void DrawSegmentedPitchPanel(cairo_t* cr, const Segmentation& seg, PlotArea low,
   DrawPlotText(cr, low.x + low.width, low.y + low.height + 38, summary, 1.0, 12);
 
   // Onsets, phrase boundaries, the contour.
-  cairo_save(cr);
-  cairo_rectangle(cr, low.x, low.y, low.width, low.height);
-  cairo_clip(cr);
-  cairo_set_line_width(cr, 1.0);
+  Cairo().cairo_save(cr);
+  Cairo().cairo_rectangle(cr, low.x, low.y, low.width, low.height);
+  Cairo().cairo_clip(cr);
+  Cairo().cairo_set_line_width(cr, 1.0);
   SetPlotColor(cr, kOnset);
   for (const Segment& g : seg.segments()) {
     double x = std::round(low.X(clean.time_s(g.begin) - half_step)) + 0.5;
-    cairo_move_to(cr, x, low.y);
-    cairo_line_to(cr, x, low.y + low.height);
+    Cairo().cairo_move_to(cr, x, low.y);
+    Cairo().cairo_line_to(cr, x, low.y + low.height);
   }
-  cairo_stroke(cr);
+  Cairo().cairo_stroke(cr);
   for (int pass = 0; pass < 2; ++pass) {
     bool filled = pass == 1;
     SetPlotColor(cr, filled ? kFilled : kClean);
-    cairo_set_line_width(cr, filled ? 2.6 : 2.0);
-    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    Cairo().cairo_set_line_width(cr, filled ? 2.6 : 2.0);
+    Cairo().cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    Cairo().cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     // Each stroke joins consecutive voiced frames of one kind; a filled stretch includes its
     // two measured neighbours so that it visibly bridges the gap.
     for (int64_t i = 0; i + 1 < n; ++i) {
       if (!clean.voiced(i) || !clean.voiced(i + 1)) continue;
       bool is_filled = ((clean.flags(i) | clean.flags(i + 1)) & prosody::kInterpolated) != 0;
       if (is_filled != filled) continue;
-      cairo_move_to(cr, low.X(clean.time_s(i)), low.Y(clean.f0_hz(i)));
-      cairo_line_to(cr, low.X(clean.time_s(i + 1)), low.Y(clean.f0_hz(i + 1)));
+      Cairo().cairo_move_to(cr, low.X(clean.time_s(i)), low.Y(clean.f0_hz(i)));
+      Cairo().cairo_line_to(cr, low.X(clean.time_s(i + 1)), low.Y(clean.f0_hz(i + 1)));
     }
-    cairo_stroke(cr);
+    Cairo().cairo_stroke(cr);
   }
   // Single-frame pitch segments (possible with min_voiced_s of one frame) as dots.
   SetPlotColor(cr, kClean);
   for (const Segment& g : seg.segments()) {
     if (g.voiced_length() == 1) {
-      cairo_arc(cr, low.X(clean.time_s(g.begin)), low.Y(clean.f0_hz(g.begin)), 2.0, 0, 2 * M_PI);
-      cairo_fill(cr);
+      Cairo().cairo_arc(cr, low.X(clean.time_s(g.begin)), low.Y(clean.f0_hz(g.begin)), 2.0, 0,
+                        2 * M_PI);
+      Cairo().cairo_fill(cr);
     }
   }
   SetPlotColor(cr, kPhrase);
-  cairo_set_line_width(cr, 2.5);
+  Cairo().cairo_set_line_width(cr, 2.5);
   for (const Phrase& p : seg.phrases()) {
     for (int64_t frame : {p.begin, p.end}) {
       double x = low.X(clean.time_s(frame) - half_step);
-      cairo_move_to(cr, x, low.y);
-      cairo_line_to(cr, x, low.y + low.height);
+      Cairo().cairo_move_to(cr, x, low.y);
+      Cairo().cairo_line_to(cr, x, low.y + low.height);
     }
   }
-  cairo_stroke(cr);
-  cairo_restore(cr);
+  Cairo().cairo_stroke(cr);
+  Cairo().cairo_restore(cr);
   double legend = low.x + low.width;
   DrawLegendItem(cr, &legend, low.y - 8, "phrase boundary", kPhrase, LegendSwatch::kLine);
   DrawLegendItem(cr, &legend, low.y - 8, "voiceless tail", kTailShade, LegendSwatch::kBox);
@@ -319,6 +320,7 @@ void DrawSegmentedPitchPanel(cairo_t* cr, const Segmentation& seg, PlotArea low,
 
 Result<std::string> RenderFigure(ImageFormat format, int width, int height,
                                  const std::function<void(cairo_t*)>& draw) {
+  if (Status cairo = LoadCairo(); !cairo) return cairo.error();
   auto in_range = [](int v) { return v >= 200 && v <= 20000; };
   if (!in_range(width) || !in_range(height)) {
     return MakeError(ErrorCode::kInvalidArgument,
@@ -327,27 +329,27 @@ Result<std::string> RenderFigure(ImageFormat format, int width, int height,
   std::string bytes;
   cairo_surface_t* surface =
       format == ImageFormat::kPng
-          ? cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height)
-          : cairo_svg_surface_create_for_stream(AppendCairoBytes, &bytes, width, height);
+          ? Cairo().cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height)
+          : Cairo().cairo_svg_surface_create_for_stream(AppendCairoBytes, &bytes, width, height);
   std::unique_ptr<cairo_surface_t, void (*)(cairo_surface_t*)> owner(surface,
-                                                                     cairo_surface_destroy);
-  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
-    return MakeError(
-        ErrorCode::kInternal,
-        std::string("figure: cairo: ") + cairo_status_to_string(cairo_surface_status(surface)));
+                                                                     Cairo().cairo_surface_destroy);
+  if (Cairo().cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
+    return MakeError(ErrorCode::kInternal,
+                     std::string("figure: cairo: ") +
+                         Cairo().cairo_status_to_string(Cairo().cairo_surface_status(surface)));
   }
-  cairo_t* cr = cairo_create(surface);
+  cairo_t* cr = Cairo().cairo_create(surface);
   draw(cr);
-  cairo_status_t status = cairo_status(cr);
-  cairo_destroy(cr);
+  cairo_status_t status = Cairo().cairo_status(cr);
+  Cairo().cairo_destroy(cr);
   if (status == CAIRO_STATUS_SUCCESS && format == ImageFormat::kPng) {
-    status = cairo_surface_write_to_png_stream(surface, AppendCairoBytes, &bytes);
+    status = Cairo().cairo_surface_write_to_png_stream(surface, AppendCairoBytes, &bytes);
   }
-  cairo_surface_finish(surface);  // Flushes the SVG stream.
-  if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_status(surface);
+  Cairo().cairo_surface_finish(surface);  // Flushes the SVG stream.
+  if (status == CAIRO_STATUS_SUCCESS) status = Cairo().cairo_surface_status(surface);
   if (status != CAIRO_STATUS_SUCCESS) {
     return MakeError(ErrorCode::kInternal,
-                     std::string("figure: cairo: ") + cairo_status_to_string(status));
+                     std::string("figure: cairo: ") + Cairo().cairo_status_to_string(status));
   }
   return bytes;
 }
@@ -355,6 +357,7 @@ Result<std::string> RenderFigure(ImageFormat format, int width, int height,
 Result<std::string> RenderPitchFigure(const pitch::PitchTrack& track,
                                       const Segmentation& segmentation, ImageFormat format,
                                       const PitchPlotOptions& options) {
+  if (Status cairo = LoadCairo(); !cairo) return cairo.error();
   if (static_cast<int64_t>(track.frames.size()) != segmentation.pitch().size()) {
     return MakeError(ErrorCode::kInvalidArgument,
                      "figure: the segmentation does not belong to this pitch track");

@@ -27,6 +27,33 @@ std::string VoiceFile(const fs::path& dir) {
   return path;
 }
 
+// The libraries the dynamic loader opened for a run of the CLI (glibc's LD_DEBUG=files trace on
+// standard error), e.g. "libsndfile.so.1".
+std::string LoaderTrace(const std::vector<std::string>& args) {
+  setenv("LD_DEBUG", "files", 1);
+  const testing::CommandResult r = RunCli(args);
+  unsetenv("LD_DEBUG");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return r.err;
+}
+
+// matio, cairo and PortAudio (with the HDF5, X11 and JACK libraries behind them) are opened by
+// the commands that use them, not by every command at start-up.
+TEST(PitchCliTest, LoadsNeitherTheFigureNorTheMatlabNorTheMicrophoneLibraries) {
+  auto dir = TempDir();
+  const std::string pitch = LoaderTrace({"pitch", VoiceFile(dir), "-o", (dir / "f0.csv").string()});
+  EXPECT_NE(pitch.find("file=libsndfile.so"), std::string::npos) << "no loader trace";
+  for (const char* lazy : {"file=libcairo.so", "file=libmatio.so", "file=libportaudio.so",
+                           "file=libhdf5", "file=libX11.so"}) {
+    EXPECT_EQ(pitch.find(lazy), std::string::npos) << lazy;
+  }
+  // A figure opens cairo when it draws.
+  const std::string figure =
+      LoaderTrace({"plot-pitch", VoiceFile(dir), "-o", (dir / "f0.png").string()});
+  EXPECT_NE(figure.find("file=libcairo.so"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "f0.png"));
+}
+
 TEST(PitchCliTest, CsvToStdoutByDefault) {
   auto dir = TempDir();
   auto r = RunCli({"pitch", VoiceFile(dir)});

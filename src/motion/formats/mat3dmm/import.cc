@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "headmotion/core/atomic_file.h"
+#include "headmotion/core/system_library.h"
 #include "headmotion/core/text.h"
 #include "motion/quote.h"
 
@@ -413,16 +414,51 @@ Result<std::vector<MatVarInfo>> ScanMatFile(const std::string& path) {
   return vars;
 }
 
+// matio, opened when the first MATLAB file is read (headmotion/core/system_library.h).
+struct Matio {
+  decltype(&::Mat_Open) Mat_Open = nullptr;
+  decltype(&::Mat_Close) Mat_Close = nullptr;
+  decltype(&::Mat_VarRead) Mat_VarRead = nullptr;
+  decltype(&::Mat_VarFree) Mat_VarFree = nullptr;
+  decltype(&::Mat_LogInitFunc) Mat_LogInitFunc = nullptr;
+};
+
+Result<Matio> OpenMatio() {
+  Result<headmotion::internal::SystemLibrary> library =
+      headmotion::internal::SystemLibrary::Open(HEADMOTION_MATIO_SONAME, HEADMOTION_MATIO_PACKAGE);
+  if (!library) return library.error();
+  Matio m;
+  for (Status bound :
+       {library->Bind("Mat_Open", m.Mat_Open), library->Bind("Mat_Close", m.Mat_Close),
+        library->Bind("Mat_VarRead", m.Mat_VarRead), library->Bind("Mat_VarFree", m.Mat_VarFree),
+        library->Bind("Mat_LogInitFunc", m.Mat_LogInitFunc)}) {
+    if (!bound) return bound.error();
+  }
+  // matio reports problems through its log; they become our own errors instead.
+  m.Mat_LogInitFunc("headmotion", SilentLog);
+  return m;
+}
+
+// Opened once per process; later calls give the first call's outcome.
+Result<const Matio*> LoadMatio() {
+  static const Result<Matio> matio = OpenMatio();
+  if (!matio) return matio.error();
+  return &*matio;
+}
+
 struct MatCloser {
-  void operator()(mat_t* m) const { Mat_Close(m); }
+  const Matio* matio;
+  void operator()(mat_t* m) const { matio->Mat_Close(m); }
 };
 struct VarFreer {
-  void operator()(matvar_t* v) const { Mat_VarFree(v); }
+  const Matio* matio;
+  void operator()(matvar_t* v) const { matio->Mat_VarFree(v); }
 };
 using MatPtr = std::unique_ptr<mat_t, MatCloser>;
 using VarPtr = std::unique_ptr<matvar_t, VarFreer>;
 
 struct OpenedMat {
+  const Matio* matio;
   MatPtr mat;
   std::vector<MatVarInfo> vars;
 };
@@ -430,15 +466,11 @@ struct OpenedMat {
 Result<OpenedMat> OpenMat(const std::string& path) {
   Result<std::vector<MatVarInfo>> vars = ScanMatFile(path);
   if (!vars) return vars.error();
-  // matio reports problems through its log; they become our own errors instead.
-  static const bool log_silenced = [] {
-    Mat_LogInitFunc("headmotion", SilentLog);
-    return true;
-  }();
-  (void)log_silenced;
-  MatPtr mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
+  Result<const Matio*> matio = LoadMatio();
+  if (!matio) return matio.error().InFile(path);
+  MatPtr mat((*matio)->Mat_Open(path.c_str(), MAT_ACC_RDONLY), MatCloser{*matio});
   if (!mat) return MakeError(ErrorCode::kFormat, path, "", "matio cannot open the file");
-  return OpenedMat{std::move(mat), std::move(*vars)};
+  return OpenedMat{*matio, std::move(mat), std::move(*vars)};
 }
 
 struct CoeffMatrix {
@@ -475,7 +507,7 @@ Result<CoeffMatrix> ReadCoefficients(const OpenedMat& mat, const std::string& pa
     return MakeError(ErrorCode::kFormat, path, field,
                      "expected a real 2-D matrix, found " + Describe(*info));
   }
-  VarPtr var(Mat_VarRead(mat.mat.get(), name.c_str()));
+  VarPtr var(mat.matio->Mat_VarRead(mat.mat.get(), name.c_str()), VarFreer{mat.matio});
   if (!var || !var->data || var->rank != 2 || var->isComplex ||
       (var->class_type != MAT_C_SINGLE && var->class_type != MAT_C_DOUBLE)) {
     return MakeError(ErrorCode::kFormat, path, field, "matio cannot read the variable");

@@ -1,0 +1,53 @@
+// Shared libraries of the system opened when a command first needs them, not at start-up.
+//
+// A few of the CLI's libraries serve one or two commands each but bring large trees of their
+// own: matio (MATLAB files) brings HDF5 and with it curl, GnuTLS, Kerberos and LDAP; cairo
+// (figures and text) brings X11 and fontconfig; PortAudio (the microphone) brings JACK and
+// ALSA. Linked normally, the dynamic loader maps and relocates all of them before main() of
+// every command, about 20 ms of CPU each time. They are opened with dlopen instead, by the
+// code that uses them, and their functions are looked up into a table of pointers (the
+// *_library.h headers of the stages that use them). A library that is missing or too old is
+// then one error of the command that needs it, naming the package to install, rather than a
+// program that does not start at all.
+//
+// Opened libraries stay loaded until the process ends (closing them is not safe while
+// their threads or caches may live on).
+#pragma once
+
+#include <cstring>
+#include <string>
+
+#include "headmotion/core/result.h"
+
+namespace headmotion::internal {
+
+class SystemLibrary {
+ public:
+  // dlopen(soname); `package` names what to install when it fails. The error:
+  // "cannot load libcairo.so.2 (install the Debian package libcairo2): <dlerror's reason>".
+  static Result<SystemLibrary> Open(const char* soname, const char* package);
+
+  // The address of the function `name` in `slot`, whose type the caller declares (the
+  // library's own prototype, decltype(&name)). An error names the library and the function.
+  template <typename Function>
+  Status Bind(const char* name, Function*& slot) const {
+    Result<void*> address = Symbol(name);
+    if (!address) return address.error();
+    static_assert(sizeof(slot) == sizeof(void*));
+    std::memcpy(&slot, &*address, sizeof(slot));  // POSIX: data and function pointers agree.
+    return Status();
+  }
+
+  const std::string& soname() const { return soname_; }
+
+ private:
+  SystemLibrary(void* handle, std::string soname, std::string package)
+      : handle_(handle), soname_(std::move(soname)), package_(std::move(package)) {}
+  Result<void*> Symbol(const char* name) const;
+
+  void* handle_ = nullptr;
+  std::string soname_;
+  std::string package_;
+};
+
+}  // namespace headmotion::internal
