@@ -46,10 +46,8 @@ std::string MissingPrerequisite() {
   if (!testing::HaveFfmpeg()) return "no ffmpeg";
   if (std::system("node --version >/dev/null 2>&1") != 0) return "no node (apt-get install nodejs)";
   if (!fs::exists(Chromium())) return Chromium() + " not found (apt-get install chromium)";
-  for (const char* package : {"@mediapipe/face_mesh", "playwright-core"}) {
-    if (!fs::exists(fs::path(kFacemeshDir) / "node_modules" / package / "package.json")) {
-      return std::string("facemesh/node_modules/") + package + " missing (make facemesh-deps)";
-    }
+  if (!fs::exists(fs::path(kFacemeshDir) / "node_modules/@mediapipe/face_mesh/package.json")) {
+    return "facemesh/node_modules/@mediapipe/face_mesh missing (make facemesh-deps)";
   }
   return "";
 }
