@@ -23,7 +23,7 @@ deps:
 viewer-deps:
 	@scripts/npm-deps.sh viewer
 
-# npm packages of the video importer (facemesh/): MediaPipe Face Mesh and playwright-core.
+# npm package of the video importer (facemesh/): MediaPipe Face Mesh.
 facemesh-deps:
 	@scripts/npm-deps.sh facemesh
 

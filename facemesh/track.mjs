@@ -42,16 +42,41 @@ const meshDir = path.join(here, 'node_modules', '@mediapipe', 'face_mesh');
 let browser = null;  // The Chromium child process.
 let profileDir = null;
 
+// The browser runs in a process group of its own, all of which is killed at the end.
+function killBrowser() {
+  if (!browser || browser.pid === undefined) return;
+  try { process.kill(-browser.pid, 'SIGKILL'); } catch { /* Gone already. */ }
+}
+
+function removeProfile() {
+  if (!profileDir) return;
+  try {
+    fs.rmSync(profileDir, { recursive: true, force: true, maxRetries: 5 });
+    profileDir = null;
+  } catch { /* A process still writing into it; retried on the way out. */ }
+}
+
 function cleanUp() {
-  if (browser && browser.exitCode === null && browser.signalCode === null) browser.kill('SIGKILL');
-  if (profileDir) fs.rmSync(profileDir, { recursive: true, force: true, maxRetries: 3 });
-  profileDir = null;
+  killBrowser();
+  removeProfile();
 }
 
 function fail(code, message) {
   process.stderr.write(`${message}\n`);
   cleanUp();
   process.exit(code);
+}
+
+// On a signal: the browser killed, and its profile removed once its processes have gone.
+let stopping = false;
+async function interrupted() {
+  stopping = true;
+  killBrowser();
+  for (let i = 0; i < 20 && profileDir; ++i) {
+    await new Promise((resolve) => setTimeout(resolve, 100));
+    removeProfile();
+  }
+  fail(130, 'facemesh: interrupted');
 }
 
 function arg(name, fallback) {
@@ -93,11 +118,22 @@ const kBatch = 16;
 // Batch b goes to page b % pages, so that each page's frames, and so the landmarks, are the same
 // from run to run.
 const frames = new Map();  // Frame index -> pixels, until its batch (and the next) is handed out.
-let partial = [];
+// Frame buffers are reused: fresh memory for every frame costs more in page faults than the copy.
+const spare = [];
+let partial = null;
 let partialBytes = 0;
 let inputEnded = false;
 let framesRead = 0;
-const handedOut = new Set();  // Batches handed out.
+const sent = new Set();  // Batches whose response has been written out.
+const kHeldFrames = (2 * pages + 1) * kBatch;  // Reading pauses with this many frames held.
+
+// Frame f back to the spare buffers.
+function release(f) {
+  const buffer = frames.get(f);
+  if (!buffer) return;
+  spare.push(buffer);
+  frames.delete(f);
+}
 const pendingFetches = new Map();  // Page -> its request waiting for its next batch.
 const nextBatch = Array.from({ length: pages }, (_, i) => i);  // Page -> its next batch.
 
@@ -114,35 +150,41 @@ function deliver() {
       continue;
     }
     nextBatch[page] += pages;
-    handedOut.add(b);
     const warmUp = first > 0;
+    const count = end - first + (warmUp ? 1 : 0);
     res.writeHead(200, { 'Content-Type': 'application/octet-stream', 'X-First-Frame': String(first),
-                         'X-Warm-Up': warmUp ? '1' : '0' });
+                         'X-Warm-Up': warmUp ? '1' : '0', 'Content-Length': String(count * frameBytes) });
     for (let f = warmUp ? first - 1 : first; f < end; ++f) res.write(frames.get(f));
     res.end();
-    // A batch's frames are done with once it is out, but for its last: the next one's warm-up.
-    for (let f = first; f < end - 1; ++f) frames.delete(f);
-    if (handedOut.has(b + 1)) frames.delete(end - 1);
-    if (warmUp && handedOut.has(b - 1)) frames.delete(first - 1);
+    // A batch's frames are done with once it is out, but for its last, which is also the next
+    // batch's warm-up.
+    res.on('finish', () => {
+      sent.add(b);
+      for (let f = first; f < end - 1; ++f) release(f);
+      if (sent.has(b + 1)) release(end - 1);
+      if (warmUp && sent.has(b - 1)) release(first - 1);
+      if (frames.size < kHeldFrames) process.stdin.resume();
+    });
   }
-  if (frames.size < (2 * pages + 1) * kBatch) process.stdin.resume();
+  if (frames.size < kHeldFrames) process.stdin.resume();
 }
 
 process.stdin.on('data', (chunk) => {
   let offset = 0;
   while (offset < chunk.length) {
+    if (!partial) partial = spare.pop() || Buffer.allocUnsafe(frameBytes);
     const take = Math.min(frameBytes - partialBytes, chunk.length - offset);
-    partial.push(chunk.subarray(offset, offset + take));
+    chunk.copy(partial, partialBytes, offset, offset + take);
     partialBytes += take;
     offset += take;
     if (partialBytes === frameBytes) {
-      frames.set(framesRead, partial.length === 1 ? partial[0] : Buffer.concat(partial, frameBytes));
+      frames.set(framesRead, partial);
       framesRead += 1;
-      partial = [];
+      partial = null;
       partialBytes = 0;
     }
   }
-  if (frames.size >= (2 * pages + 1) * kBatch) process.stdin.pause();
+  if (frames.size >= kHeldFrames) process.stdin.pause();
   deliver();
 });
 process.stdin.on('end', () => {
@@ -274,7 +316,15 @@ function decodeLandmarks(bytes, out, at) {
     mesh.setOptions({ maxNumFaces: faces, refineLandmarks: false, selfieMode: false,
                       useCpuInference: true });
     let latest = [];
-    mesh.onResults((results) => { latest = results.faces || []; });
+    // The serialised landmarks live in the module's memory, which later frames reuse (and its
+    // growth detaches): they are decoded at once.
+    mesh.onResults((results) => {
+      latest = (results.faces || []).map((bytes) => {
+        const face = new Float32Array(${kValues});
+        decodeLandmarks(bytes, face, 0);
+        return face;
+      });
+    });
     return {
       async run(image) {
         latest = [];
@@ -289,12 +339,10 @@ function decodeLandmarks(bytes, out, at) {
   const survey = ${maxFaces} > 1 ? make(${maxFaces}) : null;
   // A face's box centre and size (normalised).
   const box = (face) => {
-    const out = new Float32Array(${kValues});
-    decodeLandmarks(face, out, 0);
     let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
-    for (let i = 0; i < out.length; i += 3) {
-      x0 = Math.min(x0, out[i]); x1 = Math.max(x1, out[i]);
-      y0 = Math.min(y0, out[i + 1]); y1 = Math.max(y1, out[i + 1]);
+    for (let i = 0; i < face.length; i += 3) {
+      x0 = Math.min(x0, face[i]); x1 = Math.max(x1, face[i]);
+      y0 = Math.min(y0, face[i + 1]); y1 = Math.max(y1, face[i + 1]);
     }
     return { x: (x0 + x1) / 2, y: (y0 + y1) / 2, size: Math.max(x1 - x0, y1 - y0) };
   };
@@ -325,7 +373,7 @@ function decodeLandmarks(bytes, out, at) {
     loader.onerror = (e) => report('frame loader: ' + String(e.message || e));
     const nextBatch = async () => {
       while (arrived.length === 0) await new Promise((resolve) => { wake = resolve; });
-      loader.postMessage('more');
+      loader.postMessage(null);
       return arrived.shift();
     };
     let posted = Promise.resolve();
@@ -333,9 +381,9 @@ function decodeLandmarks(bytes, out, at) {
     for (;;) {
       const batch = await nextBatch();
       if (!batch.bytes) break;
-      const { first, warmUp, bytes } = batch;
+      const { first, warmUp, bytes, length } = batch;
       lap('wait');
-      const frames = bytes.byteLength / frameBytes - (warmUp ? 1 : 0);
+      const frames = length / frameBytes - (warmUp ? 1 : 0);
       const out = [];
       let outLength = 0;
       let several = false;  // This batch's frames show several faces: the survey tracks them all.
@@ -364,11 +412,12 @@ function decodeLandmarks(bytes, out, at) {
         outLength += 1 + faces.length * ${kValues};
         spent.frames += 1;
       }
+      loader.postMessage(bytes, [bytes]);
       const values = new Float32Array(outLength);
       let at = 0;
       for (const faces of out) {
         values[at++] = faces.length;
-        for (const face of faces) { decodeLandmarks(face, values, at); at += ${kValues}; }
+        for (const face of faces) { values.set(face, at); at += ${kValues}; }
       }
       // One batch's landmarks in flight at a time.
       await posted;
@@ -385,6 +434,8 @@ function decodeLandmarks(bytes, out, at) {
 
 // The page's frame loader: fetches the page's next batch while the page works on one.
 const loader = `
+// Buffers come back from the page when it is done with them, to be filled again.
+const spare = [];
 let ended = false;
 async function load() {
   if (ended) return;
@@ -396,10 +447,22 @@ async function load() {
   }
   const first = Number(response.headers.get('X-First-Frame'));
   const warmUp = response.headers.get('X-Warm-Up') === '1';
-  const bytes = await response.arrayBuffer();
-  postMessage({ first, warmUp, bytes }, [bytes]);
+  const length = Number(response.headers.get('Content-Length'));
+  const at = spare.findIndex((b) => b.byteLength >= length);
+  let buffer = at >= 0 ? spare.splice(at, 1)[0] : new ArrayBuffer(length);
+  const reader = response.body.getReader({ mode: 'byob' });
+  let offset = 0;
+  while (offset < length) {
+    const { value, done } = await reader.read(new Uint8Array(buffer, offset, length - offset));
+    if (done) throw new Error('a batch of frames ended early');
+    buffer = value.buffer;
+    offset += value.byteLength;
+  }
+  postMessage({ first, warmUp, bytes: buffer, length }, [buffer]);
 }
-onmessage = () => load();
+onmessage = (e) => {
+  if (e.data) spare.push(e.data); else load();
+};
 load();
 `;
 
@@ -469,9 +532,22 @@ const kSilenceLimitMs = 120000;
 const watchdog = setInterval(() => {
   if (Date.now() - lastRequest > kSilenceLimitMs) finish('the page stopped responding');
 }, 1000);
+// Profiles left by a tracker that was killed (SIGKILL leaves no time to clean up; its browser
+// exits when the DevTools pipe closes) are removed: each names its owner's process id.
+for (const name of fs.readdirSync(os.tmpdir())) {
+  if (!name.startsWith('headmotion-facemesh-')) continue;
+  const dir = path.join(os.tmpdir(), name);
+  try {
+    const owner = Number(fs.readFileSync(path.join(dir, 'owner.pid'), 'utf8'));
+    if (!(owner > 0) || owner === process.pid) continue;
+    try { process.kill(owner, 0); continue; } catch (e) { if (e.code !== 'ESRCH') continue; }
+    fs.rmSync(dir, { recursive: true, force: true });
+  } catch { /* Not ours to judge, or being removed. */ }
+}
 profileDir = fs.mkdtempSync(path.join(os.tmpdir(), 'headmotion-facemesh-'));
+fs.writeFileSync(path.join(profileDir, 'owner.pid'), String(process.pid));
 process.on('exit', cleanUp);
-for (const signal of ['SIGINT', 'SIGTERM', 'SIGHUP']) process.on(signal, () => fail(130, 'facemesh: interrupted'));
+for (const signal of ['SIGINT', 'SIGTERM', 'SIGHUP']) process.on(signal, interrupted);
 let browserErrors = '';
 browser = spawn(chromiumPath, [
   '--headless', '--no-sandbox', `--user-data-dir=${profileDir}`, '--remote-debugging-pipe',
@@ -480,13 +556,14 @@ browser = spawn(chromiumPath, [
   '--disable-default-apps', '--disable-breakpad', '--mute-audio', '--disable-gpu-compositing',
   '--use-angle=swiftshader-webgl', '--disable-background-timer-throttling',
   '--disable-renderer-backgrounding', '--disable-popup-blocking', `${origin}/?page=0`,
-], { stdio: ['ignore', 'ignore', 'pipe', 'pipe', 'pipe'] });
+], { stdio: ['ignore', 'ignore', 'pipe', 'pipe', 'pipe'], detached: true });
 browser.stderr.on('data', (d) => { browserErrors = (browserErrors + d.toString()).slice(-4000); });
 browser.stdio[4].resume();  // DevTools replies, not needed.
 browser.stdio[3].on('error', () => {});
 browser.on('error', (e) => finish(`cannot start ${chromiumPath}: ${e.message}`));
 const exited = new Promise((resolve) => browser.once('exit', resolve));
 browser.on('exit', (code, signal) => {
+  if (stopping) return;
   const why = browserErrors.split('\n').map((l) => l.trim()).filter((l) => l && !l.startsWith('[')).pop();
   finish(`the browser exited (${signal || 'code ' + code})${why ? ': ' + why : ''}`);
 });
@@ -502,5 +579,9 @@ if (process.env.HEADMOTION_FACEMESH_TIMING) {
 browser.stdio[3].end(JSON.stringify({ id: 1, method: 'Browser.close' }) + '\0');
 await Promise.race([exited, new Promise((resolve) => setTimeout(resolve, 10000))]);
 server.close();
-cleanUp();
+killBrowser();  // Any helper process left.
+for (let i = 0; i < 20 && profileDir; ++i) {
+  removeProfile();
+  if (profileDir) await new Promise((resolve) => setTimeout(resolve, 100));
+}
 process.stdout.write('', () => process.exit(0));

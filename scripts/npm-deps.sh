@@ -5,7 +5,7 @@
 # the packages then says which to install, and its tests skip.
 #
 #   scripts/npm-deps.sh viewer     three and playwright-core, for the browser viewer and its test
-#   scripts/npm-deps.sh facemesh   @mediapipe/face_mesh and playwright-core, for video import
+#   scripts/npm-deps.sh facemesh   @mediapipe/face_mesh, for video import
 set -euo pipefail
 name="${1:?usage: npm-deps.sh viewer|facemesh}"
 dir="$(cd "$(dirname "$0")/.." && pwd)/$name"
