@@ -11,18 +11,20 @@
 // pages fetch frames from, and post landmarks to, a server on 127.0.0.1 that lives as long as
 // this process.
 //
-// Frames go out in batches of consecutive frames. Each of --pages pages (default: 2 when the
-// machine has two cores or more, else 1; each page is a renderer process of its own, so they run
-// in parallel) fetches the next batch, runs Face Mesh on it and posts the landmarks back; they
-// are written in frame order. A batch starts with the frame before it (a warm-up, its landmarks
-// not written), so that Face Mesh's tracking enters the batch as it would running through the
-// clip in one piece.
+// Frames go out in batches of consecutive frames. With --pages N (default 1), N pages share
+// them, batch b going to page b % N; each page is a renderer process of its own, so they run in
+// parallel, and the landmarks are written in frame order. There a batch starts with the frame
+// before it (a warm-up, its landmarks not written), so that Face Mesh's tracking enters the
+// batch as it would running through the clip in one piece. On the 2-core machine one page costs
+// less CPU per frame and, with other work running, is faster: the second core serves the page's
+// frame loader, the browser's GPU and network processes, ffmpeg and this process.
 //
 // Faces: Face Mesh tracks up to --max-faces faces and, while it tracks fewer, runs its face
-// detector on every frame. So a page tracks one face, the largest, and looks for others with the
-// full count only on survey frames: the first frame of a batch (every kBatch frames, about 0.5 s
-// at 30 fps) and the frame after the tracked face was lost. A survey frame's faces are all
-// written, the others' only the tracked one; the importer links faces over time and fits the
+// detector on every frame. So each page has two: a tracker for one face (no detector while it
+// holds the face) and a survey with the full count, run on the first frame of every batch
+// (every kBatch frames, about 0.5 s at 30 fps) and on the frame after the tracker lost the face.
+// When the survey sees several faces, it tracks them all for the rest of that batch and all are
+// written; otherwise only the tracked face is. The importer links faces over time and fits the
 // largest consistent one.
 //
 // HEADMOTION_FACEMESH_TIMING=1 prints where the pages' time went (ms per frame) at the end.
@@ -88,7 +90,7 @@ const cores = typeof os.availableParallelism === 'function' ? os.availableParall
 const width = Number(arg('--width', '0'));
 const height = Number(arg('--height', '0'));
 const maxFaces = Number(arg('--max-faces', '3'));
-const pages = Number(arg('--pages', cores >= 2 ? '2' : '1'));
+const pages = Number(arg('--pages', '1'));
 const chromiumPath = arg('--chromium', process.env.CHROMIUM || '/usr/bin/chromium');
 if (!Number.isInteger(width) || !Number.isInteger(height) || width < 16 || height < 16 ||
     width > 8192 || height > 8192) {
@@ -150,7 +152,7 @@ function deliver() {
       continue;
     }
     nextBatch[page] += pages;
-    const warmUp = first > 0;
+    const warmUp = first > 0 && pages > 1;
     const count = end - first + (warmUp ? 1 : 0);
     res.writeHead(200, { 'Content-Type': 'application/octet-stream', 'X-First-Frame': String(first),
                          'X-Warm-Up': warmUp ? '1' : '0', 'Content-Length': String(count * frameBytes) });
@@ -161,7 +163,7 @@ function deliver() {
     res.on('finish', () => {
       sent.add(b);
       for (let f = first; f < end - 1; ++f) release(f);
-      if (sent.has(b + 1)) release(end - 1);
+      if (pages === 1 || sent.has(b + 1)) release(end - 1);
       if (warmUp && sent.has(b - 1)) release(first - 1);
       if (frames.size < kHeldFrames) process.stdin.resume();
     });
