@@ -44,7 +44,7 @@ foreach(test_source ${cli_tests})
                   LABELS cli)
   add_dependencies(cli_${test_name} headmotion_cli)
 endforeach()
-# The video tests skip without the face tracker's npm packages (make facemesh-deps).
+# The video tests skip without the face tracker's npm package (make facemesh-deps).
 target_compile_definitions(cli_video_cli_test PRIVATE
     HEADMOTION_FACEMESH_DIR="${PROJECT_SOURCE_DIR}/facemesh")
 set_tests_properties(cli_video_cli_test PROPERTIES LABELS "cli;video")
