@@ -86,7 +86,6 @@ function arg(name, fallback) {
   return i >= 0 && i + 1 < process.argv.length ? process.argv[i + 1] : fallback;
 }
 
-const cores = typeof os.availableParallelism === 'function' ? os.availableParallelism() : os.cpus().length;
 const width = Number(arg('--width', '0'));
 const height = Number(arg('--height', '0'));
 const maxFaces = Number(arg('--max-faces', '3'));
