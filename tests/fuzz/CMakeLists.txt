@@ -15,6 +15,7 @@ set(fuzz_stage_fuzz_landmarks headmotion::motion)
 set(fuzz_stage_fuzz_manifest headmotion::corpus)
 set(fuzz_stage_fuzz_motion_json headmotion::motion)
 set(fuzz_stage_fuzz_npy headmotion::motion)
+set(fuzz_stage_fuzz_osc_cues headmotion::synthesis)
 
 add_custom_target(headmotion_fuzzers)
 file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cc)
