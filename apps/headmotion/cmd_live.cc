@@ -5,6 +5,7 @@
 // the stream is finished and the whole track written to -o. Messages go to stderr.
 #include <unistd.h>
 
+#include <chrono>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -42,7 +43,7 @@ struct LiveArgs {
   // --fps, --seed, --intensity; the translation follows --no-translation.
   synthesis::OutputParams params;
   synthesis::DirectionParams direction;  // --style, --style-weight, --activity.
-  std::string cues;                      // --cues: JSON lines from a file or a FIFO.
+  std::string cues;  // --cues: JSON lines from a file or a FIFO, or OSC (osc://HOST:PORT).
   ExportArgs export_args;
   bool quiet = false;
 };
@@ -107,6 +108,38 @@ void PrintStats(const std::vector<live::SenderStats>& stats) {
   }
 }
 
+// Warnings about cues that arrived over OSC and were ignored: the first at once, later ones at
+// most one a second (a sender repeating a bad message must not flood the terminal), with the
+// count of those left unprinted since.
+class IgnoredCues {
+ public:
+  explicit IgnoredCues(bool quiet) : quiet_(quiet) {}
+  void Add(const Error& error) {
+    ++count_;
+    const auto now = std::chrono::steady_clock::now();
+    if (printed_ && now - last_ < std::chrono::seconds(1)) {
+      ++unprinted_;
+      return;
+    }
+    if (!quiet_) {
+      ReportWarning(error.ToString() + "; ignored" +
+                    (unprinted_ > 0
+                         ? " (and " + std::to_string(unprinted_) + " more since the last message)"
+                         : ""));
+    }
+    printed_ = true;
+    last_ = now;
+    unprinted_ = 0;
+  }
+  int64_t count() const { return count_; }
+
+ private:
+  bool quiet_ = false;
+  bool printed_ = false;
+  std::chrono::steady_clock::time_point last_;
+  int64_t count_ = 0, unprinted_ = 0;
+};
+
 int Run(const LiveArgs& args) {
   if (args.list_devices) return ListDevices();
   if (Status ok = CheckInputChoice(args); !ok) return ReportError(ok.error());
@@ -128,7 +161,8 @@ int Run(const LiveArgs& args) {
   if (!args.export_args.target_rig.empty()) {
     files.push_back({args.export_args.target_rig, "the target rig (--target-rig)", false});
   }
-  if (!args.cues.empty()) files.push_back({args.cues, "the cues (--cues)", false});
+  const bool osc_cues = OscCues::IsUrl(args.cues);
+  if (!args.cues.empty() && !osc_cues) files.push_back({args.cues, "the cues (--cues)", false});
   AddSenderOutputs(urls, files);
   if (int refused = CheckFiles(files)) return refused;
   if (!args.output.empty()) {
@@ -159,7 +193,12 @@ int Run(const LiveArgs& args) {
   if (!db) return ReportError(db.error());
   if (int refused = CheckDirection(*db, args.direction)) return refused;
   std::optional<CueLines> cue_lines;
-  if (!args.cues.empty()) {
+  std::optional<OscCues> cue_socket;
+  if (osc_cues) {
+    Result<OscCues> opened_socket = OscCues::Open(args.cues);
+    if (!opened_socket) return ReportError(opened_socket.error());
+    cue_socket.emplace(std::move(*opened_socket));
+  } else if (!args.cues.empty()) {
     Result<CueLines> opened_cues = CueLines::Open(args.cues);
     if (!opened_cues) return ReportError(opened_cues.error());
     cue_lines.emplace(std::move(*opened_cues));
@@ -183,6 +222,9 @@ int Run(const LiveArgs& args) {
     for (const std::string& address : listening) {
       std::cerr << "headmotion: live: listening on " << address << "\n";
     }
+    if (cue_socket) {
+      std::cerr << "headmotion: live: cues on " << cue_socket->address() << "\n";
+    }
     std::cerr << "headmotion: live: " << EscapeForTerminal(input.name()) << " at "
               << FormatDouble(input.sample_rate(), 6) << " Hz, lookahead "
               << FormatDouble(synth->lookahead_s(), 4) << " s, latency "
@@ -204,9 +246,29 @@ int Run(const LiveArgs& args) {
     return ReportError(error);
   };
 
-  // The cue lines that have arrived, pushed before the audio that follows them.
+  // The cue lines or OSC messages that have arrived, pushed before the audio that follows them.
+  // A bad line of a file or FIFO ends the session; a bad OSC message, or a cue of one that the
+  // synthesiser refuses, is a warning and ignored (anyone on the port may send).
   std::vector<synthesis::Cue> cues;
+  std::vector<Error> rejected;
+  IgnoredCues ignored(args.quiet);
+  int64_t osc_taken = 0;
   auto take_cues = [&](bool at_end) -> Status {
+    if (cue_socket) {
+      cues.clear();
+      rejected.clear();
+      const double now_s = static_cast<double>(synth->stats().samples) / input.sample_rate();
+      cue_socket->Poll(now_s, cues, rejected);
+      for (const Error& e : rejected) ignored.Add(e);
+      for (const synthesis::Cue& c : cues) {
+        if (Status ok = synth->PushCue(c); !ok) {
+          ignored.Add(ok.error().InFile(cue_socket->address()));
+        } else {
+          ++osc_taken;
+        }
+      }
+      return Status::Ok();
+    }
     if (!cue_lines) return Status::Ok();
     cues.clear();
     HM_RETURN_IF_ERROR(cue_lines->Poll(cues, at_end));
@@ -258,6 +320,10 @@ int Run(const LiveArgs& args) {
               << FormatDouble(static_cast<double>(s.samples) / input.sample_rate(), 6) << " s of "
               << EscapeForTerminal(input.name()) << (stopped ? ", stopped by a signal" : "")
               << (keep && all.empty() ? "; nothing heard, -o not written" : "") << "\n";
+    if (cue_socket) {
+      std::cerr << "headmotion: live: " << cue_socket->address() << ": cues " << osc_taken
+                << ", ignored " << ignored.count() << "\n";
+    }
     PrintStats(stats);
   }
   return 0;
@@ -316,8 +382,9 @@ CommandRunner SetUpLive(CLI::App& app) {
   AddDirectionOptions(sub, &args->direction);
   sub->add_option("--cues", args->cues,
                   "Cues as JSON lines (one {time_s, kind, ...} object per line, "
-                  "docs/formats/cues.md) from a file or a FIFO, read as they arrive; each acts "
-                  "within the lookahead");
+                  "docs/formats/cues.md) from a file or a FIFO, or as OSC messages on "
+                  "osc://[HOST]:PORT (UDP, HOST default 127.0.0.1; /headmotion/cue/nod ...), "
+                  "read as they arrive; each acts within the lookahead");
   AddExportOptions(sub, &args->export_args);
   sub->add_flag("-q,--quiet", args->quiet, "Print nothing but errors on stderr");
   sub->footer(

@@ -1,8 +1,10 @@
 #include "live_input.h"
 
 #include <fcntl.h>
+#include <netdb.h>
 #include <poll.h>
 #include <portaudio.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,6 +20,7 @@
 
 #include "headmotion/audio/decode.h"
 #include "headmotion/core/text.h"
+#include "headmotion/synthesis/osc_cues.h"
 #include "stop_request.h"
 
 namespace headmotion::cli {
@@ -471,6 +474,123 @@ Status CueLines::Poll(std::vector<synthesis::Cue>& out, bool at_end) {
     HM_RETURN_IF_ERROR(Parse(last, out));
   }
   return Status::Ok();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Cues over OSC.
+
+namespace {
+
+// Datagrams read by one Poll at most, so that a flood cannot hold up the audio.
+constexpr int kMaxOscDatagramsPerPoll = 256;
+
+Error OscUrlError(const std::string& url, const std::string& message) {
+  return MakeError(ErrorCode::kInvalidArgument, "", "",
+                   "--cues " + EscapeForTerminal(url) + ": " + message);
+}
+
+}  // namespace
+
+bool OscCues::IsUrl(const std::string& text) { return ToLower(text.substr(0, 6)) == "osc://"; }
+
+Result<OscCues> OscCues::Open(const std::string& url) {
+  std::string rest = url.substr(6);
+  if (!rest.empty() && rest.back() == '/') rest.pop_back();
+  std::string host, port_text;
+  if (!rest.empty() && rest.front() == '[') {  // [IPv6]:port
+    const size_t close = rest.find(']');
+    if (close == std::string::npos) return OscUrlError(url, "unclosed '[' in the host");
+    host = rest.substr(1, close - 1);
+    if (rest.compare(close + 1, 1, ":") != 0) return OscUrlError(url, "expected ':PORT' after ']'");
+    port_text = rest.substr(close + 2);
+  } else if (const size_t c = rest.rfind(':'); c != std::string::npos) {
+    host = rest.substr(0, c);
+    port_text = rest.substr(c + 1);
+  }
+  if (rest.find_first_of("/?#") != std::string::npos) {
+    return OscUrlError(url, "a path or options are not supported (osc://HOST:PORT)");
+  }
+  if (port_text.empty()) return OscUrlError(url, "name the port (e.g. osc://127.0.0.1:9001)");
+  const std::optional<long long> port = ParseInt(port_text);
+  if (!port) return OscUrlError(url, "port '" + port_text + "' is not a number");
+  if (*port < 0 || *port > 65535) {
+    return OscUrlError(url, "port " + port_text + " out of range (0..65535)");
+  }
+  // No host named: this machine only.
+  if (host.empty()) host = "127.0.0.1";
+
+  addrinfo hints{};
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_DGRAM;
+  hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
+  addrinfo* found = nullptr;
+  const int resolved = getaddrinfo(host.c_str(), std::to_string(*port).c_str(), &hints, &found);
+  if (resolved != 0) {
+    return OscUrlError(url, "cannot resolve host '" + host + "': " + gai_strerror(resolved));
+  }
+  int fd = -1;
+  std::string failure = "no address";
+  for (addrinfo* a = found; a && fd < 0; a = a->ai_next) {
+    fd = ::socket(a->ai_family, a->ai_socktype | SOCK_NONBLOCK | SOCK_CLOEXEC, a->ai_protocol);
+    if (fd < 0) {
+      failure = std::strerror(errno);
+      continue;
+    }
+    if (::bind(fd, a->ai_addr, a->ai_addrlen) != 0) {
+      failure = std::strerror(errno);
+      ::close(fd);
+      fd = -1;
+    }
+  }
+  freeaddrinfo(found);
+  if (fd < 0) {
+    return OscUrlError(url, "cannot listen on " + host + ":" + port_text + ": " + failure);
+  }
+  sockaddr_storage bound{};
+  socklen_t bound_size = sizeof bound;
+  char numeric[NI_MAXHOST] = "", service[NI_MAXSERV] = "";
+  if (::getsockname(fd, reinterpret_cast<sockaddr*>(&bound), &bound_size) != 0 ||
+      getnameinfo(reinterpret_cast<sockaddr*>(&bound), bound_size, numeric, sizeof numeric, service,
+                  sizeof service, NI_NUMERICHOST | NI_NUMERICSERV) != 0) {
+    ::close(fd);
+    return OscUrlError(url, "cannot read the address bound");
+  }
+  const std::string shown = std::strchr(numeric, ':') ? "[" + std::string(numeric) + "]" : numeric;
+  return OscCues(fd, "osc://" + shown + ":" + service);
+}
+
+OscCues::OscCues(OscCues&& other) noexcept
+    : fd_(std::exchange(other.fd_, -1)), address_(std::move(other.address_)) {}
+
+OscCues::~OscCues() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void OscCues::Poll(double now_s, std::vector<synthesis::Cue>& out, std::vector<Error>& rejected) {
+  std::vector<char> buffer(65536);
+  for (int i = 0; i < kMaxOscDatagramsPerPoll; ++i) {
+    const ssize_t n = ::recv(fd_, buffer.data(), buffer.size(), MSG_DONTWAIT | MSG_TRUNC);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      if (errno != EAGAIN && errno != EWOULDBLOCK) {
+        rejected.push_back(MakeError(ErrorCode::kIo, address_, "",
+                                     std::string("receiving: ") + std::strerror(errno)));
+      }
+      return;
+    }
+    if (static_cast<size_t>(n) > buffer.size()) {
+      rejected.push_back(MakeError(ErrorCode::kData, address_, "",
+                                   "a datagram of " + std::to_string(n) + " bytes: no cue"));
+      continue;
+    }
+    Result<std::vector<synthesis::Cue>> cues = synthesis::ParseOscCues(
+        std::string_view(buffer.data(), static_cast<size_t>(n)), now_s, address_);
+    if (!cues) {
+      rejected.push_back(cues.error());
+      continue;
+    }
+    for (synthesis::Cue& c : *cues) out.push_back(std::move(c));
+  }
 }
 
 }  // namespace headmotion::cli

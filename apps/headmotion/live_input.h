@@ -97,4 +97,31 @@ class CueLines {
   int64_t line_ = 0;     // Lines parsed.
 };
 
+// Cues as OSC messages over UDP (synthesis/osc_cues.h, docs/formats/cues.md, "OSC"): `live
+// --cues osc://[HOST]:PORT`, a socket bound to HOST (127.0.0.1 when none is named; port 0
+// picks a free one) and read without blocking.
+class OscCues {
+ public:
+  // True when `text` names an OSC endpoint (osc://...) rather than a file.
+  static bool IsUrl(const std::string& text);
+  // Fails with one line naming the URL: malformed, a host that does not resolve, a port out of
+  // range or in use.
+  static Result<OscCues> Open(const std::string& url);
+  OscCues(OscCues&& other) noexcept;
+  OscCues& operator=(OscCues&&) = delete;
+  ~OscCues();
+  // The address bound, e.g. "osc://127.0.0.1:9001" (the port chosen when 0 was asked for).
+  const std::string& address() const { return address_; }
+  // Reads the datagrams that have arrived (at most 256 a call; the socket's buffer keeps the
+  // rest): appends the cues they hold, timed `now_s` when they name no time, and for each
+  // datagram that holds none (not OSC, an unknown address, wrong arguments) one error naming
+  // the address to `rejected`.
+  void Poll(double now_s, std::vector<synthesis::Cue>& out, std::vector<Error>& rejected);
+
+ private:
+  OscCues(int fd, std::string address) : fd_(fd), address_(std::move(address)) {}
+  int fd_ = -1;
+  std::string address_;
+};
+
 }  // namespace headmotion::cli
