@@ -176,6 +176,28 @@ hm_status hm_stream_push(hm_stream* stream, const float* samples, size_t frames,
   });
 }
 
+hm_status hm_stream_cue(hm_stream* stream, const char* cue_json) {
+  return Guard([&] {
+    if (stream == nullptr) return Invalid("hm_stream_cue: stream is NULL");
+    if (cue_json == nullptr) return Invalid("hm_stream_cue: cue_json is NULL");
+    if (Status ok = stream->stream->PushCue(cue_json); !ok) return SetError(ok.error());
+    return HM_OK;
+  });
+}
+
+hm_status hm_stream_cue_osc(hm_stream* stream, const void* packet, size_t size, size_t* pushed) {
+  return Guard([&] {
+    if (pushed != nullptr) *pushed = 0;
+    if (stream == nullptr) return Invalid("hm_stream_cue_osc: stream is NULL");
+    if (packet == nullptr && size > 0) return Invalid("hm_stream_cue_osc: packet is NULL");
+    Result<int> n = stream->stream->PushOscCues(
+        std::string_view(packet != nullptr ? static_cast<const char*>(packet) : "", size));
+    if (!n) return SetError(n.error());
+    if (pushed != nullptr) *pushed = static_cast<size_t>(*n);
+    return HM_OK;
+  });
+}
+
 hm_status hm_stream_finish(hm_stream* stream) {
   return Guard([&] {
     if (stream == nullptr) return Invalid("hm_stream_finish: stream is NULL");

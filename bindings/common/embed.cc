@@ -14,6 +14,8 @@
 #include "headmotion/database/summary.h"
 #include "headmotion/motion/rotation.h"
 #include "headmotion/pitch/pitch_io.h"
+#include "headmotion/synthesis/cues.h"
+#include "headmotion/synthesis/osc_cues.h"
 #include "headmotion/synthesis/synthesize.h"
 
 namespace headmotion::bindings {
@@ -313,6 +315,27 @@ Result<std::unique_ptr<Stream>> Stream::Create(DatabasePtr db, double sample_rat
       synthesis::StreamSynthesizer::Create(db->db, sample_rate, params, live);
   if (!synth) return synth.error();
   return std::unique_ptr<Stream>(new Stream(std::move(db), std::move(*synth), params, keep));
+}
+
+Status Stream::PushCue(std::string_view cue_json) {
+  if (finished_) return MakeError(ErrorCode::kInvalidArgument, "the stream has finished");
+  Result<synthesis::Cue> cue = synthesis::ParseCueLine(cue_json, 1, "cue");
+  if (!cue) return cue.error();
+  cue->where.clear();
+  return synth_.PushCue(*cue);
+}
+
+Result<int> Stream::PushOscCues(std::string_view packet) {
+  if (finished_) return MakeError(ErrorCode::kInvalidArgument, "the stream has finished");
+  Result<std::vector<synthesis::Cue>> cues = synthesis::ParseOscCues(
+      packet, static_cast<double>(samples_) / synth_.sample_rate(), "OSC packet");
+  if (!cues) return cues.error();
+  int pushed = 0;
+  for (const synthesis::Cue& c : *cues) {
+    HM_RETURN_IF_ERROR(synth_.PushCue(c));
+    ++pushed;
+  }
+  return pushed;
 }
 
 Status Stream::Push(std::span<const float> interleaved, int channels) {

@@ -19,6 +19,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -153,6 +154,14 @@ class Stream {
                                                 const synthesis::LiveParams& live, bool keep);
   Status Push(std::span<const float> interleaved, int channels);
   Status Finish();
+  // One cue as a JSON object (docs/formats/cues.md, the JSON lines of `live --cues`), pushed
+  // into the synthesiser (StreamSynthesizer::PushCue). A bad object, an overlapping cue or a
+  // gesture the database holds none of fail with nothing pushed; the stream goes on.
+  Status PushCue(std::string_view cue_json);
+  // The cues of one OSC packet (synthesis/osc_cues.h, `live --cues osc://...`), those
+  // without a time for the audio pushed so far; returns how many were pushed. A bad packet
+  // pushes none; a cue the synthesiser refuses fails with those before it pushed.
+  Result<int> PushOscCues(std::string_view packet);
   // Appends the poses that became final since the last call, in frame order.
   void Pull(std::vector<synthesis::StreamPose>& out);
   // Every pose pulled so far as a track; fails unless created with `keep`.

@@ -904,6 +904,51 @@ synthesize(). keep: keep every pose for motion().)")
           },
           "The poses that became final since the last pull (Poses, possibly empty).")
       .def(
+          "cue",
+          [](PyStream& s, py::object kind, py::object time_s, py::object strength,
+             py::object duration_s, py::object yaw_deg, py::object pitch_deg) {
+            py::dict cue;
+            cue["kind"] = kind;
+            cue["time_s"] = time_s;
+            if (!strength.is_none()) cue["strength"] = strength;
+            if (!duration_s.is_none()) cue["duration_s"] = duration_s;
+            if (!yaw_deg.is_none()) cue["yaw_deg"] = yaw_deg;
+            if (!pitch_deg.is_none()) cue["pitch_deg"] = pitch_deg;
+            const std::string text =
+                py::str(py::module_::import("json").attr("dumps")(cue)).cast<std::string>();
+            Status pushed;
+            {
+              py::gil_scoped_release release;
+              std::lock_guard lock(s.mutex);
+              pushed = s.stream->PushCue(text);
+            }
+            Check(pushed);
+          },
+          py::arg("kind"), py::arg("time_s"), py::kw_only(), py::arg("strength") = py::none(),
+          py::arg("duration_s") = py::none(), py::arg("yaw_deg") = py::none(),
+          py::arg("pitch_deg") = py::none(),
+          "A cue for the poses not final yet (docs/formats/cues.md): kind 'nod', 'shake', "
+          "'tilt', 'still' or 'look_at' at time_s on the audio's timeline; the other fields as "
+          "in a cue file. A cue for a moment already final is delayed to the next frame. A bad "
+          "or overlapping cue, or a gesture the database holds none of, is refused (DataError) "
+          "and the stream goes on.")
+      .def(
+          "cue_osc",
+          [](PyStream& s, py::bytes packet) {
+            const std::string bytes = packet;
+            Result<int> pushed = [&] {
+              py::gil_scoped_release release;
+              std::lock_guard lock(s.mutex);
+              return s.stream->PushOscCues(bytes);
+            }();
+            return Unwrap(std::move(pushed));
+          },
+          py::arg("packet"),
+          "The cues of one OSC packet as received from a socket (a message or a bundle; the "
+          "addresses of docs/formats/cues.md, 'OSC'), those without a time for the audio pushed "
+          "so far; returns how many were pushed. A packet that is not OSC or holds a bad cue "
+          "pushes none (DataError).")
+      .def(
           "finish",
           [](PyStream& s) {
             Status finished;

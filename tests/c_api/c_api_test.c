@@ -643,6 +643,93 @@ static void TestStreamArguments(const hm_database* db) {
   hm_stream_free(stream);
 }
 
+/* Mean yaw (degrees) of the poses of `audio` streamed in blocks of 1600 frames over
+ * [from_s, to_s), with the cues pushed first: a JSON object and an OSC packet (NULL: none). */
+static double StreamedMeanYaw(const hm_database* db, const char* audio, const char* cue_json,
+                              const unsigned char* osc, size_t osc_size, double from_s,
+                              double to_s) {
+  hm_stream* stream = NULL;
+  hm_pose poses[64];
+  size_t frames = 0, offset = 0, got = 0, n = 0, pushed = 0;
+  double rate = 0, sum = 0;
+  float* samples = Decode(audio, &frames, &rate);
+  CHECK_OK(hm_stream_create(db, rate, NULL, NULL, &stream));
+  if (stream == NULL || samples == NULL) {
+    free(samples);
+    return NAN;
+  }
+  if (cue_json != NULL) CHECK_OK(hm_stream_cue(stream, cue_json));
+  if (osc != NULL) {
+    CHECK_OK(hm_stream_cue_osc(stream, osc, osc_size, &pushed));
+    CHECK(pushed == 1);
+  }
+  for (;;) {
+    size_t k = 0;
+    if (offset < frames) {
+      size_t block = frames - offset < 1600 ? frames - offset : 1600;
+      CHECK_OK(hm_stream_push(stream, samples + offset, block, 1));
+      offset += block;
+    } else if (!hm_stream_available(stream)) {
+      break;
+    }
+    if (offset >= frames) CHECK_OK(hm_stream_finish(stream));
+    do {
+      CHECK_OK(hm_stream_pull(stream, poses, 64, &got));
+      for (k = 0; k < got; ++k) {
+        if (poses[k].time_s >= from_s && poses[k].time_s < to_s) {
+          sum += poses[k].euler_deg[0];
+          ++n;
+        }
+      }
+    } while (got == 64);
+  }
+  hm_stream_free(stream);
+  free(samples);
+  return n > 0 ? sum / (double)n : NAN;
+}
+
+/* Cues pushed into a stream: as a JSON object and as an OSC packet (hm_stream_cue,
+ * hm_stream_cue_osc); bad ones refused with the stream going on. */
+static void TestStreamCues(const hm_database* db, const char* audio) {
+  /* /headmotion/cue/look_at/at 3.0 -25 0, OSC 1.0 (big-endian float32). */
+  static const unsigned char look[] = {
+      '/', 'h', 'e', 'a', 'd', 'm', 'o', 't', 'i', 'o', 'n', '/', 'c', 'u', 'e', '/', 'l',
+      'o', 'o', 'k', '_', 'a', 't', '/', 'a', 't', 0,   0,   ',', 'f', 'f', 'f', 0,   0,
+      0,   0,   0x40, 0x40, 0,  0,   0xc1, 0xc8, 0,  0,   0,   0,   0,   0};
+  static const unsigned char nod[] = {'/', 'h', 'e', 'a', 'd', 'm', 'o', 't', 'i', 'o', 'n', '/',
+                                      'c', 'u', 'e', '/', 'n', 'o', 'd', 0,   ',', 0,   0,   0};
+  hm_stream* stream = NULL;
+  size_t pushed = 7;
+  double plain = 0, json = 0, osc = 0;
+  CHECK_FAILS(hm_stream_cue(NULL, "{}"), HM_ERROR_INVALID_ARGUMENT, "stream is NULL");
+  CHECK_FAILS(hm_stream_cue_osc(NULL, nod, sizeof nod, NULL), HM_ERROR_INVALID_ARGUMENT,
+              "stream is NULL");
+  CHECK_OK(hm_stream_create(db, 16000, NULL, NULL, &stream));
+  if (stream == NULL) return;
+  CHECK_FAILS(hm_stream_cue(stream, NULL), HM_ERROR_INVALID_ARGUMENT, "cue_json is NULL");
+  CHECK_FAILS(hm_stream_cue(stream, "{\"time_s\": 1, \"kind\": \"blink\"}"), HM_ERROR_DATA,
+              "unknown kind 'blink'");
+  CHECK_OK(hm_stream_cue(stream, "{\"time_s\": 1, \"kind\": \"nod\"}"));
+  CHECK_FAILS(hm_stream_cue(stream, "{\"time_s\": 1.2, \"kind\": \"shake\"}"), HM_ERROR_DATA,
+              "overlaps");
+  CHECK_FAILS(hm_stream_cue_osc(stream, "abc", 3, &pushed), HM_ERROR_DATA, "not an OSC packet");
+  CHECK(pushed == 0);
+  CHECK_FAILS(hm_stream_cue_osc(stream, NULL, 4, &pushed), HM_ERROR_INVALID_ARGUMENT,
+              "packet is NULL");
+  CHECK_OK(hm_stream_cue_osc(stream, nod, sizeof nod, &pushed)); /* now: 0 s, after the nod */
+  CHECK(pushed == 1);
+  hm_stream_free(stream);
+  /* The same turn asked for both ways moves the head the same. */
+  plain = StreamedMeanYaw(db, audio, NULL, NULL, 0, 4.0, 8.0);
+  json = StreamedMeanYaw(db, audio,
+                         "{\"time_s\": 3, \"kind\": \"look_at\", \"yaw_deg\": -25, "
+                         "\"pitch_deg\": 0}",
+                         NULL, 0, 4.0, 8.0);
+  osc = StreamedMeanYaw(db, audio, NULL, look, sizeof look, 4.0, 8.0);
+  CHECK(fabs(json - plain + 25.0) < 3.0);
+  CHECK(json == osc);
+}
+
 static void TestPitch(const char* audio) {
   hm_pitch_params p = hm_pitch_params_default();
   hm_pitch* file = NULL;
@@ -789,6 +876,7 @@ int main(void) {
     TestPitch(audio);
     TestBuild(shared);
     TestStreamArguments(db);
+    TestStreamCues(db, audio);
     TestStream(db, audio); /* Frees db. */
   }
   {

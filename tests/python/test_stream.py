@@ -1,5 +1,6 @@
 """headmotion.Stream, the streaming synthesiser, against `headmotion live` on a real recording."""
 
+import struct
 import threading
 
 import numpy as np
@@ -121,3 +122,47 @@ def test_threads_sharing_a_stream_are_serialised(speech_samples):
     stream.finish()
     poses.append(len(stream.pull()))
     assert sum(poses) == round(60 * 1600 / rate * 30)
+
+
+def osc_message(address, *floats):
+    """One OSC 1.0 message of float32 arguments."""
+    def pad(b):
+        return b + b"\0" * (4 - len(b) % 4)
+    return (pad(address.encode()) + pad(b"," + b"f" * len(floats)) +
+            b"".join(struct.pack(">f", f) for f in floats))
+
+
+def test_cues_as_keywords_and_as_osc_packets(speech_samples):
+    samples, rate = speech_samples
+
+    def mean_yaw(**cues):
+        stream = headmotion.Stream(rate, keep=True)
+        if "cue" in cues:
+            stream.cue(**cues["cue"])
+        if "osc" in cues:
+            assert stream.cue_osc(cues["osc"]) == 1
+        stream.push(samples)
+        stream.finish()
+        stream.pull()
+        euler = stream.motion().euler_deg
+        return euler[120:240, 0].mean()  # 4 to 8 s at 30 fps.
+
+    plain = mean_yaw()
+    turned = mean_yaw(cue={"kind": "look_at", "time_s": 3.0, "yaw_deg": -25, "pitch_deg": 0})
+    by_osc = mean_yaw(osc=osc_message("/headmotion/cue/look_at/at", 3.0, -25.0, 0.0))
+    assert turned - plain == pytest.approx(-25.0, abs=3.0)
+    assert by_osc == turned
+
+    stream = headmotion.Stream(rate)
+    stream.cue("nod", 1.0, strength=1.5)
+    with pytest.raises(headmotion.DataError, match="overlaps"):
+        stream.cue("shake", 1.1)
+    with pytest.raises(headmotion.DataError, match="unknown kind 'blink'"):
+        stream.cue("blink", 2.0)
+    with pytest.raises(headmotion.DataError, match="strength 7 outside"):
+        stream.cue_osc(osc_message("/headmotion/cue/tilt/at", 4.0, 7.0))
+    with pytest.raises(headmotion.DataError, match="not an OSC packet"):
+        stream.cue_osc(b"junk")
+    assert stream.cue_osc(osc_message("/headmotion/cue/tilt/at", 4.0, 1.0)) == 1
+    stream.push(samples[:16000])
+    assert len(stream.pull()) > 0

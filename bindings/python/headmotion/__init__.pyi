@@ -218,6 +218,19 @@ class Stream:
         """Adds float32/float64 samples, 1-D or (frames, channels)."""
     def pull(self) -> Poses:
         """The poses that became final since the last pull."""
+    def cue(
+        self,
+        kind: str,
+        time_s: float,
+        *,
+        strength: Optional[float] = None,
+        duration_s: Optional[float] = None,
+        yaw_deg: Optional[float] = None,
+        pitch_deg: Optional[float] = None,
+    ) -> None:
+        """A cue (nod, shake, tilt, still, look_at) for the poses not final yet."""
+    def cue_osc(self, packet: bytes) -> int:
+        """The cues of one OSC packet; returns how many were pushed."""
     def finish(self) -> None:
         """Ends the audio: every remaining pose becomes final."""
     def motion(self) -> HeadMotion:

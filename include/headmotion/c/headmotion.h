@@ -301,6 +301,19 @@ HM_API hm_status hm_stream_create(const hm_database* db, double sample_rate,
  * finite is refused whole (HM_ERROR_DATA) and the stream goes on. */
 HM_API hm_status hm_stream_push(hm_stream* stream, const float* samples, size_t frames,
                                 int channels);
+/* A cue for the poses not final yet (docs/formats/cues.md): one JSON object as a line of
+ * `headmotion live --cues` holds, e.g. {"time_s": 2.5, "kind": "nod", "strength": 1.5}, the
+ * time on the audio's timeline. A cue for a moment already final is delayed to the next frame.
+ * A bad object, a cue overlapping an earlier one or a gesture the database holds none of is
+ * refused (HM_ERROR_DATA) and the stream goes on. */
+HM_API hm_status hm_stream_cue(hm_stream* stream, const char* cue_json);
+/* The cues of one OSC packet (a message or a bundle; the address space of
+ * docs/formats/cues.md, "OSC"), as received from a socket: those without a time are for the
+ * audio pushed so far. Sets *pushed (may be NULL) to the cues pushed. A packet that is not OSC
+ * or holds a bad cue pushes none (HM_ERROR_DATA); a cue the stream refuses (as hm_stream_cue)
+ * fails the call, the cues before it in the packet staying pushed. */
+HM_API hm_status hm_stream_cue_osc(hm_stream* stream, const void* packet, size_t size,
+                                   size_t* pushed);
 /* Ends the audio: every remaining pose becomes final (round(duration * fps) in all). A push
  * after it fails; a second finish does nothing. */
 HM_API hm_status hm_stream_finish(hm_stream* stream);
