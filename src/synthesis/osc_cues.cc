@@ -110,9 +110,42 @@ Result<Cue> CueOfMessage(const osc::ReceivedMessage& m, double now_s, const std:
   return cue;
 }
 
+// oscpack reads some argument types past the end of a malformed message (a blob whose size
+// field is negative), so a message is checked here first: an address and type tags, each
+// null-terminated within the packet, and only numeric arguments (f, d, i) that fit in it.
+Status CheckNumericMessage(const char* data, size_t size, const std::string& source) {
+  const std::string_view bytes(data, size);
+  const size_t address_end = bytes.find('\0');
+  if (address_end == std::string_view::npos) {
+    return OscError(source, "", "not an OSC packet: the address is not terminated");
+  }
+  const std::string address(bytes.substr(0, address_end));
+  const size_t tags_begin = (address_end / 4 + 1) * 4;
+  if (tags_begin >= size || data[tags_begin] != ',') {
+    return OscError(source, address, "not an OSC message: no type tags");
+  }
+  const size_t tags_end = bytes.find('\0', tags_begin);
+  if (tags_end == std::string_view::npos) {
+    return OscError(source, address, "not an OSC message: the type tags are not terminated");
+  }
+  size_t needed = (tags_end / 4 + 1) * 4;
+  for (size_t i = tags_begin + 1; i < tags_end; ++i) {
+    const char tag = data[i];
+    if (tag != 'f' && tag != 'd' && tag != 'i') {
+      return OscError(source, address,
+                      "argument " + std::to_string(i - tags_begin) +
+                          " must be a number (f, d or i), not '" + std::string(1, tag) + "'");
+    }
+    needed += tag == 'd' ? 8 : 4;
+  }
+  if (needed > size) return OscError(source, address, "not an OSC message: arguments cut short");
+  return Status::Ok();
+}
+
 Status AddPacket(const char* data, osc::osc_bundle_element_size_t size, bool bundle, int depth,
                  double now_s, const std::string& source, std::vector<Cue>& out) {
   if (!bundle) {
+    HM_RETURN_IF_ERROR(CheckNumericMessage(data, static_cast<size_t>(size), source));
     const osc::ReceivedMessage message{osc::ReceivedPacket(data, size)};
     Result<Cue> cue = CueOfMessage(message, now_s, source);
     if (!cue) return cue.error();

@@ -155,7 +155,7 @@ TEST(ParseOscCues, BadPacketsAreRefusedWithOneErrorNamingTheAddress) {
       {OscMessage("/headmotion/cue/wave", {}), "/headmotion/cue/wave: unknown address"},
       {OscMessage("/avatar/parameters/x", {1.0f}), "/avatar/parameters/x: unknown address"},
       {OscMessage("/headmotion/cue/nod", {std::string("big")}),
-       "/headmotion/cue/nod: argument 1 (strength) must be a number (f, d or i), not 's'"},
+       "/headmotion/cue/nod: argument 1 must be a number (f, d or i), not 's'"},
       {OscMessage("/headmotion/cue/nod", {1.0f, 0.5f, 3.0f}),
        "/headmotion/cue/nod: 3 arguments; expected /headmotion/cue/nod [strength [duration_s]]"},
       {OscMessage("/headmotion/cue/still", {}),
