@@ -27,7 +27,7 @@ TEST(SynthesisParams, EveryFieldIsListedOnceAndTheDefaultsAreValid) {
   });
   EXPECT_EQ(fields.size(), names.size());
   // Every member of the four groups (their sizes in scalars, padding aside).
-  EXPECT_EQ(names.size(), 32u);
+  EXPECT_EQ(names.size(), 34u);
 }
 
 TEST(SynthesisParams, TheExplanationRecordsEveryFieldWithItsValue) {
@@ -89,11 +89,13 @@ TEST(SynthesisParams, SetByName) {
   EXPECT_EQ(p.output.intensity, 0.5);
 
   const SynthesisParams before = p;
-  for (auto [name, value, expected] :
-       {std::tuple{"match.phrases", 2.5, "whole number"}, {"output.fps", 60.0, "per run"},
-        {"output.seed", 3.0, "per run"}, {"nope", 1.0, "unknown"},
-        {"path.repeat_passes", 101.0, "[0, 100]"}, {"join.idle_piece_s", 0.05, ">= 0.1"},
-        {"path.position_scale_rad", 0.0, "> 0"}}) {
+  for (auto [name, value, expected] : {std::tuple{"match.phrases", 2.5, "whole number"},
+                                       {"output.fps", 60.0, "per run"},
+                                       {"output.seed", 3.0, "per run"},
+                                       {"nope", 1.0, "unknown"},
+                                       {"path.repeat_passes", 101.0, "[0, 100]"},
+                                       {"join.idle_piece_s", 0.05, ">= 0.1"},
+                                       {"path.position_scale_rad", 0.0, "> 0"}}) {
     Status s = SetSynthesisParam(p, name, value);
     ASSERT_FALSE(s.ok()) << name;
     EXPECT_EQ(s.error().location, name);
@@ -107,7 +109,7 @@ TEST(SynthesisParams, SetByName) {
 TEST(SynthesisParams, TunableNamesLeaveOutWhatEachRunChooses) {
   const std::vector<std::string> names = TunableSynthesisParamNames();
   const std::set<std::string> set(names.begin(), names.end());
-  EXPECT_EQ(set.size(), 28u);
+  EXPECT_EQ(set.size(), 30u);
   EXPECT_EQ(set.count("output.intensity"), 1u);
   EXPECT_EQ(set.count("match.f0_level_weight"), 1u);
   for (const char* per_run : {"output.fps", "output.seed", "output.still", "output.translation"}) {

@@ -94,6 +94,20 @@ struct JoinParams {
   double idle_piece_s = 4.0;
 };
 
+// How far the output moves (level.h): the database's takes are scaled to a common amplitude
+// when it is built (database::BuildParams::normalize_motion); the output is scaled from that
+// common level to the amplitude predicted from the input's F0 spread, by a line fitted over
+// the database's takes (log amplitude against F0 spread).
+struct LevelParams {
+  // Weight of the fitted slope: 0 = every input at the database's common level, 1 = the fitted
+  // line.
+  double effort_weight = 1.0;
+  // The input's F0 spread is taken as (n s + n0 s0) / (n + n0), n its measured voiced frames,
+  // s0 the database takes' mean spread and n0 this many seconds of voiced frames: a short
+  // input, or the start of a stream, stays near the common level.
+  double prior_voiced_s = 3.0;
+};
+
 // Output shaping (the CLI's options).
 struct OutputParams {
   double fps = 30.0;        // Output frame rate; the timeline covers the whole audio.
@@ -127,6 +141,7 @@ struct SynthesisParams {
   MatchParams match;
   PathParams path;
   JoinParams join;
+  LevelParams level;
   OutputParams output;
   // The style tags are not numbers: VisitSynthesisParams visits the rest.
   DirectionParams direction;
@@ -140,7 +155,7 @@ struct ParamInfo {
   static constexpr double kUnbounded = std::numeric_limits<double>::infinity();
   std::string_view name = {};  // "group.field", e.g. "match.phrases".
   std::string_view unit = {};  // "s", "rad", "rad/s", "Hz"; empty for counts, weights, flags.
-  double min = 0.0;       // Valid range; a real value must also be finite.
+  double min = 0.0;            // Valid range; a real value must also be finite.
   double max = kUnbounded;
   bool above_min = false;  // min itself is excluded (a scale > 0).
   // Set by name (SetSynthesisParam, `eval --synthesis-param`); the rest of the output
@@ -182,6 +197,9 @@ void VisitSynthesisParams(Params& params, Visit&& visit) {
   visit(ParamInfo{.name = "join.idle_amplitude"}, j.idle_amplitude);
   visit(ParamInfo{.name = "join.idle_blend_s", .unit = "s"}, j.idle_blend_s);
   visit(ParamInfo{.name = "join.idle_piece_s", .unit = "s", .min = 0.1}, j.idle_piece_s);
+  auto& l = params.level;
+  visit(ParamInfo{.name = "level.effort_weight", .max = 2}, l.effort_weight);
+  visit(ParamInfo{.name = "level.prior_voiced_s", .unit = "s", .max = 600}, l.prior_voiced_s);
   auto& d = params.direction;
   visit(ParamInfo{.name = "direction.style_weight"}, d.style_weight);
   visit(ParamInfo{.name = "direction.activity", .min = 0.1, .max = 10}, d.activity);
