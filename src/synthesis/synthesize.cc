@@ -599,6 +599,7 @@ std::string ExplanationToJson(const Explanation& ex) {
           {"ldist", s.chosen.ldist},
           {"dtotal", s.chosen.dtotal},
           {"tail_dist", s.chosen.tail_dist},
+          {"edist", s.chosen.edist},
           {"style", s.chosen.style},
           {"activity", s.chosen.activity},
           {"S", s.chosen.cost}}},

@@ -36,6 +36,10 @@ struct MatchParams {
   // contours (semitones re the phrase mean); Ldist: |len_db - len_in| / len_in of the pitch
   // segments. c weighs a semitone of contour difference against a 100 % length difference.
   double c = 0.5;
+  // Energy in stage 2: S gains energy_weight times the RMS difference (dB) of the voiced
+  // parts' intensity contours, each relative to its phrase's mean voiced intensity and
+  // resampled to the contour length. 0 = pitch and length alone (the paper's distance).
+  double energy_weight = 0.0;
 };
 
 // The path cost sum_k (alpha * S_k + beta * G_k,k+1) of section 3.2.2.
@@ -173,6 +177,7 @@ void VisitSynthesisParams(Params& params, Visit&& visit) {
   visit(ParamInfo{.name = "match.f0_level_weight"}, m.f0_level_weight);
   visit(ParamInfo{.name = "match.candidates", .min = 1}, m.candidates);
   visit(ParamInfo{.name = "match.c", .max = 1}, m.c);
+  visit(ParamInfo{.name = "match.energy_weight"}, m.energy_weight);
   auto& p = params.path;
   visit(ParamInfo{.name = "path.alpha"}, p.alpha);
   visit(ParamInfo{.name = "path.beta"}, p.beta);
