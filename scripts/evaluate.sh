@@ -67,7 +67,9 @@ tables() { sed -n '/^## Speech-motion coupling/,/^## Reading/p' "$1" | sed '$d' 
   echo "The same run with the synthesis defaults before tuning (\`match.phrases = 24\`,"
   echo "\`match.f0_level_weight = 1\`, i.e. stage 1 as in the paper over all seven phrase"
   echo "features; \`join.drift_time_s = 0.8\`, \`join.lead_in_s = join.lead_out_s = 0\`, i.e."
-  echo "idle sway alone in pauses). The changes and their reasons: evaluation.md, \"Tuning\"."
+  echo "idle sway alone in pauses). The motion level of round 3 (normalised takes, the output"
+  echo "scaled from the F0 spread) is in both runs. The changes and their reasons: evaluation.md,"
+  echo "\"Tuning\"."
   echo
   tables "$work/before/report.md"
   echo
