@@ -89,13 +89,11 @@ TEST(SynthesisParams, SetByName) {
   EXPECT_EQ(p.output.intensity, 0.5);
 
   const SynthesisParams before = p;
-  for (auto [name, value, expected] : {std::tuple{"match.phrases", 2.5, "whole number"},
-                                       {"output.fps", 60.0, "per run"},
-                                       {"output.seed", 3.0, "per run"},
-                                       {"nope", 1.0, "unknown"},
-                                       {"path.repeat_passes", 101.0, "[0, 100]"},
-                                       {"join.idle_piece_s", 0.05, ">= 0.1"},
-                                       {"path.position_scale_rad", 0.0, "> 0"}}) {
+  for (auto [name, value, expected] :
+       {std::tuple{"match.phrases", 2.5, "whole number"}, {"output.fps", 60.0, "per run"},
+        {"output.seed", 3.0, "per run"}, {"nope", 1.0, "unknown"},
+        {"path.repeat_passes", 101.0, "[0, 100]"}, {"join.idle_piece_s", 0.05, ">= 0.1"},
+        {"path.position_scale_rad", 0.0, "> 0"}}) {
     Status s = SetSynthesisParam(p, name, value);
     ASSERT_FALSE(s.ok()) << name;
     EXPECT_EQ(s.error().location, name);
