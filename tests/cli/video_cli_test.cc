@@ -136,6 +136,38 @@ TEST(VideoCliTest, ImportFollowsThe3dmmOnEveryAxisWithItsSign) {
   }
 }
 
+// A phone's upright video is stored as landscape frames with a display rotation: the head is
+// imported as displayed, and a frame that is not square keeps its displayed width and height.
+TEST(VideoCliTest, DisplayRotationIsAppliedBeforeTheFaceIsTracked) {
+  SKIP_WITHOUT_TRACKER();
+  const fs::path dir = TempDir();
+  const fs::path clip = Clip(dir, "clip.mp4", false);
+  const fs::path upright = dir / "upright.mp4";
+  const fs::path stored = dir / "stored.mp4";
+  const fs::path tagged = dir / "tagged.mp4";
+  const std::string encode = " -c:v libx264 -preset ultrafast -crf 16 -pix_fmt yuv420p ";
+  Ffmpeg("-i '" + clip.string() + "' -vf pad=320:256:32:0" + encode + "'" + upright.string() + "'");
+  // Stored turned a quarter clockwise, shown turned back by the display matrix.
+  Ffmpeg("-i '" + upright.string() + "' -vf transpose=1" + encode + "'" + stored.string() + "'");
+  Ffmpeg("-i '" + stored.string() + "' -c copy -metadata:s:v rotate=90 '" + tagged.string() + "'");
+  const fs::path a = dir / "upright.csv", b = dir / "tagged.csv";
+  CommandResult r = RunCli({"import", upright.string(), "-o", a.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = RunCli({"import", tagged.string(), "-o", b.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("display rotation 90 degrees"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("face in 120 of 120 frames"), std::string::npos) << r.err;
+  Result<motion::HeadTrack> ta = motion::ReadHeadTrackCsv(a.string());
+  Result<motion::HeadTrack> tb = motion::ReadHeadTrackCsv(b.string());
+  ASSERT_TRUE(ta && tb);
+  ASSERT_EQ(ta->size(), tb->size());
+  double worst = 0.0;
+  for (int64_t i = 0; i < ta->size(); ++i) {
+    worst = std::max(worst, ta->rotations[i].angularDistance(tb->rotations[i]) * 180.0 / M_PI);
+  }
+  EXPECT_LT(worst, 2.0);  // The same head; only the second encoding differs.
+}
+
 TEST(VideoCliTest, InspectNamesTheStreamsAndTheFaces) {
   SKIP_WITHOUT_TRACKER();
   const fs::path dir = TempDir();

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "headmotion/core/child_process.h"
@@ -81,13 +82,13 @@ bool LooksLikeVideo(std::string_view b, std::string_view extension) {
 Result<VideoProbe> ProbeVideo(const std::string& path) {
   Result<std::string> ffprobe = RequireProgram("ffprobe", "ffmpeg");
   if (!ffprobe) return ffprobe.error();
-  Result<CapturedRun> streams = RunCapture(
-      {*ffprobe,
-       {"-v", "error", "-of", "json", "-show_entries",
-        "stream=index,codec_type,codec_name,width,height,avg_frame_rate,r_frame_rate:format="
-        "format_name",
-        "--", path}},
-      size_t{1} << 22);
+  Result<CapturedRun> streams =
+      RunCapture({*ffprobe,
+                  {"-v", "error", "-of", "json", "-show_entries",
+                   "stream=index,codec_type,codec_name,width,height,avg_frame_rate,r_frame_rate:"
+                   "stream_side_data=rotation:format=format_name",
+                   "--", path}},
+                 size_t{1} << 22);
   if (!streams) return streams.error().InFile(path);
   nlohmann::json doc = nlohmann::json::parse(streams->output, nullptr, false);
   if (doc.is_discarded() || !doc.is_object()) {
@@ -114,6 +115,19 @@ Result<VideoProbe> ProbeVideo(const std::string& path) {
     probe.codec = codec;
     probe.width = stream.value("width", 0);
     probe.height = stream.value("height", 0);
+    // A display matrix (phones record upright video as landscape frames with one): ffmpeg
+    // applies it when it decodes, so the frames come out as displayed.
+    for (const auto& side : stream.value("side_data_list", nlohmann::json::array())) {
+      if (side.is_object() && side.contains("rotation") && side["rotation"].is_number()) {
+        const long turn = std::lround(side["rotation"].get<double>() / 90.0);
+        probe.rotation_deg = static_cast<int>(((turn % 4) + 4) % 4) * 90;
+      }
+    }
+    if (probe.rotation_deg % 180 != 0) std::swap(probe.width, probe.height);
+    if (probe.rotation_deg != 0) {
+      probe.notes.push_back("display rotation " + std::to_string(probe.rotation_deg) +
+                            " degrees: frames decoded as displayed");
+    }
     std::optional<double> rate = ParseRate(stream.value("avg_frame_rate", "0/0"));
     if (!rate || !(*rate > 0)) rate = ParseRate(stream.value("r_frame_rate", "0/0"));
     probe.fps = rate.value_or(0.0);
@@ -179,9 +193,9 @@ Result<HeadTrack> ImportVideo(const std::string& path, const ImportOptions& opti
   const auto [width, height] = TrackedSize(probe->width, probe->height);
   std::vector<ChildCommand> pipeline = {
       {*ffmpeg,
-       {"-nostdin", "-v", "error", "-noautorotate", "-i", path, "-map", "0:v:0", "-fps_mode",
-        "passthrough", "-vf", "scale=" + std::to_string(width) + ":" + std::to_string(height), "-f",
-        "rawvideo", "-pix_fmt", "rgba", "-"}},
+       {"-nostdin", "-v", "error", "-i", path, "-map", "0:v:0", "-fps_mode", "passthrough", "-vf",
+        "scale=" + std::to_string(width) + ":" + std::to_string(height), "-f", "rawvideo",
+        "-pix_fmt", "rgba", "-"}},
       {*node,
        {script, "--width", std::to_string(width), "--height", std::to_string(height), "--max-faces",
         std::to_string(kMaxFaces)}},

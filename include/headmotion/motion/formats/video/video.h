@@ -118,8 +118,12 @@ const std::vector<int>& StableFaceLandmarks();
 
 // What ffprobe says about a video file.
 struct VideoProbe {
+  // The frame as displayed: a display rotation of 90 or 270 degrees (a phone held upright)
+  // swaps the stored width and height. The importer decodes the frames so rotated.
   int width = 0;
   int height = 0;
+  int rotation_deg = 0;  // The display matrix's rotation (0, 90, 180 or 270).
+
   double fps = 0.0;  // The average frame rate (avg_frame_rate), else r_frame_rate.
   std::string codec;
   std::string container;
