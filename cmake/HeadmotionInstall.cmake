@@ -9,6 +9,12 @@ install(DIRECTORY include/headmotion DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
 install(TARGETS ${HEADMOTION_ALL_MODULES} headmotion EXPORT headmotionTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS headmotion_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The video importer's face tracker, found beside the installed CLI (src/motion/formats/video):
+# the script, its pinned package list and the npm packages `make facemesh-deps` installed.
+set(HEADMOTION_FACEMESH_DESTINATION ${CMAKE_INSTALL_DATADIR}/headmotion/facemesh)
+install(FILES facemesh/track.mjs facemesh/package.json facemesh/package-lock.json
+        DESTINATION ${HEADMOTION_FACEMESH_DESTINATION})
+install(DIRECTORY facemesh/node_modules DESTINATION ${HEADMOTION_FACEMESH_DESTINATION} OPTIONAL)
 install(EXPORT headmotionTargets NAMESPACE headmotion::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/headmotion)
 configure_package_config_file(cmake/headmotionConfig.cmake.in

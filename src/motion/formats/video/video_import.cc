@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -46,9 +47,19 @@ std::optional<double> ParseRate(const std::string& text) {
   return *num / *den;
 }
 
+// The face tracker's folder: HEADMOTION_FACEMESH_DIR; else, for an installed program, the
+// folder `cmake --install` puts beside it (<prefix>/share/headmotion/facemesh for
+// <prefix>/bin/headmotion); else the source tree's.
 std::string FacemeshDir() {
   const char* env = std::getenv("HEADMOTION_FACEMESH_DIR");
   if (env && *env) return env;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed =
+        exe.parent_path().parent_path() / "share" / "headmotion" / "facemesh";
+    if (std::filesystem::exists(installed / "track.mjs", ec)) return installed.string();
+  }
   return HEADMOTION_FACEMESH_DIR;
 }
 
