@@ -31,9 +31,6 @@ end=$(date +%s%N)
   --synthesis-param join.lead_out_s=0
 
 # The live system's lookahead sweep: its coupling gain and seam jerk per lookahead.
-# Another set of seeds (100 - 109, all variants), to check the result against.
-"$bin" eval "$manifest" --leave-one-out --seeds "$seeds" --first-seed 100 -q -o "$work/seeds2"
-
 lookaheads="0.05 0.1 0.12 0.2 0.4"
 for la in $lookaheads; do
   "$bin" eval "$manifest" --leave-one-out --seeds "$seeds" -q --live-lookahead "$la" \
@@ -67,19 +64,9 @@ tables() { sed -n '/^## Speech-motion coupling/,/^## Reading/p' "$1" | sed '$d' 
   echo "The same run with the synthesis defaults before tuning (\`match.phrases = 24\`,"
   echo "\`match.f0_level_weight = 1\`, i.e. stage 1 as in the paper over all seven phrase"
   echo "features; \`join.drift_time_s = 0.8\`, \`join.lead_in_s = join.lead_out_s = 0\`, i.e."
-  echo "idle sway alone in pauses). The motion level of round 3 (normalised takes, the output"
-  echo "scaled from the F0 spread) is in both runs. The changes and their reasons: evaluation.md,"
-  echo "\"Tuning\"."
+  echo "idle sway alone in pauses). The changes and their reasons: evaluation.md, \"Tuning\"."
   echo
   tables "$work/before/report.md"
-  echo
-  echo "## Another set of seeds"
-  echo
-  echo "The current defaults with seeds 100 - 109 (\`--first-seed 100\`; all variants, no best"
-  echo "path), the random baselines redrawn: a check that the figures above are not one draw's."
-  echo
-  sed -n '/^## With 95 % intervals/,/^## Reading/p' "$work/seeds2/report.md" | sed '$d' |
-    sed 's/^## /### /'
   echo
   echo "## Live: the lookahead"
   echo

@@ -1,5 +1,4 @@
 // `headmotion eval MANIFEST [--holdout ID...] [--leave-one-out] [--db-manifest M] [--seeds N]
-// [--first-seed K]
 //                  [--write-motion DIR] [--jobs N] [--styles] -o REPORT_DIR`
 // Scores headmotion and the baselines against the recorded motion of held-out takes and
 // writes REPORT_DIR/report.json, report.md and figures (docs/evaluation.md). With --styles it
@@ -26,7 +25,6 @@ struct EvalArgs {
   evaluation::EvalRequest request;
   std::string output;
   int seeds = 3;
-  int first_seed = 0;
   int jobs = 0;
   std::vector<std::string> synthesis_params;
   double live_lookahead_s = synthesis::LiveParams{}.lookahead_s;
@@ -81,7 +79,6 @@ int Run(const EvalArgs& args) {
   if (!ready) return cli::ReportError(ready.error());
   evaluation::EvalParams params;
   params.seeds = args.seeds;
-  params.first_seed = args.first_seed;
   params.jobs = args.jobs;
   params.live.lookahead_s = args.live_lookahead_s;
   if (Status valid = params.live.Validate(); !valid) {
@@ -129,10 +126,6 @@ HM_REGISTER_COMMAND(eval, [](CLI::App& app) -> headmotion::cli::CommandRunner {
                   "Build the databases from this manifest's takes (default: MANIFEST)");
   sub->add_option("--seeds", args->seeds, "Seeds per random system and headmotion variant")
       ->check(headmotion::cli::WholeNumber(1, 100))
-      ->capture_default_str();
-  sub->add_option("--first-seed", args->first_seed,
-                  "First seed: seeds K .. K + N - 1 are run (0, the default, is the best path)")
-      ->check(headmotion::cli::WholeNumber(0, 1000000))
       ->capture_default_str();
   sub->add_option("--write-motion", args->request.write_motion_dir,
                   "Write every system's motion as head-track CSV to DIR/<take>/<system>.csv");

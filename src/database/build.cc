@@ -1,6 +1,5 @@
 #include "headmotion/database/build.h"
 
-#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -72,42 +71,6 @@ void PutBoundary(const motion::HeadTrack& m, int64_t at, int64_t from, int64_t t
                    v.y(), v.z()}) {
     out.push_back(static_cast<float>(x));
   }
-}
-
-// The take's own level (gain 1): the RMS rotation angle from `neutral` and the RMS angular
-// speed of its motion, the F0 spread and median voiced intensity of its speech.
-TakeLevel LevelOf(const AnalyzedTake& a, const Pose& neutral) {
-  const motion::HeadTrack& m = a.motion;
-  const Eigen::Quaterniond n = neutral.rotation.cast<double>().conjugate();
-  double angle2 = 0.0, speed2 = 0.0, frames = 0.0, steps = 0.0;
-  for (int64_t i = 0; i < m.size(); ++i) {
-    const auto k = static_cast<size_t>(i);
-    if (!m.is_valid(i)) continue;
-    angle2 += std::pow(Eigen::AngleAxisd((m.rotations[k] * n).normalized()).angle(), 2);
-    frames += 1.0;
-    if (i > 0 && m.is_valid(i - 1)) {
-      speed2 +=
-          AngularVelocity(m.rotations[k - 1], m.rotations[k], a.pitch.grid.step_s).squaredNorm();
-      steps += 1.0;
-    }
-  }
-  TakeLevel level;
-  // AngleAxis gives angles in [0, pi]; head rotations from the mean pose stay well below.
-  level.amplitude_rad = frames > 0.0 ? std::sqrt(angle2 / frames) : 0.0;
-  level.speed_rad_s = steps > 0.0 ? std::sqrt(speed2 / steps) : 0.0;
-  level.f0_spread_st = prosody::F0Spread(a.segmentation);
-  std::vector<double> voiced;
-  for (int64_t i = 0; i < a.pitch.grid.count; ++i) {
-    if (a.segmentation.pitch().voiced(i)) {
-      voiced.push_back(a.pitch.frames[static_cast<size_t>(i)].intensity_db);
-    }
-  }
-  if (!voiced.empty()) {
-    const auto mid = voiced.begin() + static_cast<std::ptrdiff_t>(voiced.size() / 2);
-    std::nth_element(voiced.begin(), mid, voiced.end());
-    level.intensity_db = *mid;
-  }
-  return level;
 }
 
 TakeInfo InfoOf(const corpus::Take& take) {
@@ -243,7 +206,7 @@ Result<BuildInfo> DatabaseWide(const std::vector<const AnalyzedTake*>& inputs,
 struct Arrays {
   std::vector<TakeInfo> takes;
   std::vector<int64_t> take_ranges;
-  std::vector<double> take_times, take_level;
+  std::vector<double> take_times;
   std::vector<float> take_neutral, rotation, translation, f0, intensity, contour, boundary;
   std::vector<uint8_t> valid, segment_flags, gesture;
   std::vector<float> gesture_shape;
@@ -325,12 +288,11 @@ void AddPhrases(const AnalyzedTake& a, const motion::HeadTrack& m, int64_t take_
   }
 }
 
-// Appends take `a` with motion `m` (mirrored: the copy "<id>~mirror") and level `level`.
+// Appends take `a` with motion `m` (mirrored: the copy "<id>~mirror").
 void AddTake(const AnalyzedTake& a, const motion::HeadTrack& m, bool mirrored,
-             const TakeLevel& level, const BuildInfo& build, Arrays& out) {
+             const BuildInfo& build, Arrays& out) {
   TakeInfo info = a.info;
   info.mirrored = mirrored;
-  info.level = level;
   if (mirrored) info.id = a.info.id + "~mirror";
   const prosody::Segmentation& seg = a.segmentation;
   info.frame_begin = out.frame_sum;
@@ -347,10 +309,6 @@ void AddTake(const AnalyzedTake& a, const motion::HeadTrack& m, bool mirrored,
   }
   out.take_times.push_back(info.first_frame_time_s);
   out.take_times.push_back(info.audio_duration_s);
-  for (double v : {level.amplitude_rad, level.speed_rad_s, level.f0_spread_st, level.intensity_db,
-                   level.gain}) {
-    out.take_level.push_back(v);
-  }
   for (float v : {info.neutral.rotation.w(), info.neutral.rotation.x(), info.neutral.rotation.y(),
                   info.neutral.rotation.z(), info.neutral.translation.x(),
                   info.neutral.translation.y(), info.neutral.translation.z()}) {
@@ -375,7 +333,6 @@ Result<archive::ArchiveWriter> WriteSections(const BuildInfo& build, Arrays& a) 
   HM_RETURN_IF_ERROR(AddAndRelease(writer, kTakeRanges, a.take_ranges));
   HM_RETURN_IF_ERROR(AddAndRelease(writer, kTakeTimes, a.take_times));
   HM_RETURN_IF_ERROR(AddAndRelease(writer, kTakeNeutral, a.take_neutral));
-  HM_RETURN_IF_ERROR(AddAndRelease(writer, kTakeLevel, a.take_level));
   HM_RETURN_IF_ERROR(AddAndRelease(writer, kNormalizer, normalizer_values));
   HM_RETURN_IF_ERROR(AddAndRelease(writer, kFrameRotation, a.rotation));
   HM_RETURN_IF_ERROR(AddAndRelease(writer, kFrameTranslation, a.translation));
@@ -402,29 +359,10 @@ Result<archive::ArchiveWriter> AssembleWriter(const std::vector<const AnalyzedTa
   if (inputs.empty()) return MakeError(ErrorCode::kData, "no takes to build a database from");
   Result<BuildInfo> build = DatabaseWide(inputs, params, source);
   if (!build) return build.error();
-  // Every take's level, and with normalize_motion the gain to the geometric mean amplitude.
-  std::vector<TakeLevel> levels;
-  double log_sum = 0.0, moving = 0.0;
-  for (const AnalyzedTake* t : inputs) {
-    levels.push_back(LevelOf(*t, NeutralPose(t->motion)));
-    if (levels.back().amplitude_rad > 0.0) {
-      log_sum += std::log(levels.back().amplitude_rad);
-      moving += 1.0;
-    }
-  }
-  if (params.normalize_motion && moving > 0.0) {
-    const double common = std::exp(log_sum / moving);
-    for (TakeLevel& l : levels) {
-      if (l.amplitude_rad > 0.0) {
-        l.gain = std::clamp(common / l.amplitude_rad, kMinLevelGain, kMaxLevelGain);
-      }
-    }
-  }
   Arrays arrays;
-  for (size_t i = 0; i < inputs.size(); ++i) {
-    const AnalyzedTake* t = inputs[i];
-    AddTake(*t, t->motion, false, levels[i], *build, arrays);
-    if (params.mirror) AddTake(*t, motion::Mirror(t->motion), true, levels[i], *build, arrays);
+  for (const AnalyzedTake* t : inputs) {
+    AddTake(*t, t->motion, false, *build, arrays);
+    if (params.mirror) AddTake(*t, motion::Mirror(t->motion), true, *build, arrays);
   }
   bool any_usable = false;
   for (uint8_t f : arrays.segment_flags) any_usable = any_usable || (f & kMotionComplete) != 0;

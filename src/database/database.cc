@@ -107,7 +107,6 @@ struct Database::Sections {
   std::span<const int64_t> take_ranges;
   std::span<const double> take_times;
   std::span<const float> take_neutral;
-  std::span<const double> take_level;  // Format 5 on.
   std::span<const double> normalizer;
   std::span<const float> rotation, translation;
   std::span<const uint8_t> valid;
@@ -174,7 +173,6 @@ Status Database::ReadSections(Sections& s) const {
   GetSection(a, kSegmentFlags, s.segment_flags, status);
   GetSection(a, kSegmentContour, s.segment_contour, status);
   GetSection(a, kSegmentBoundary, s.segment_boundary, status);
-  if (a.format_version() >= 5) GetSection(a, kTakeLevel, s.take_level, status);
   if (a.format_version() >= 4) {
     GetSection(a, kSegmentGesture, s.segment_gesture, status);
     GetSection(a, kSegmentGestureShape, s.segment_gesture_shape, status);
@@ -214,8 +212,7 @@ Status Database::LoadTakes(const Sections& s) {
   if (take_count == 0) return check.Fail(kTakesSection, "the database has no takes");
   if (s.take_ranges.size() != kTakeRangeFields * take_count ||
       s.take_times.size() != kTakeTimeFields * take_count ||
-      s.take_neutral.size() != 7 * take_count ||
-      (archive_.format_version() >= 5 && s.take_level.size() != kTakeLevelFields * take_count)) {
+      s.take_neutral.size() != 7 * take_count) {
     return check.Fail(kTakeRanges, "take arrays do not match the " + std::to_string(take_count) +
                                        " takes listed");
   }
@@ -254,7 +251,6 @@ Status Database::LoadTakes(const Sections& s) {
   segment_boundary_ = s.segment_boundary;
   segment_gesture_ = s.segment_gesture;
   segment_gesture_shape_ = s.segment_gesture_shape;
-  has_levels_ = !s.take_level.empty();
   return Status::Ok();
 }
 
@@ -304,18 +300,6 @@ Status Database::CheckTakeFrames(const Sections& s) {
       return check.Fail(where, "neutral pose is not a finite unit rotation");
     }
     take.neutral = PoseAt(neutral, neutral + 4);
-    if (!s.take_level.empty()) {
-      const double* l = s.take_level.data() + kTakeLevelFields * t;
-      take.level = {.amplitude_rad = l[0],
-                    .speed_rad_s = l[1],
-                    .f0_spread_st = l[2],
-                    .intensity_db = l[3],
-                    .gain = l[4]};
-      const bool ok = std::isfinite(l[0]) && l[0] >= 0.0 && std::isfinite(l[1]) && l[1] >= 0.0 &&
-                      std::isfinite(l[2]) && l[2] >= 0.0 && std::isfinite(l[3]) &&
-                      l[4] >= kMinLevelGain && l[4] <= kMaxLevelGain;
-      if (!ok) return check.Fail(where, "level out of range");
-    }
     int64_t with_motion = 0;
     for (int64_t i = take.frame_begin; i < take.frame_begin + take.frame_count; ++i) {
       const auto k = static_cast<size_t>(i);

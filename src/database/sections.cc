@@ -177,7 +177,6 @@ std::string BuildInfoToJson(const BuildInfo& info) {
       {"mirror", info.params.mirror},
       {"max_motion_gap_s", info.params.max_motion_gap_s},
       {"velocity_frames", info.params.velocity_frames},
-      {"normalize_motion", info.params.normalize_motion},
       {"pitch", pitch},
       {"segmentation", seg},
   };
@@ -203,9 +202,6 @@ Result<BuildInfo> ParseBuildInfo(std::string_view text, const std::string& path,
   top("mirror", info.params.mirror);
   top("max_motion_gap_s", info.params.max_motion_gap_s);
   top("velocity_frames", info.params.velocity_frames);
-  // Files before format 5 hold the motion as recorded.
-  info.params.normalize_motion = false;
-  if (version >= 5) top("normalize_motion", info.params.normalize_motion);
   if (const json* p = top.Object("pitch")) {
     FieldReader r(*p, "build.pitch.", path);
     VisitPitch(info.params.pitch, version, r);
@@ -221,7 +217,8 @@ Result<BuildInfo> ParseBuildInfo(std::string_view text, const std::string& path,
   if (Status s = info.params.Validate(); !s) {
     std::string_view field = s.error().location;
     if (field.substr(0, 6) == "field ") field.remove_prefix(6);
-    return MakeError(ErrorCode::kCorrupt, path, "build." + std::string(field), s.error().message);
+    return MakeError(ErrorCode::kCorrupt, path, "build." + std::string(field),
+                     s.error().message);
   }
   if (info.contour_length < 1 || info.contour_length > 100000) {
     return MakeError(ErrorCode::kCorrupt, path, "build.contour_length", "out of range");

@@ -34,16 +34,11 @@ inline constexpr const char* kSegmentGesture = "segment_gesture";  // u8: Gestur
 // f32 x 2: peak frame from the segment's begin, amplitude (rad).
 inline constexpr const char* kSegmentGestureShape = "gesture_shape";
 
-// From format 5 on: f64 x kTakeLevelFields per take (TakeLevel): amplitude_rad, speed_rad_s,
-// f0_spread_st, intensity_db, gain.
-inline constexpr const char* kTakeLevel = "take_level";
-
 // take_ranges: frame_begin, frame_count, first_phrase, phrase_count, first_segment,
 // segment_count, motion_frames.
 inline constexpr size_t kTakeRangeFields = 7;
 // take_times: first_frame_time_s, audio_duration_s.
 inline constexpr size_t kTakeTimeFields = 2;
-inline constexpr size_t kTakeLevelFields = 5;
 
 archive::ArchiveFormat ArchiveFormatOf();
 

@@ -475,7 +475,6 @@ Result<SystemRun> RunSystem(const TakeContext& c, size_t s, int k) {
   const EvalParams& params = *c.params;
   const int64_t n = c.frames;
   SystemRun run;
-  k += params.first_seed;
   const uint64_t seed = SeedOf(c.held->id, s, k);
   switch (s) {
     case kReal:
@@ -822,9 +821,6 @@ Result<EvalReport> RunEvaluation(const EvalRequest& request, const EvalParams& p
   }
   if (params.seeds < 1 || params.seeds > 100) {
     return MakeError(ErrorCode::kInvalidArgument, "--seeds must lie in [1, 100]");
-  }
-  if (params.first_seed < 0 || params.first_seed > 1000000) {
-    return MakeError(ErrorCode::kInvalidArgument, "--first-seed must lie in [0, 1000000]");
   }
   HM_RETURN_IF_ERROR(params.synthesis.Validate());
   HM_RETURN_IF_ERROR(params.build.Validate());

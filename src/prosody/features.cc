@@ -72,27 +72,6 @@ std::vector<PhraseFeatures> AllPhraseFeatures(const Segmentation& segmentation) 
   return out;
 }
 
-double F0Moments::spread() const {
-  if (count <= 0.0) return 0.0;
-  const double mean = sum / count;
-  return std::sqrt(std::max(0.0, sum2 / count - mean * mean));
-}
-
-F0Moments MeasuredF0Moments(const Segmentation& segmentation) {
-  const CleanPitch& pitch = segmentation.pitch();
-  F0Moments m;
-  for (const Segment& g : segmentation.segments()) {
-    for (int64_t i = g.begin; i < g.voiced_end; ++i) {
-      if ((pitch.flags(i) & kInterpolated) == 0) m.Add(SemitonesOf(pitch.f0_hz(i)));
-    }
-  }
-  return m;
-}
-
-double F0Spread(const Segmentation& segmentation) {
-  return MeasuredF0Moments(segmentation).spread();
-}
-
 Result<FeatureNormalizer> FeatureNormalizer::Fit(const std::vector<PhraseFeatures>& phrases) {
   if (phrases.empty()) {
     return MakeError(ErrorCode::kData, "cannot normalise phrase features: no phrases");

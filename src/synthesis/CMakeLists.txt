@@ -1,6 +1,6 @@
 headmotion_module(NAME synthesis
-  SOURCES params.cc direction.cc cues.cc matching.cc path.cc join.cc level.cc synthesize.cc
-          synthesize_file.cc stream.cc osc_cues.cc
+  SOURCES params.cc direction.cc cues.cc matching.cc path.cc join.cc synthesize.cc synthesize_file.cc stream.cc
+          osc_cues.cc
   PUBLIC_DEPS headmotion::database
   PRIVATE_DEPS nlohmann_json::nlohmann_json ${OSCPACK_LIBRARY}
   PRECOMPILE <Eigen/Geometry> <nlohmann/json.hpp>)

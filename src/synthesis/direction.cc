@@ -30,16 +30,14 @@ std::vector<double> SegmentSpeeds(const database::Database& db) {
       angle += static_cast<double>(q.angularDistance(previous));
       previous = q;
     }
-    // As the joining reads the motion: scaled by the take's level gain.
-    speeds[s] = db.take(t).level.gain * angle / (static_cast<double>(seg.length() - 1) * step);
+    speeds[s] = angle / (static_cast<double>(seg.length() - 1) * step);
   }
   return speeds;
 }
 
 namespace {
 
-// RMS rotation from the take's neutral pose of every usable segment (rad), scaled by the take's
-// level gain; 0 for the others.
+// RMS rotation from the take's neutral pose of every usable segment (rad); 0 for the others.
 std::vector<double> SegmentAmplitudes(const database::Database& db) {
   std::vector<double> out(db.segment_count(), 0.0);
   for (size_t s = 0; s < db.segment_count(); ++s) {
@@ -51,7 +49,7 @@ std::vector<double> SegmentAmplitudes(const database::Database& db) {
     for (int64_t f = seg.begin; f < seg.end; ++f) {
       sum += RelativeTo(db.pose(t, f).rotation.cast<double>(), neutral).squaredNorm();
     }
-    out[s] = db.take(t).level.gain * std::sqrt(sum / static_cast<double>(seg.length()));
+    out[s] = std::sqrt(sum / static_cast<double>(seg.length()));
   }
   return out;
 }

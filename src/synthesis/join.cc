@@ -57,7 +57,6 @@ MotionCurve RecordedMotion(const database::Database& db, int64_t take, int64_t s
   const database::TakeInfo& info = db.take(t);
   const Eigen::Quaterniond neutral = info.neutral.rotation.cast<double>();
   const Eigen::Vector3d neutral_pos = info.neutral.translation.cast<double>();
-  const double gain = info.level.gain;
   MotionCurve m;
   m.step_s = db.build().params.pitch.time_step_s;
   m.first_time_s = db.time_s(t, source_begin);
@@ -75,12 +74,11 @@ MotionCurve RecordedMotion(const database::Database& db, int64_t take, int64_t s
     const database::Pose b = db.pose(t, source_begin + i1);
     const Eigen::Quaterniond q =
         a.rotation.cast<double>().slerp(u, b.rotation.cast<double>()).normalized();
-    m.phi[static_cast<size_t>(i)] = gain * RelativeTo(q, neutral);
+    m.phi[static_cast<size_t>(i)] = RelativeTo(q, neutral);
     m.position[static_cast<size_t>(i)] =
-        info.has_translation
-            ? Eigen::Vector3d(gain * ((1.0 - u) * a.translation.cast<double>() +
-                                      u * b.translation.cast<double>() - neutral_pos))
-            : Eigen::Vector3d::Zero();
+        info.has_translation ? Eigen::Vector3d((1.0 - u) * a.translation.cast<double>() +
+                                               u * b.translation.cast<double>() - neutral_pos)
+                             : Eigen::Vector3d::Zero();
   }
   return m;
 }
@@ -154,11 +152,9 @@ bool IdleSway::NextPiece() {
   }
   for (int64_t i = lo; i < hi; ++i) {
     const database::Pose p = db.pose(static_cast<size_t>(take), i);
-    phi_.push_back(info.level.gain * RelativeTo(p.rotation.cast<double>(), neutral));
-    pos_.push_back(
-        info.has_translation
-            ? Eigen::Vector3d(info.level.gain * (p.translation.cast<double>() - neutral_pos))
-            : Eigen::Vector3d::Zero());
+    phi_.push_back(RelativeTo(p.rotation.cast<double>(), neutral));
+    pos_.push_back(info.has_translation ? Eigen::Vector3d(p.translation.cast<double>() - neutral_pos)
+                                        : Eigen::Vector3d::Zero());
   }
   GaussianLowPass(phi_, sigma);
   GaussianLowPass(pos_, sigma);

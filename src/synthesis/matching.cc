@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 #include <utility>
 
 #include "headmotion/prosody/analysis.h"
@@ -26,31 +25,6 @@ InputAnalysis WithFeatures(prosody::SpeechAnalysis speech, const database::Datab
     in.segments.push_back(prosody::SegmentFeaturesOf(in.segmentation, s, db.contour_length()));
   }
   return in;
-}
-
-// The mean intensity (dB) of the voiced frames [begin, voiced_end) of `segments`; 0 without.
-template <typename Intensity>
-double MeanVoicedIntensity(int64_t first, int64_t count, Intensity&& intensity,
-                           const std::vector<std::pair<int64_t, int64_t>>& voiced) {
-  double sum = 0.0, n = 0.0;
-  for (int64_t k = first; k < first + count; ++k) {
-    const auto [b, e] = voiced[static_cast<size_t>(k - first)];
-    for (int64_t i = b; i < e; ++i) {
-      sum += intensity(i);
-      n += 1.0;
-    }
-  }
-  return n > 0.0 ? sum / n : 0.0;
-}
-
-// The intensity of frames [begin, end) relative to `reference`, resampled to `length` points.
-template <typename Intensity>
-std::vector<double> IntensityContour(int64_t begin, int64_t end, double reference, int length,
-                                     Intensity&& intensity) {
-  std::vector<double> v;
-  for (int64_t i = begin; i < end; ++i) v.push_back(intensity(i) - reference);
-  if (v.empty()) v.push_back(0.0);
-  return prosody::ResampleLinear(v, length);
 }
 
 }  // namespace
@@ -135,32 +109,11 @@ std::vector<std::vector<Candidate>> MatchSegments(const database::Database& db,
   const auto less = [](const Candidate& a, const Candidate& b) {
     return a.cost < b.cost || (a.cost == b.cost && a.segment < b.segment);
   };
-  // Energy: intensity contours relative to each phrase's mean voiced intensity.
-  const bool energy = params.match.energy_weight > 0.0;
-  const int length = db.contour_length();
-  auto input_intensity = [&](int64_t i) {
-    return static_cast<double>(input.pitch.frames[static_cast<size_t>(i)].intensity_db);
-  };
-  std::vector<std::pair<int64_t, int64_t>> voiced;
-  double input_reference = 0.0;
-  if (energy) {
-    for (int64_t s = ph.first_segment; s < ph.first_segment + ph.segment_count; ++s) {
-      const prosody::Segment& g = input.segmentation.segments()[static_cast<size_t>(s)];
-      voiced.emplace_back(g.begin, g.voiced_end);
-    }
-    input_reference =
-        MeanVoicedIntensity(ph.first_segment, ph.segment_count, input_intensity, voiced);
-  }
-  std::unordered_map<int64_t, double> db_reference;  // Per database phrase.
   for (int64_t s = ph.first_segment; s < ph.first_segment + ph.segment_count; ++s) {
     const prosody::SegmentFeatures& in = input.segments[static_cast<size_t>(s)];
     const prosody::Segment& seg = input.segmentation.segments()[static_cast<size_t>(s)];
     const double in_voiced = static_cast<double>(in.voiced_frames);
     const double in_length = static_cast<double>(seg.length());
-    const std::vector<double> in_energy =
-        energy
-            ? IntensityContour(seg.begin, seg.voiced_end, input_reference, length, input_intensity)
-            : std::vector<double>();
     std::vector<Candidate> list;
     for (size_t rank = 0; rank < near.size(); ++rank) {
       const database::PhraseRecord rec = db.phrase(static_cast<size_t>(near[rank].phrase));
@@ -184,26 +137,6 @@ std::vector<std::vector<Candidate>> MatchSegments(const database::Database& db,
             std::abs(static_cast<double>(ds.tail_length()) - static_cast<double>(in.tail_frames)) /
             in_length;
         cand.cost = cand.dtotal + params.path.tail_weight * cand.tail_dist;
-        if (energy) {
-          const auto t = static_cast<size_t>(ds.take);
-          auto db_intensity = [&](int64_t i) { return db.intensity_db(t, i); };
-          auto [it, added] = db_reference.try_emplace(ds.phrase, 0.0);
-          if (added) {
-            const database::PhraseRecord pr = db.phrase(static_cast<size_t>(ds.phrase));
-            std::vector<std::pair<int64_t, int64_t>> v;
-            for (int64_t k = pr.first_segment; k < pr.first_segment + pr.segment_count; ++k) {
-              const database::SegmentRecord r = db.segment(static_cast<size_t>(k));
-              v.emplace_back(r.begin, r.voiced_end);
-            }
-            it->second = MeanVoicedIntensity(pr.first_segment, pr.segment_count, db_intensity, v);
-          }
-          const std::vector<double> e =
-              IntensityContour(ds.begin, ds.voiced_end, it->second, length, db_intensity);
-          double se = 0.0;
-          for (size_t j = 0; j < e.size(); ++j) se += (e[j] - in_energy[j]) * (e[j] - in_energy[j]);
-          cand.edist = std::sqrt(se / static_cast<double>(e.size()));
-          cand.cost += params.match.energy_weight * cand.edist;
-        }
         if (direction != nullptr && direction->biases()) {
           cand.style = direction->StyleCostOf(ds.take);
           cand.activity = direction->ActivityCostOf(d);

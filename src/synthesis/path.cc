@@ -16,12 +16,10 @@ SegmentEnds EndsOf(const database::Database& db, int64_t segment) {
   const database::Boundary b = db.end_boundary(s);
   SegmentEnds e;
   e.segment = segment;
-  // As the joining reads the motion: scaled by the take's level gain.
-  const double gain = take.level.gain;
-  e.start_phi = gain * RelativeTo(a.pose.rotation.cast<double>(), neutral);
-  e.end_phi = gain * RelativeTo(b.pose.rotation.cast<double>(), neutral);
-  e.start_w = gain * a.angular_velocity.cast<double>();
-  e.end_w = gain * b.angular_velocity.cast<double>();
+  e.start_phi = RelativeTo(a.pose.rotation.cast<double>(), neutral);
+  e.end_phi = RelativeTo(b.pose.rotation.cast<double>(), neutral);
+  e.start_w = a.angular_velocity.cast<double>();
+  e.end_w = b.angular_velocity.cast<double>();
   if (segment + 1 < take.first_segment + take.segment_count && db.segment(s + 1).begin == rec.end) {
     e.next = segment + 1;
   }

@@ -13,7 +13,6 @@
 #include "headmotion/prosody/features.h"
 #include "headmotion/prosody/segmentation.h"
 #include "headmotion/synthesis/join.h"
-#include "headmotion/synthesis/level.h"
 #include "headmotion/synthesis/matching.h"
 #include "headmotion/synthesis/path.h"
 #include "synthesis/rotation.h"
@@ -350,7 +349,7 @@ class SeamSmoother {
 };
 
 // Recorded motion at a fractional frame of a take (slerp between its neighbours), relative
-// to the take's neutral pose and scaled by its level gain; false where the take has no motion.
+// to the take's neutral pose; false where the take has no motion.
 bool RecordedAt(const database::Database& db, int64_t take, double frame, Vector3d& phi,
                 Vector3d& position) {
   const auto t = static_cast<size_t>(take);
@@ -362,12 +361,11 @@ bool RecordedAt(const database::Database& db, int64_t take, double frame, Vector
   const database::Pose a = db.pose(t, i0), b = db.pose(t, i1);
   const Eigen::Quaterniond q =
       a.rotation.cast<double>().slerp(u, b.rotation.cast<double>()).normalized();
-  phi = info.level.gain * RelativeTo(q, info.neutral.rotation.cast<double>());
-  position = info.has_translation
-                 ? Vector3d(info.level.gain * ((1.0 - u) * a.translation.cast<double>() +
-                                               u * b.translation.cast<double>() -
-                                               info.neutral.translation.cast<double>()))
-                 : Vector3d::Zero();
+  phi = RelativeTo(q, info.neutral.rotation.cast<double>());
+  position = info.has_translation ? Vector3d((1.0 - u) * a.translation.cast<double>() +
+                                             u * b.translation.cast<double>() -
+                                             info.neutral.translation.cast<double>())
+                                  : Vector3d::Zero();
   return true;
 }
 
@@ -399,7 +397,6 @@ struct StreamSynthesizer::State {
         range(seg),
         cleaner(seg, step),
         index(PhraseIndex::Build(database, &direction)),
-        level(FitLevelModel(database)),
         sway(database, p.join, p.output.seed, direction.StyledTakes(), direction.activity),
         noise(p.output.seed * 0x2545f4914f6cdd1dULL + 1),
         smoother(SeamDelay(l.lookahead_s, step)) {
@@ -436,8 +433,6 @@ struct StreamSynthesizer::State {
   void EmitPoses(bool all);
   // Shapes by the cues the frames of `curve` from index `first` on.
   void ShapeFrom(size_t first);
-  // Scales them by the output level (level.h).
-  void LevelFrom(size_t first);
   static int64_t SeamDelay(double lookahead_s, double step_s) {
     const int64_t total = std::max<int64_t>(0, std::llround(lookahead_s / step_s));
     const int64_t pitch = std::llround(kPitchLookaheadS / step_s);
@@ -460,8 +455,6 @@ struct StreamSynthesizer::State {
   OnlineRange range;
   WindowCleaner cleaner;
   PhraseIndex index;
-  LevelModel level;  // The output's level from the F0 spread heard so far (f0).
-  prosody::F0Moments f0;
   IdleSway sway;
   SplitMix64 noise;
   Status status = Status::Ok();
@@ -737,7 +730,6 @@ void StreamSynthesizer::State::FinalizeFrame(int64_t j) {
   if (v) {
     if ((c.flags & prosody::kInterpolated) == 0) {
       measured.emplace_back(j, prosody::SemitonesOf(c.f0_hz));
-      f0.Add(measured.back().second);
     }
     last_voiced_end = j + 1;
     if (!heard.empty()) heard.back().voiced_end = std::max(heard.back().voiced_end, j + 1);
@@ -831,18 +823,7 @@ void StreamSynthesizer::State::MotionFrame(int64_t j) {
   hist_pos.Push(pos);
   const size_t before = curve.size();
   smoother.Push({phi, pos}, curve);
-  LevelFrom(before);
   ShapeFrom(before);
-}
-
-void StreamSynthesizer::State::LevelFrom(size_t first) {
-  // As the batch synthesis scales its motion: after the joining, before the cues, by the
-  // level of the F0 spread heard when the frame became final.
-  const double scale = LevelScale(level, f0, params.level, step);
-  for (size_t k = first; k < curve.size(); ++k) {
-    curve[k].first *= scale;
-    curve[k].second *= scale;
-  }
 }
 
 void StreamSynthesizer::State::ShapeFrom(size_t first) {
@@ -939,7 +920,6 @@ Status StreamSynthesizer::Finish() {
   }
   const size_t before = s.curve.size();
   s.smoother.Finish(s.curve);
-  s.LevelFrom(before);
   s.ShapeFrom(before);
   s.EmitPoses(true);
   if (s.log != nullptr && !s.log->empty() && s.log->back().end_s < s.log->back().begin_s) {

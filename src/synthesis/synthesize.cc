@@ -8,7 +8,6 @@
 #include "headmotion/core/random.h"
 #include "headmotion/core/text.h"
 #include "headmotion/synthesis/join.h"
-#include "headmotion/synthesis/level.h"
 #include "synthesis/rotation.h"
 
 namespace headmotion::synthesis {
@@ -26,8 +25,6 @@ struct Continuation {
   Eigen::Vector3d phi_step = Eigen::Vector3d::Zero(), position_step = Eigen::Vector3d::Zero();
   // Recorded segments used so far, with the time (s) they were last used.
   std::unordered_map<int64_t, double> used;
-  // The F0 moments of the parts so far: the output level follows the whole recording heard.
-  prosody::F0Moments f0;
   bool last = true;  // No part follows the one being synthesised.
 };
 
@@ -248,7 +245,6 @@ struct Prepared {
   Direction calm_free;
   bool gains_amplitude() const { return !direction.segment_amplitude.empty(); }
   std::optional<PreparedCues> cues;  // SynthesisOptions::cues, checked and prepared.
-  LevelModel level;                  // The output's level from the input's F0 spread.
 };
 
 // The segments (and their frames) the path would choose at activity 1 for one phrase, without
@@ -287,7 +283,6 @@ Result<Prepared> Prepare(const database::Database& db, const SynthesisParams& pa
     out.cues = std::move(*cues);
   }
   out.direction = std::move(*direction);
-  out.level = FitLevelModel(db);
   out.calm_free = out.direction;
   out.calm_free.activity_cost.clear();
   if (options.index != nullptr && !out.direction.restricts()) {
@@ -368,19 +363,8 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
   SmoothSeams(seams, params.join, curve);
   // A busier or calmer choice moves further or less far too; the activity leaves the amplitude
   // to output.intensity.
-  double gain =
+  const double gain =
       prepared.gains_amplitude() ? AmplitudeGain(prepared.direction, chosen, undirected) : 1.0;
-  // The level predicted from the F0 spread of the input (of a recording in parts, of every
-  // part so far), before the cues: a cue's asked pose is not scaled.
-  prosody::F0Moments f0 = prosody::MeasuredF0Moments(seg);
-  if (carry != nullptr) {
-    carry->f0.count += f0.count;
-    carry->f0.sum += f0.sum;
-    carry->f0.sum2 += f0.sum2;
-    f0 = carry->f0;
-  }
-  ex.level_scale = LevelScale(prepared.level, f0, params.level, step);
-  gain *= ex.level_scale;
   if (gain != 1.0) {
     for (Eigen::Vector3d& v : curve.phi) v *= gain;
     for (Eigen::Vector3d& v : curve.position) v *= gain;
@@ -527,7 +511,6 @@ Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
         last ? out_frames
              : std::clamp<int64_t>(static_cast<int64_t>(std::ceil(end_s * fps - 1e-9)), out_next,
                                    out_frames);
-    all.level_scale = ex.level_scale;
     motion::HeadTrack part = ToOutputFrames(curve, out_next, out_end - out_next, params.output);
     part.info.source_file = audio_path;
     if (part.size() > 0) HM_RETURN_IF_ERROR(sink.Append(part));
@@ -599,7 +582,6 @@ std::string ExplanationToJson(const Explanation& ex) {
           {"ldist", s.chosen.ldist},
           {"dtotal", s.chosen.dtotal},
           {"tail_dist", s.chosen.tail_dist},
-          {"edist", s.chosen.edist},
           {"style", s.chosen.style},
           {"activity", s.chosen.activity},
           {"S", s.chosen.cost}}},
@@ -629,7 +611,6 @@ std::string ExplanationToJson(const Explanation& ex) {
       {"parameters", params},
       {"warnings", ex.warnings},
       {"part_cuts_s", ex.part_cuts_s},
-      {"level_scale", ex.level_scale},
       {"phrases", phrases},
       {"segments", segments},
       {"cues", cues},

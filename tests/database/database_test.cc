@@ -333,44 +333,6 @@ TEST(Database, ReadsVersionThreeFilesWithoutGestureLabels) {
   }
 }
 
-// Take levels: stored from format 5 on, shared by the mirrored copy, read back; a version-4
-// file has none (gains 1, the motion read as recorded).
-TEST(Database, StoresTakeLevelsAndReadsVersionFourFilesWithout) {
-  const Database db = SyntheticDatabase();
-  ASSERT_TRUE(db.has_levels());
-  EXPECT_TRUE(db.build().params.normalize_motion);
-  for (size_t t = 0; t < db.take_count(); ++t) {
-    const TakeLevel& l = db.take(t).level;
-    EXPECT_GT(l.amplitude_rad, 0.01) << t;
-    EXPECT_GT(l.speed_rad_s, 0.01) << t;
-    EXPECT_GT(l.f0_spread_st, 0.5) << t;
-    EXPECT_NEAR(l.intensity_db, 70.0, 1e-6) << t;  // The voiced frames' intensity.
-    EXPECT_GE(l.gain, kMinLevelGain);
-  }
-  EXPECT_EQ(db.take(1).level, db.take(0).level);
-  // Both takes at the geometric mean of their amplitudes.
-  const TakeLevel& a = db.take(0).level;
-  const TakeLevel& b = db.take(2).level;
-  EXPECT_NEAR(a.gain * a.amplitude_rad, b.gain * b.amplitude_rad, 1e-12);
-  const std::string path = (headmotion::testing::TempDir() / "levels.hmdb").string();
-  ASSERT_TRUE(db.Save(path).ok());
-  Result<Database> back = Database::Open(path);
-  ASSERT_TRUE(back.ok()) << back.error().ToString();
-  for (size_t t = 0; t < db.take_count(); ++t) EXPECT_EQ(back->take(t).level, db.take(t).level);
-  // Version 4: no take_level section is read, and the build is taken as not normalised.
-  Result<Database> v4 = Load(Rewrite(
-      db, "", [](std::string&) {}, 4));
-  ASSERT_TRUE(v4.ok()) << v4.error().ToString();
-  EXPECT_FALSE(v4->has_levels());
-  EXPECT_FALSE(v4->build().params.normalize_motion);
-  for (size_t t = 0; t < v4->take_count(); ++t) EXPECT_EQ(v4->take(t).level, TakeLevel{});
-  // A gain out of range is refused, naming the take.
-  Result<Database> bad = Load(Rewrite(
-      db, kTakeLevel, [](std::string& d) { SetValue<double>(d, kTakeLevelFields + 4, 0.0); }));
-  ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.error().ToString().find("take 1"), std::string::npos) << bad.error().ToString();
-}
-
 TEST(Database, StructuralDefectsAreReportedWithTheirLocation) {
   const Database db = SyntheticDatabase(false);
   struct Case {

@@ -21,11 +21,9 @@ TEST(Join, SegmentMotionKeepsEndsAndResamples) {
   const MotionCurve same = SegmentMotion(db, s, rec.length());
   const MotionCurve longer = SegmentMotion(db, s, rec.length() * 2);
   const Eigen::Quaterniond n = db.take(0).neutral.rotation.cast<double>();
-  // Read as the take's level gain scales it (database::TakeLevel).
-  const double gain = db.take(0).level.gain;
-  EXPECT_LT((same.phi.front() - gain * RelativeTo(db.pose(0, rec.begin).rotation.cast<double>(), n))
-                .norm(),
-            1e-6);
+  EXPECT_LT(
+      (same.phi.front() - RelativeTo(db.pose(0, rec.begin).rotation.cast<double>(), n)).norm(),
+      1e-6);
   EXPECT_LT((longer.phi.back() - same.phi.back()).norm(), 1e-9);
   EXPECT_LT((longer.phi.front() - same.phi.front()).norm(), 1e-9);
   EXPECT_EQ(longer.size(), rec.length() * 2);

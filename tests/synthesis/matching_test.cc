@@ -51,26 +51,5 @@ TEST(Matching, StageTwoFindsTheRecordedSegmentForItsOwnSpeech) {
   }
 }
 
-// Energy in stage 2: the same recorded segment has the same intensity contour (edist 0);
-// every other candidate pays energy_weight times its intensity contour difference.
-TEST(Matching, EnergyWeightAddsTheIntensityContourDifference) {
-  const database::Database& db = SyntheticDb();
-  const InputAnalysis in = SelfInput();
-  SynthesisParams plain, energy;
-  energy.match.energy_weight = 0.5;
-  const std::vector<PhraseMatch> near = NearestPhrases(db, in.phrase_features[0], plain.match);
-  const auto a = MatchSegments(db, in, 0, near, plain);
-  const auto b = MatchSegments(db, in, 0, near, energy);
-  ASSERT_EQ(a.size(), b.size());
-  for (size_t k = 0; k < b.size(); ++k) {
-    EXPECT_NEAR(b[k][0].edist, 0.0, 1e-5);
-    for (const Candidate& c : b[k]) {
-      EXPECT_GE(c.edist, 0.0);
-      EXPECT_NEAR(c.cost, c.dtotal + plain.path.tail_weight * c.tail_dist + 0.5 * c.edist, 1e-9);
-    }
-    for (const Candidate& c : a[k]) EXPECT_EQ(c.edist, 0.0);
-  }
-}
-
 }  // namespace
 }  // namespace headmotion::synthesis

@@ -44,13 +44,11 @@ namespace headmotion::database {
 
 // File identity: 8-byte magic and the format versions this build reads and writes.
 inline constexpr std::string_view kMagic{"HMDB\r\n\x1a\n", 8};
-// Version 5 records each take's motion and speech level (TakeLevel) and whether the motion was
-// scaled to a common level; version 4 files are read with none (every gain 1).
 // Version 4 labels each segment's gesture (nod, shake, tilt; gestures.h); version 3 files are
 // read with none. Version 3 records each take's style tags; version 2 files are read with none
 // (their takes keep the speaker as their one style). Version 2 records pitch.speaker_range; version
 // 1 files were built without it (Praat's single pass) and are read so.
-inline constexpr uint32_t kFormatVersion = 5;
+inline constexpr uint32_t kFormatVersion = 4;
 inline constexpr uint32_t kMinFormatVersion = 1;
 // The usual file extension.
 inline constexpr const char* kExtension = ".hmdb";
@@ -71,12 +69,6 @@ struct BuildParams {
   // Boundary velocities are finite differences over this many frames inside the segment
   // (a one-sided difference: the joined motion uses only the segment's own frames).
   int velocity_frames = 4;
-  // Per-speaker motion normalisation: every take's motion (rotations and position offsets
-  // around its neutral pose) is scaled to the database's common amplitude, the geometric mean
-  // of the takes' own (TakeLevel::gain), so that a speaker who moves little weighs as much as
-  // one who moves a lot; each take's own level is kept (TakeLevel), for the synthesis to
-  // predict the level of new speech (synthesis/level.h).
-  bool normalize_motion = true;
 
   // How speech is analysed for this database: its takes when built, new speech when matched.
   prosody::SpeechParams speech() const { return {pitch, segmentation}; }
@@ -106,23 +98,6 @@ struct Boundary {
   Eigen::Vector3f linear_velocity = Eigen::Vector3f::Zero();  // m/s.
 };
 
-// How much a take's head moves and how its speaker speaks, measured when the database is built
-// (format 5 on; zeros and a gain of 1 in older files).
-struct TakeLevel {
-  double amplitude_rad = 0.0;  // RMS rotation angle from the neutral pose over the motion frames.
-  double speed_rad_s = 0.0;    // RMS angular speed between consecutive motion frames.
-  double f0_spread_st = 0.0;   // prosody::F0Spread of the take's speech (semitones).
-  double intensity_db = 0.0;   // Median intensity of its voiced frames (dB; depends on the gain
-                               // of the recording, so not compared across recordings).
-  // The factor the take's motion is scaled by (BuildParams::normalize_motion): the common
-  // amplitude over the take's own, within [kMinLevelGain, kMaxLevelGain]; 1 without.
-  double gain = 1.0;
-
-  bool operator==(const TakeLevel&) const = default;
-};
-inline constexpr double kMinLevelGain = 0.25;
-inline constexpr double kMaxLevelGain = 4.0;
-
 // One take as listed in the database.
 struct TakeInfo {
   std::string id;         // Unique; a mirrored copy is "<source_id>~mirror".
@@ -150,7 +125,6 @@ struct TakeInfo {
   int64_t segment_count = 0;
   int64_t motion_frames = 0;  // Frames with a motion sample.
   Pose neutral;               // Mean pose over the frames with a sample.
-  TakeLevel level;            // Shared by a mirrored copy.
 
   bool operator==(const TakeInfo&) const = default;
 };
@@ -222,8 +196,6 @@ class Database {
   // format 4 (has_gestures() false).
   Gesture gesture(size_t segment) const;
   bool has_gestures() const { return !segment_gesture_.empty(); }
-  // Whether the takes' levels were measured (format 5 on; TakeInfo::level).
-  bool has_levels() const { return has_levels_; }
 
   // Frames of a take's timeline: 0 <= frame < take(t).frame_count.
   Pose pose(size_t take, int64_t frame) const;
@@ -270,7 +242,6 @@ class Database {
   std::span<const float> segment_boundary_;       // 26 per segment: start then end boundary.
   std::span<const uint8_t> segment_gesture_;      // GestureKind; empty before format 4.
   std::span<const float> segment_gesture_shape_;  // 2 per segment: peak, amplitude.
-  bool has_levels_ = false;
 };
 
 // The styles of a take: its speaker, then its style tags (each once).

@@ -44,10 +44,7 @@ struct HoldShiftParams {
 struct EvalParams {
   double fps = 30.0;  // Evaluation timeline rate (most captures are 25 - 30 fps).
   int seeds = 3;      // Seeds of the random systems and headmotion variants (0 = best path).
-  // The seeds run are first_seed .. first_seed + seeds - 1: another first seed gives another
-  // set of variants and random baselines, to check a result against.
-  int first_seed = 0;
-  int jobs = 0;                   // Threads over held-out takes; 0 = one per core.
+  int jobs = 0;       // Threads over held-out takes; 0 = one per core.
   double prosody_smooth_s = 0.5;  // Box window of the CCA features (prosody and motion).
   int null_shifts = 20;           // Time-shifted pairings per null value.
   double min_shift_s = 2.0;       // Smallest shift of a null pairing (s).

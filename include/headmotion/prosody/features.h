@@ -53,23 +53,6 @@ const std::array<const char*, kPhraseFeatureCount>& PhraseFeatureNames();
 PhraseFeatures PhraseFeaturesOf(const Segmentation& segmentation, size_t phrase);
 std::vector<PhraseFeatures> AllPhraseFeatures(const Segmentation& segmentation);
 
-// Running moments of F0 values in semitones, for their population standard deviation.
-struct F0Moments {
-  double count = 0.0, sum = 0.0, sum2 = 0.0;
-  void Add(double semitones) {
-    count += 1.0;
-    sum += semitones;
-    sum2 += semitones * semitones;
-  }
-  // 0 without values.
-  double spread() const;
-};
-// The moments of the measured (not interpolated) voiced frames of all segments of a recording.
-F0Moments MeasuredF0Moments(const Segmentation& segmentation);
-// Their spread: how much a speaker varies the pitch, independent of the recording's gain (the
-// measure of vocal effort the motion level is predicted from, synthesis/level.h).
-double F0Spread(const Segmentation& segmentation);
-
 // Z-score per feature: (x - mean) / std with mean and population std over a set of phrases
 // (the database). A feature with std below kMinStd (constant over the set) is only centred
 // (its scale stays 1), so it neither dominates nor divides by zero. Plain numbers, to be

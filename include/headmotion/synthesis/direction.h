@@ -55,9 +55,8 @@ struct Direction {
 // styles, and when the styled takes hold no segment with complete motion.
 Result<Direction> PrepareDirection(const database::Database& db, const DirectionParams& params);
 
-// Mean angular speed (rad/s) of every database segment's recorded motion, scaled by its take's
-// level gain (database::TakeLevel) as the synthesis reads it; 0 for one that is not usable.
-// What the activity prefers or avoids.
+// Mean angular speed (rad/s) of every database segment's recorded motion; 0 for one that is
+// not usable. What the activity prefers or avoids.
 std::vector<double> SegmentSpeeds(const database::Database& db);
 
 // The length-weighted mean segment_amplitude of `reference` (the segments the path chooses at

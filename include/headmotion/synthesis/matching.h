@@ -82,11 +82,9 @@ struct Candidate {
   double ldist = 0.0;      // Relative pitch-segment length difference.
   double dtotal = 0.0;     // c * pdist + (1 - c) * ldist.
   double tail_dist = 0.0;  // |tail_db - tail_in| / input segment length.
-  double edist = 0.0;      // RMS intensity contour difference (dB; MatchParams::energy_weight).
   double style = 0.0;      // Direction::StyleCostOf its take (0 without --style-weight).
   double activity = 0.0;   // Direction::ActivityCostOf the segment (0 at activity 1).
-  // S = dtotal + tail_weight * tail_dist + energy_weight * edist + style + activity.
-  double cost = 0.0;
+  double cost = 0.0;       // S = dtotal + tail_weight * tail_dist + style + activity.
 };
 
 // Stage 2 for every segment of input phrase `phrase`: per segment the `params.match.candidates`

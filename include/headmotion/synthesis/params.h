@@ -36,10 +36,6 @@ struct MatchParams {
   // contours (semitones re the phrase mean); Ldist: |len_db - len_in| / len_in of the pitch
   // segments. c weighs a semitone of contour difference against a 100 % length difference.
   double c = 0.5;
-  // Energy in stage 2: S gains energy_weight times the RMS difference (dB) of the voiced
-  // parts' intensity contours, each relative to its phrase's mean voiced intensity and
-  // resampled to the contour length. 0 = pitch and length alone (the paper's distance).
-  double energy_weight = 0.0;
 };
 
 // The path cost sum_k (alpha * S_k + beta * G_k,k+1) of section 3.2.2.
@@ -98,20 +94,6 @@ struct JoinParams {
   double idle_piece_s = 4.0;
 };
 
-// How far the output moves (level.h): the database's takes are scaled to a common amplitude
-// when it is built (database::BuildParams::normalize_motion); the output is scaled from that
-// common level to the amplitude predicted from the input's F0 spread, by a line fitted over
-// the database's takes (log amplitude against F0 spread).
-struct LevelParams {
-  // Weight of the fitted slope: 0 = every input at the database's common level, 1 = the fitted
-  // line.
-  double effort_weight = 1.0;
-  // The input's F0 spread is taken as (n s + n0 s0) / (n + n0), n its measured voiced frames,
-  // s0 the database takes' mean spread and n0 this many seconds of voiced frames: a short
-  // input, or the start of a stream, stays near the common level.
-  double prior_voiced_s = 3.0;
-};
-
 // Output shaping (the CLI's options).
 struct OutputParams {
   double fps = 30.0;        // Output frame rate; the timeline covers the whole audio.
@@ -145,7 +127,6 @@ struct SynthesisParams {
   MatchParams match;
   PathParams path;
   JoinParams join;
-  LevelParams level;
   OutputParams output;
   // The style tags are not numbers: VisitSynthesisParams visits the rest.
   DirectionParams direction;
@@ -159,7 +140,7 @@ struct ParamInfo {
   static constexpr double kUnbounded = std::numeric_limits<double>::infinity();
   std::string_view name = {};  // "group.field", e.g. "match.phrases".
   std::string_view unit = {};  // "s", "rad", "rad/s", "Hz"; empty for counts, weights, flags.
-  double min = 0.0;            // Valid range; a real value must also be finite.
+  double min = 0.0;       // Valid range; a real value must also be finite.
   double max = kUnbounded;
   bool above_min = false;  // min itself is excluded (a scale > 0).
   // Set by name (SetSynthesisParam, `eval --synthesis-param`); the rest of the output
@@ -177,7 +158,6 @@ void VisitSynthesisParams(Params& params, Visit&& visit) {
   visit(ParamInfo{.name = "match.f0_level_weight"}, m.f0_level_weight);
   visit(ParamInfo{.name = "match.candidates", .min = 1}, m.candidates);
   visit(ParamInfo{.name = "match.c", .max = 1}, m.c);
-  visit(ParamInfo{.name = "match.energy_weight"}, m.energy_weight);
   auto& p = params.path;
   visit(ParamInfo{.name = "path.alpha"}, p.alpha);
   visit(ParamInfo{.name = "path.beta"}, p.beta);
@@ -202,9 +182,6 @@ void VisitSynthesisParams(Params& params, Visit&& visit) {
   visit(ParamInfo{.name = "join.idle_amplitude"}, j.idle_amplitude);
   visit(ParamInfo{.name = "join.idle_blend_s", .unit = "s"}, j.idle_blend_s);
   visit(ParamInfo{.name = "join.idle_piece_s", .unit = "s", .min = 0.1}, j.idle_piece_s);
-  auto& l = params.level;
-  visit(ParamInfo{.name = "level.effort_weight", .max = 2}, l.effort_weight);
-  visit(ParamInfo{.name = "level.prior_voiced_s", .unit = "s", .max = 600}, l.prior_voiced_s);
   auto& d = params.direction;
   visit(ParamInfo{.name = "direction.style_weight"}, d.style_weight);
   visit(ParamInfo{.name = "direction.activity", .min = 0.1, .max = 10}, d.activity);

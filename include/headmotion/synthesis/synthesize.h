@@ -86,10 +86,6 @@ struct Explanation {
   // Where SynthesizeFileInParts cut the recording (s); empty for one part.
   std::vector<double> part_cuts_s;
   std::vector<CueOutcome> cues;  // In time order.
-  // The output's scale from the database's common motion level (level.h): the amplitude
-  // predicted from the input's F0 spread over the common one; of the last part for a
-  // recording synthesised in parts.
-  double level_scale = 1.0;
 };
 
 struct SynthesisResult {
