@@ -6,6 +6,7 @@
 #include <oscpack/osc/OscReceivedElements.h>
 
 #include <cmath>
+#include <cstdint>
 #include <exception>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -142,6 +143,29 @@ Status CheckNumericMessage(const char* data, size_t size, const std::string& sou
   return Status::Ok();
 }
 
+// oscpack walks a bundle's elements by their size fields and loops forever on a negative one,
+// so the elements are checked here first: "#bundle\0", an 8-byte time tag, then elements of a
+// positive size, a multiple of 4, each within the bundle.
+Status CheckBundle(const char* data, size_t size, const std::string& source) {
+  constexpr size_t kHeader = 16;
+  if (size < kHeader || std::string_view(data, 8) != std::string_view("#bundle\0", 8)) {
+    return OscError(source, "", "not an OSC packet: a bundle without its header");
+  }
+  for (size_t at = kHeader; at < size;) {
+    if (size - at < 4) return OscError(source, "", "not an OSC packet: a bundle element cut short");
+    const auto* b = reinterpret_cast<const unsigned char*>(data + at);
+    const uint32_t element =
+        (uint32_t{b[0]} << 24) | (uint32_t{b[1]} << 16) | (uint32_t{b[2]} << 8) | uint32_t{b[3]};
+    if (element == 0 || element % 4 != 0 || element > size - at - 4) {
+      return OscError(source, "",
+                      "not an OSC packet: a bundle element of " + std::to_string(element) +
+                          " bytes (a positive multiple of 4 within the bundle)");
+    }
+    at += 4 + element;
+  }
+  return Status::Ok();
+}
+
 Status AddPacket(const char* data, osc::osc_bundle_element_size_t size, bool bundle, int depth,
                  double now_s, const std::string& source, std::vector<Cue>& out) {
   if (!bundle) {
@@ -155,6 +179,7 @@ Status AddPacket(const char* data, osc::osc_bundle_element_size_t size, bool bun
   if (depth >= kMaxBundleDepth) {
     return OscError(source, "", "bundles nested deeper than " + std::to_string(kMaxBundleDepth));
   }
+  HM_RETURN_IF_ERROR(CheckBundle(data, static_cast<size_t>(size), source));
   const osc::ReceivedBundle b{osc::ReceivedPacket(data, size)};
   for (auto e = b.ElementsBegin(); e != b.ElementsEnd(); ++e) {
     if (e->Size() == 0) return OscError(source, "", "a bundle element of 0 bytes");

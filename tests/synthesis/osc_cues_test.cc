@@ -146,6 +146,9 @@ TEST(ParseOscCues, BadPacketsAreRefusedWithOneErrorNamingTheAddress) {
   truncated_bundle.resize(truncated_bundle.size() - 4);
   std::string oversized = OscBundle({nod});
   oversized[19] = 100;  // The element's size now runs past the end.
+  std::string negative = OscBundle({nod});
+  for (int i = 16; i < 20; ++i) negative[i] = static_cast<char>(0xff);  // Size -1...
+  negative[19] = static_cast<char>(0xfc);                               // ...-4: loops oscpack.
   std::string nested = OscMessage("/headmotion/cue/nod", {});
   for (int i = 0; i < 12; ++i) nested = OscBundle({nested});
   const Case cases[] = {
@@ -174,6 +177,7 @@ TEST(ParseOscCues, BadPacketsAreRefusedWithOneErrorNamingTheAddress) {
       {OscBundle({nod, OscMessage("/headmotion/cue/blink", {})}), "/headmotion/cue/blink: unknown"},
       {truncated_bundle, "not an OSC packet"},
       {oversized, "not an OSC packet"},
+      {negative, "not an OSC packet: a bundle element of 4294967292 bytes"},
       {nested, "bundles nested deeper than 8"},
   };
   for (const Case& c : cases) {
