@@ -428,6 +428,32 @@ Result<bool> MonoStream::Read(std::vector<float>& out) {
     s.total += got;
     return true;
   }
+  return Finish(&out);
+}
+
+bool MonoStream::integers() const {
+  const State& s = *state_;
+  return !s.pcm16.empty() && s.info.channels == 1 && !s.resampler;
+}
+
+Result<bool> MonoStream::ReadIntegers(std::vector<int16_t>& out) {
+  HM_ASSERT(integers());
+  State& s = *state_;
+  if (s.done) return false;
+  // Through the block buffer, so that `out` grows by what was read only (reading into it
+  // directly would grow it by a whole block first, past a capacity reserved for the file).
+  const sf_count_t got = sf_readf_short(s.file.get(), s.pcm16.data(), s.block);
+  if (got > 0) {
+    out.insert(out.end(), s.pcm16.begin(), s.pcm16.begin() + got);
+    s.total += got;
+    return true;
+  }
+  return Finish(nullptr);
+}
+
+Result<bool> MonoStream::Finish(std::vector<float>* flush_to) {
+  State& s = *state_;
+  const std::string& name = s.source.path;
   // The end: report a decoding failure or a short file rather than return part of it.
   s.done = true;
   if (int err = sf_error(s.file.get()); err != SF_ERR_NO_ERROR) {
@@ -440,7 +466,7 @@ Result<bool> MonoStream::Read(std::vector<float>& out) {
                       "truncated: the header declares " + std::to_string(s.info.frames) +
                           " samples but only " + std::to_string(s.total) + " could be decoded");
   }
-  if (s.resampler) HM_RETURN_IF_ERROR(s.resampler->Flush(out));
+  if (s.resampler) HM_RETURN_IF_ERROR(s.resampler->Flush(*flush_to));
   s.source.frames = s.total;
   return true;
 }

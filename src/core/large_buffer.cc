@@ -23,4 +23,24 @@ void AdviseHugePages(void* data, size_t bytes) {
 #endif
 }
 
+void PrefaultPages(void* data, size_t bytes) {
+#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
+  // Only the pages wholly inside the range: the rest may belong to other allocations, and
+  // mapping them early would be harmless but is not asked for.
+  constexpr uintptr_t kPage = 4096;
+  constexpr size_t kWorthIt = size_t{256} << 10;  // Smaller buffers fault a few times only.
+  if (data == nullptr || bytes < kWorthIt) return;
+  const auto begin = reinterpret_cast<uintptr_t>(data);
+  const uintptr_t first = (begin + kPage - 1) & ~(kPage - 1);
+  const uintptr_t last = (begin + bytes) & ~(kPage - 1);
+  // Linux 5.14 and later; an older kernel refuses it (EINVAL) and the pages fault as before.
+  if (last > first) {
+    (void)madvise(reinterpret_cast<void*>(first), last - first, MADV_POPULATE_WRITE);
+  }
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
 }  // namespace headmotion::internal

@@ -1,8 +1,10 @@
 #include "headmotion/pitch/pitch_io.h"
 
 #include <algorithm>
+#include <charconv>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "headmotion/core/atomic_file.h"
@@ -21,19 +23,26 @@ Result<PitchFormat> ParsePitchFormat(const std::string& name) {
 
 namespace {
 
-// The CSV lines of frames [from, to) appended to `text`.
+// The CSV lines of frames [from, to) appended to `text`, each line written in place (the
+// numbers' text of FormatDouble, without a string for each).
 void AppendCsvLines(const std::vector<PitchFrame>& frames, size_t from, size_t to,
                     std::string& text) {
+  // Four numbers of at most 24 characters (sign, digits, point, exponent) and separators.
+  constexpr size_t kMaxNumber = 24;
+  char line[4 * (kMaxNumber + 1)];
   for (size_t k = from; k < to; ++k) {
     const PitchFrame& f = frames[k];
-    text += FormatDouble(f.time_s, 10);
-    text += ',';
-    text += FormatDouble(f.f0_hz, 8);
-    text += ',';
-    text += FormatDouble(f.strength, 6);
-    text += ',';
-    text += FormatDouble(f.intensity_db, 6);
-    text += '\n';
+    char* out = line;
+    for (const auto& [value, digits, end] :
+         {std::tuple{f.time_s, 10, ','}, std::tuple{f.f0_hz, 8, ','},
+          std::tuple{f.strength, 6, ','}, std::tuple{f.intensity_db, 6, '\n'}}) {
+      const std::to_chars_result r =
+          std::to_chars(out, out + kMaxNumber, value, std::chars_format::general, digits);
+      HM_ASSERT(r.ec == std::errc());  // Any double at up to 17 digits fits.
+      out = r.ptr;
+      *out++ = end;
+    }
+    text.append(line, out);
   }
 }
 
@@ -44,6 +53,7 @@ void WriteCsv(const PitchTrack& track, std::ostream& out) {
   // Blocks of lines formatted on the threads (ParallelFor with jobs 0) and written in order,
   // a bounded number at a time (memory for about 64k lines, whatever the length).
   constexpr size_t kBlock = 4096, kBlocksAtOnce = 16;
+  constexpr size_t kTypicalLine = 40;  // Characters (33 on average for speech).
   const size_t count = track.frames.size();
   std::vector<std::string> text(kBlocksAtOnce);
   for (size_t first = 0; first < count; first += kBlock * kBlocksAtOnce) {
@@ -51,6 +61,7 @@ void WriteCsv(const PitchTrack& track, std::ostream& out) {
     ParallelFor(blocks, 0, [&](size_t b) {
       const size_t from = first + b * kBlock;
       text[b].clear();
+      text[b].reserve(kBlock * kTypicalLine);  // Grown once, not by doubling and copying.
       AppendCsvLines(track.frames, from, std::min(count, from + kBlock), text[b]);
     });
     for (size_t b = 0; b < blocks; ++b) out << text[b];

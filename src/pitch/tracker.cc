@@ -273,33 +273,40 @@ class FrameCorrelator {
 };
 
 // Samples [offset, offset + size) of a signal of `total` samples: all of it, or the part of a
-// streamed file held in memory.
+// streamed file held in memory. As floats (`data`), or as the file's own 16-bit integers
+// (`integers`; each sample is the integer / 32768, the float that decoding gives).
 struct SampleSpan {
   const float* data = nullptr;
   int64_t offset = 0;
   int64_t size = 0;
   int64_t total = 0;
+  const int16_t* integers = nullptr;  // Instead of `data`.
 };
 
 // Gives a pointer to `length` samples starting at `start`, with `extra` readable samples on
-// both sides, zero-padding through `scratch` near the ends of the signal. The span holds
-// every sample of the signal that the range needs.
+// both sides, zero-padding through `scratch` near the ends of the signal (and converting
+// integers through it). The span holds every sample of the signal that the range needs.
 const float* FrameSamples(const SampleSpan& x, int64_t start, int length, int extra,
                           std::vector<float>& scratch) {
-  if (start - extra >= 0 && start + length + extra <= x.total) {
-    HM_ASSERT(start - extra >= x.offset && start + length + extra <= x.offset + x.size);
+  const int64_t first = start - extra, last = start + length + extra;
+  if (x.data && first >= 0 && last <= x.total) {
+    HM_ASSERT(first >= x.offset && last <= x.offset + x.size);
     return x.data + (start - x.offset);
   }
-  scratch.resize(static_cast<size_t>(length + 2 * extra));
-  for (int i = 0; i < length + 2 * extra; ++i) {
-    const int64_t j = start - extra + i;
-    if (j < 0 || j >= x.total) {
-      scratch[i] = 0.0f;
-      continue;
-    }
-    HM_ASSERT(j >= x.offset && j < x.offset + x.size);
-    scratch[i] = x.data[j - x.offset];
+  scratch.resize(static_cast<size_t>(last - first));
+  const int64_t from = std::clamp<int64_t>(first, 0, x.total);
+  const int64_t to = std::clamp<int64_t>(last, from, x.total);
+  HM_ASSERT(from == to || (from >= x.offset && to <= x.offset + x.size));
+  float* out = scratch.data() - first;  // out[j] is sample j.
+  std::fill(out + first, out + from, 0.0f);
+  if (x.integers) {
+    constexpr float kScale = 1.0f / 32768.0f;
+    const int16_t* in = x.integers - x.offset;
+    for (int64_t j = from; j < to; ++j) out[j] = static_cast<float>(in[j]) * kScale;
+  } else {
+    std::copy(x.data + (from - x.offset), x.data + (to - x.offset), out + from);
   }
+  std::fill(out + to, out + last, 0.0f);
   return scratch.data() + extra;
 }
 
@@ -548,6 +555,32 @@ SignalLevels MeasureLevels(const float* x, int64_t n, SignalLevels levels = {}, 
   return levels;
 }
 
+// MeasureLevels of the samples integers[0, n) / 32768, the same numbers: every partial sum of
+// such samples is a multiple of 2^-15 below 2^38 in size, so the float sums are exact in any
+// order, and equal to the integers' sum scaled.
+SignalLevels MeasureIntegerLevels(const int16_t* x, int64_t n) {
+  SignalLevels levels;
+  if (n <= 0) return levels;
+  int64_t sum = 0;
+  int16_t lo = x[0], hi = x[0];
+  constexpr int64_t kBlock = 1 << 16;  // Sums of a block fit in 32 bits.
+  for (int64_t from = 0; from < n; from += kBlock) {
+    const int64_t to = std::min(n, from + kBlock);
+    int32_t part = 0;
+    for (int64_t i = from; i < to; ++i) {
+      part += x[i];
+      lo = std::min(lo, x[i]);
+      hi = std::max(hi, x[i]);
+    }
+    sum += part;
+  }
+  constexpr double kScale = 1.0 / 32768.0;
+  levels.sum = static_cast<double>(sum) * kScale;
+  levels.lo = static_cast<float>(lo) * static_cast<float>(kScale);
+  levels.hi = static_cast<float>(hi) * static_cast<float>(kScale);
+  return levels;
+}
+
 // Peak of |x - mean| from the extremes: max(max - mean, mean - min).
 double GlobalPeak(double mean, float lo, float hi) {
   return std::max(static_cast<double>(hi) - mean, mean - static_cast<double>(lo));
@@ -657,19 +690,26 @@ double internal::WholeSignalPeak(const float* x, int64_t n) {
 
 namespace {
 
-// The chosen candidates of `analysis` as pitch frames appended to `out`, frames [from, to).
-void AppendChosen(const std::vector<FrameAnalysis>& analysis, const std::vector<int>& chosen,
-                  size_t from, size_t to, std::vector<PitchFrame>& out) {
+// The chosen candidates of `analysis` as pitch frames, frames [from, to) into out[0, to - from).
+void WriteChosen(const std::vector<FrameAnalysis>& analysis, const std::vector<int>& chosen,
+                 size_t from, size_t to, PitchFrame* out) {
   for (size_t k = from; k < to; ++k) {
     const FrameAnalysis& a = analysis[k];
     const Candidate& c = a.candidates[static_cast<size_t>(chosen[k])];
-    PitchFrame f;
+    PitchFrame& f = out[k - from];
     f.time_s = a.time_s;
     f.f0_hz = c.frequency_hz;
     f.strength = c.frequency_hz > 0.0f ? c.strength : a.periodicity;
     f.intensity_db = a.intensity_db;
-    out.push_back(f);
   }
+}
+
+// The same, appended to `out`.
+void AppendChosen(const std::vector<FrameAnalysis>& analysis, const std::vector<int>& chosen,
+                  size_t from, size_t to, std::vector<PitchFrame>& out) {
+  const size_t start = out.size();
+  out.resize(start + (to - from));
+  WriteChosen(analysis, chosen, from, to, out.data() + start);
 }
 
 std::vector<int> ChoosePath(const std::vector<FrameAnalysis>& analysis, const PitchParams& params) {
@@ -827,20 +867,30 @@ struct WholeSignal {
   SampleSpan all;
 };
 
-// `levels`, when given, are MeasureLevels' of the whole signal, measured as it was decoded.
-Result<WholeSignal> Prepare(const audio::Signal& signal, const PitchParams& params,
-                            const SignalLevels* levels = nullptr) {
-  HM_RETURN_IF_ERROR(params.Validate(signal.sample_rate));
-  const auto n = static_cast<int64_t>(signal.samples.size());
-  HM_RETURN_IF_ERROR(CheckFrameCount(signal.duration_s(), params));
+// The samples `all` (all.total of them, at `sample_rate`) with their levels (MeasureLevels').
+Result<WholeSignal> Prepare(const SampleSpan& all, double sample_rate, const PitchParams& params,
+                            const SignalLevels& levels) {
+  HM_RETURN_IF_ERROR(params.Validate(sample_rate));
+  const int64_t n = all.total;
+  const double duration_s = static_cast<double>(n) / sample_rate;
+  HM_RETURN_IF_ERROR(CheckFrameCount(duration_s, params));
   WholeSignal whole;
-  whole.grid = MakeFrameGrid(signal.duration_s(), params.window_s(), params.time_step_s);
-  if (whole.grid.count == 0) return TooShort(signal.duration_s(), params);
-  const SignalLevels measured = levels ? *levels : MeasureLevels(signal.samples.data(), n);
-  const double mean = measured.sum / static_cast<double>(std::max<int64_t>(n, 1));
-  whole.global_peak = GlobalPeak(mean, measured.lo, measured.hi);
-  whole.all = {signal.samples.data(), 0, n, n};
+  whole.grid = MakeFrameGrid(duration_s, params.window_s(), params.time_step_s);
+  if (whole.grid.count == 0) return TooShort(duration_s, params);
+  const double mean = levels.sum / static_cast<double>(std::max<int64_t>(n, 1));
+  whole.global_peak = GlobalPeak(mean, levels.lo, levels.hi);
+  whole.all = all;
   return whole;
+}
+
+SampleSpan SpanOf(const audio::Signal& signal) {
+  const auto n = static_cast<int64_t>(signal.samples.size());
+  return {signal.samples.data(), 0, n, n};
+}
+
+Result<WholeSignal> Prepare(const audio::Signal& signal, const PitchParams& params) {
+  const SampleSpan all = SpanOf(signal);
+  return Prepare(all, signal.sample_rate, params, MeasureLevels(all.data, all.total));
 }
 
 }  // namespace
@@ -859,44 +909,58 @@ Result<std::vector<FrameAnalysis>> AnalyzeFrames(const audio::Signal& signal,
 
 namespace {
 
-Result<PitchTrack> TrackWhole(const audio::Signal& signal, const PitchParams& params,
-                              const TrackOptions& options, const SignalLevels* levels) {
-  Result<WholeSignal> whole = Prepare(signal, params, levels);
-  if (!whole) return whole.error().InFile(signal.source.path);
-  const double fs = signal.sample_rate;
+// The track of a prepared whole signal at `fs`, lasting `duration_s`.
+PitchTrack TrackWhole(const WholeSignal& whole, double fs, double duration_s,
+                      const PitchParams& params, const TrackOptions& options) {
   PitchTrack track;
   track.params = params;
   track.sample_rate = fs;
-  track.duration_s = signal.duration_s();
-  track.grid = whole->grid;
+  track.duration_s = duration_s;
+  track.grid = whole.grid;
   PitchParams search = params;
   if (params.speaker_range) {
     search = SearchParams(
-        params, FirstPassF0(params, fs, whole->global_peak, track.grid, whole->all, options.jobs));
+        params, FirstPassF0(params, fs, whole.global_peak, track.grid, whole.all, options.jobs));
   }
   track.search_floor_hz = search.floor_hz;
   track.search_ceiling_hz = search.ceiling_hz;
   ParallelRangeAnalyzer analyzers(search, fs, options.jobs);
   std::vector<FrameAnalysis> analysis;
   const std::vector<int> chosen = AnalyzeAndChoose(
-      analyzers, whole->all, whole->global_peak, track.grid, 0, track.grid.count, search, analysis);
-  headmotion::internal::ReserveLarge(track.frames, analysis.size());
-  AppendChosen(analysis, chosen, 0, analysis.size(), track.frames);
+      analyzers, whole.all, whole.global_peak, track.grid, 0, track.grid.count, search, analysis);
+  // In blocks on the threads: reading each frame's candidates is a walk through the heap.
+  headmotion::internal::AssignLarge(track.frames, analysis.size(), PitchFrame{});
+  constexpr size_t kBlock = 4096;
+  ParallelFor((analysis.size() + kBlock - 1) / kBlock, options.jobs, [&](size_t b) {
+    const size_t from = b * kBlock, to = std::min(analysis.size(), from + kBlock);
+    WriteChosen(analysis, chosen, from, to, track.frames.data() + from);
+  });
   if (options.keep_candidates) track.analysis = std::move(analysis);
   return track;
 }
 
-// A file decoded whole (audio::DecodeMono's signal) with its levels measured block by block
-// as it is read, while each block is still in the cache, instead of in a pass of their own.
-struct MeasuredSignal {
-  audio::Signal signal;
+// A file decoded whole, with its levels measured block by block as it is read, while each
+// block is still in the cache, instead of in a pass of their own. One channel of 16-bit PCM
+// at its own rate is kept as the integers (half the memory; converted frame by frame as the
+// analysis reads them, to the same floats), anything else as audio::DecodeMono's floats.
+struct DecodedFile {
+  audio::Signal signal;           // Without samples when `integers` holds them.
+  std::vector<int16_t> integers;  // Sample i is integers[i] / 32768.
   SignalLevels levels;
+
+  SampleSpan All() const {
+    if (signal.samples.empty()) {
+      const auto n = static_cast<int64_t>(integers.size());
+      return {nullptr, 0, n, n, integers.data()};
+    }
+    return SpanOf(signal);
+  }
 };
 
-Result<MeasuredSignal> DecodeMeasured(const std::string& path, const audio::DecodeOptions& decode) {
+Result<DecodedFile> DecodeWhole(const std::string& path, const audio::DecodeOptions& decode) {
   Result<audio::MonoStream> stream = audio::MonoStream::Open(path, decode);
   if (!stream) return stream.error();
-  MeasuredSignal out;
+  DecodedFile out;
   audio::Signal& signal = out.signal;
   signal.sample_rate = stream->sample_rate();
   // As DecodeMono: the header's frame count is a hint, at most what the bytes could hold.
@@ -907,17 +971,32 @@ Result<MeasuredSignal> DecodeMeasured(const std::string& path, const audio::Deco
   auto hint = std::min<uint64_t>(static_cast<uint64_t>(info.frames), bytes * 16 + 1024);
   hint = static_cast<uint64_t>(static_cast<double>(hint) * signal.sample_rate / info.sample_rate) +
          1024;
-  headmotion::internal::ReserveLarge(signal.samples, static_cast<size_t>(hint));
-  LevelMeter meter;
-  while (true) {
-    const size_t before = signal.samples.size();
-    Result<bool> more = stream->Read(signal.samples);
-    if (!more) return more.error();
-    if (!*more) break;
-    meter.Add(signal.samples.data() + before, static_cast<int64_t>(signal.samples.size() - before));
+  if (stream->integers()) {
+    // Mapped at once: the header's count of 16-bit samples is what the file holds (a shorter
+    // file fails), and never more than its bytes could hold.
+    const uint64_t most = std::min<uint64_t>(hint, bytes / 2 + 1024);
+    headmotion::internal::ReserveLarge(out.integers, static_cast<size_t>(most),
+                                       headmotion::internal::Prefault::kYes);
+    while (true) {
+      Result<bool> more = stream->ReadIntegers(out.integers);
+      if (!more) return more.error();
+      if (!*more) break;
+    }
+    out.levels = MeasureIntegerLevels(out.integers.data(), std::ssize(out.integers));
+  } else {
+    headmotion::internal::ReserveLarge(signal.samples, static_cast<size_t>(hint));
+    LevelMeter meter;
+    while (true) {
+      const size_t before = signal.samples.size();
+      Result<bool> more = stream->Read(signal.samples);
+      if (!more) return more.error();
+      if (!*more) break;
+      meter.Add(signal.samples.data() + before,
+                static_cast<int64_t>(signal.samples.size() - before));
+    }
+    out.levels = meter.Levels();
   }
   signal.source = stream->source();
-  out.levels = meter.Levels();
   return out;
 }
 
@@ -925,7 +1004,9 @@ Result<MeasuredSignal> DecodeMeasured(const std::string& path, const audio::Deco
 
 Result<PitchTrack> TrackPitch(const audio::Signal& signal, const PitchParams& params,
                               const TrackOptions& options) {
-  return TrackWhole(signal, params, options, nullptr);
+  Result<WholeSignal> whole = Prepare(signal, params);
+  if (!whole) return whole.error().InFile(signal.source.path);
+  return TrackWhole(*whole, signal.sample_rate, signal.duration_s(), params, options);
 }
 
 struct PitchFileStream::State {
@@ -1039,11 +1120,15 @@ Result<PitchTrack> TrackPitchFile(const std::string& path, const PitchParams& pa
   Result<audio::AudioInfo> info = audio::Probe(path, options.decode);
   if (!info) return info.error();
   if (info->duration_s() <= options.whole_below_s) {
-    Result<MeasuredSignal> decoded = DecodeMeasured(path, options.decode);
+    Result<DecodedFile> decoded = DecodeWhole(path, options.decode);
     if (!decoded) return decoded.error();
+    const double fs = decoded->signal.sample_rate;
+    Result<WholeSignal> whole = Prepare(decoded->All(), fs, params, decoded->levels);
+    if (!whole) return whole.error().InFile(path);
     TrackOptions track_options;
     track_options.jobs = options.jobs;
-    return TrackWhole(decoded->signal, params, track_options, &decoded->levels);
+    return TrackWhole(*whole, fs, static_cast<double>(whole->all.total) / fs, params,
+                      track_options);
   }
   Result<PitchFileStream> stream = PitchFileStream::Open(path, params, options);
   if (!stream) return stream.error();

@@ -292,6 +292,60 @@ TEST(DecodeTest, StreamGivesTheDecodedSamplesBlockByBlock) {
   }
 }
 
+// One channel of 16-bit PCM at its own rate comes as the file's integers too: the same
+// samples (integer / 32768) in the same blocks, the same end; other layouts do not.
+TEST(DecodeTest, StreamGivesTheIntegersOfMono16BitPcm) {
+  const auto dir = TempDir();
+  const auto path = (dir / "integers.wav").string();
+  ASSERT_TRUE(WriteAudio(path, Tone(200, 16000, 1.3), 16000, 1, SF_FORMAT_WAV | SF_FORMAT_PCM_16));
+  DecodeOptions options;
+  options.block_frames = 1000;
+  auto whole = DecodeMono(path, options);
+  ASSERT_TRUE(whole.ok());
+  auto stream = MonoStream::Open(path, options);
+  ASSERT_TRUE(stream.ok());
+  ASSERT_TRUE(stream->integers());
+  std::vector<int16_t> integers;
+  int blocks = 0;
+  while (true) {
+    const size_t before = integers.size();
+    Result<bool> more = stream->ReadIntegers(integers);
+    ASSERT_TRUE(more.ok()) << more.error().ToString();
+    if (!*more) break;
+    EXPECT_LE(integers.size() - before, 1000u);
+    ++blocks;
+  }
+  EXPECT_GT(blocks, 20);
+  ASSERT_EQ(integers.size(), whole->samples.size());
+  for (size_t i = 0; i < integers.size(); ++i) {
+    ASSERT_EQ(static_cast<float>(integers[i]) / 32768.0f, whole->samples[i]) << i;
+  }
+  EXPECT_EQ(stream->source().frames, static_cast<int64_t>(integers.size()));
+  // Resampled, several channels, or floats: not integers.
+  DecodeOptions resampled;
+  resampled.target_rate_hz = 22050.0;
+  EXPECT_FALSE(MonoStream::Open(path, resampled)->integers());
+  const auto stereo = (dir / "stereo16.wav").string();
+  ASSERT_TRUE(WriteAudio(stereo, std::vector<float>(3200, 0.25f), 16000, 2,
+                         SF_FORMAT_WAV | SF_FORMAT_PCM_16));
+  EXPECT_FALSE(MonoStream::Open(stereo)->integers());
+  const auto floats = (dir / "float.wav").string();
+  ASSERT_TRUE(WriteAudio(floats, Tone(200, 16000, 0.2), 16000, 1, SF_FORMAT_WAV | SF_FORMAT_FLOAT));
+  EXPECT_FALSE(MonoStream::Open(floats)->integers());
+  // A file cut short is reported at its end, as Read reports it.
+  const std::string bytes = ReadFile(path);
+  const auto cut = (dir / "cut16.wav").string();
+  WriteFile(cut, bytes.substr(0, bytes.size() - 4000));
+  auto cut_stream = MonoStream::Open(cut);
+  if (cut_stream.ok()) {
+    std::vector<int16_t> out;
+    Result<bool> more = true;
+    while (more.ok() && *more) more = cut_stream->ReadIntegers(out);
+    ASSERT_FALSE(more.ok());
+    EXPECT_NE(more.error().ToString().find("truncated"), std::string::npos);
+  }
+}
+
 TEST(DecodeTest, StreamReportsAShortFileWhenItEnds) {
   auto dir = TempDir();
   auto path = (dir / "short.wav").string();

@@ -91,7 +91,17 @@ class MonoStream {
   // non-finite sample, a decoding failure, a file shorter than its header says, no samples.
   Result<bool> Read(std::vector<float>& out);
 
+  // True when the samples are the file's own 16-bit integers: one channel of 16-bit PCM, not
+  // resampled. Each sample Read gives is then exactly the integer / 32768.
+  bool integers() const;
+  // Read, for a stream with integers(): appends the next block's integers to `out` (no
+  // conversion, half the memory of the floats). The same blocks, end and errors as Read.
+  Result<bool> ReadIntegers(std::vector<int16_t>& out);
+
  private:
+  // The end of the file (a block read gave nothing): its errors, or true once (after the
+  // resampler's last samples, appended to `flush_to`, which a resampled stream must give).
+  Result<bool> Finish(std::vector<float>* flush_to);
   struct State;
   MonoStream();
   static Result<MonoStream> Start(std::unique_ptr<State> state, const DecodeOptions& options);
