@@ -26,7 +26,7 @@ find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)
 # Microphone input of `headmotion live --mic` (portaudio19-dev, MIT): linked into the CLI only.
 pkg_check_modules(PORTAUDIO REQUIRED IMPORTED_TARGET portaudio-2.0)
 
-# matio, cairo and PortAudio are opened at run time, by the code that needs them, instead of
+# matio, cairo, PortAudio, libzip and libsoxr are opened at run time, by the code that needs them, instead of
 # being linked (src/core/system_library.h says why): only their headers are used at build
 # time, and the shared object's SONAME, read from the library found here, is what the code
 # opens. headmotion_system_library(<target> <PREFIX>) gives a target the headers (the include
@@ -46,6 +46,8 @@ endfunction()
 headmotion_find_system_library(MATIO matio libmatio11)
 headmotion_find_system_library(CAIRO cairo libcairo2)
 headmotion_find_system_library(PORTAUDIO portaudio libportaudio2)
+headmotion_find_system_library(LIBZIP zip libzip4)
+headmotion_find_system_library(SOXR soxr libsoxr0)
 function(headmotion_system_library target prefix)
   cmake_parse_arguments(L "SONAME" "" "" ${ARGN})
   target_include_directories(${target} SYSTEM PRIVATE ${${prefix}_INCLUDE_DIRS})

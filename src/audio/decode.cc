@@ -17,6 +17,7 @@
 #include "core/large_buffer.h"
 #include "headmotion/core/child_process.h"
 #include "headmotion/core/file_safety.h"
+#include "headmotion/core/system_library.h"
 #include "headmotion/core/text.h"
 
 namespace headmotion::audio {
@@ -32,8 +33,35 @@ struct SndfileCloser {
 };
 using SndfilePtr = std::unique_ptr<SNDFILE, SndfileCloser>;
 
+// libsoxr, opened when a recording is first resampled (core/system_library.h: not at
+// start-up, where it and its OpenMP runtime cost every command's start).
+#define HEADMOTION_SOXR_FUNCTIONS(X) \
+  X(soxr_create)                     \
+  X(soxr_delete) X(soxr_io_spec) X(soxr_process) X(soxr_quality_spec) X(soxr_runtime_spec)
+
+struct SoxrLibrary {
+#define HEADMOTION_SOXR_SLOT(name) decltype(&::name) name = nullptr;
+  HEADMOTION_SOXR_FUNCTIONS(HEADMOTION_SOXR_SLOT)
+#undef HEADMOTION_SOXR_SLOT
+};
+
+const headmotion::internal::LoadedLibrary<SoxrLibrary>& SoxrLoaded() {
+  static const auto loaded = headmotion::internal::OpenLibrary<SoxrLibrary>(
+      HEADMOTION_SOXR_SONAME, HEADMOTION_SOXR_PACKAGE,
+      [](const headmotion::internal::SystemLibrary& library, SoxrLibrary& table) -> Status {
+#define HEADMOTION_SOXR_BIND(name) HEADMOTION_BIND_FUNCTION(library, table, name)
+        HEADMOTION_SOXR_FUNCTIONS(HEADMOTION_SOXR_BIND)
+#undef HEADMOTION_SOXR_BIND
+        return Status();
+      });
+  return loaded;
+}
+
+// After SoxrLoaded() succeeded (StreamResampler::Create checks).
+const SoxrLibrary& Soxr() { return headmotion::internal::FunctionsOrExit(SoxrLoaded()); }
+
 struct SoxrDeleter {
-  void operator()(soxr* s) const { soxr_delete(s); }
+  void operator()(soxr* s) const { Soxr().soxr_delete(s); }
 };
 using SoxrPtr = std::unique_ptr<soxr, SoxrDeleter>;
 
@@ -95,11 +123,12 @@ int64_t FirstNotFinite(const float* x, int64_t n) {
 class StreamResampler {
  public:
   static Result<StreamResampler> Create(double in_rate, double out_rate) {
+    HM_RETURN_IF_ERROR(SoxrLoaded().status);
     soxr_error_t error = nullptr;
-    soxr_io_spec_t io = soxr_io_spec(SOXR_FLOAT32_I, SOXR_FLOAT32_I);
-    soxr_quality_spec_t quality = soxr_quality_spec(SOXR_HQ, 0);
-    soxr_runtime_spec_t runtime = soxr_runtime_spec(1);
-    soxr_t s = soxr_create(in_rate, out_rate, 1, &error, &io, &quality, &runtime);
+    soxr_io_spec_t io = Soxr().soxr_io_spec(SOXR_FLOAT32_I, SOXR_FLOAT32_I);
+    soxr_quality_spec_t quality = Soxr().soxr_quality_spec(SOXR_HQ, 0);
+    soxr_runtime_spec_t runtime = Soxr().soxr_runtime_spec(1);
+    soxr_t s = Soxr().soxr_create(in_rate, out_rate, 1, &error, &io, &quality, &runtime);
     if (error || !s) {
       return MakeError(ErrorCode::kInternal,
                        std::string("resampler failed to start: ") + (error ? error : "unknown"));
@@ -115,8 +144,8 @@ class StreamResampler {
     size_t offset = out.size();
     out.resize(offset + capacity);
     size_t done_in = 0, done_out = 0;
-    soxr_error_t error =
-        soxr_process(soxr_.get(), in, count, &done_in, out.data() + offset, capacity, &done_out);
+    soxr_error_t error = Soxr().soxr_process(soxr_.get(), in, count, &done_in, out.data() + offset,
+                                             capacity, &done_out);
     out.resize(offset + done_out);
     if (error) return MakeError(ErrorCode::kInternal, std::string("resampler: ") + error);
     return Status::Ok();
@@ -127,8 +156,8 @@ class StreamResampler {
       size_t offset = out.size();
       out.resize(offset + 4096);
       size_t done_out = 0;
-      soxr_error_t error =
-          soxr_process(soxr_.get(), nullptr, 0, nullptr, out.data() + offset, 4096, &done_out);
+      soxr_error_t error = Soxr().soxr_process(soxr_.get(), nullptr, 0, nullptr,
+                                               out.data() + offset, 4096, &done_out);
       out.resize(offset + done_out);
       if (error) return MakeError(ErrorCode::kInternal, std::string("resampler: ") + error);
       if (done_out == 0) return Status::Ok();

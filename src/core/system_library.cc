@@ -2,6 +2,9 @@
 
 #include <dlfcn.h>
 
+#include <cstdio>
+#include <cstdlib>
+
 namespace headmotion::internal {
 namespace {
 
@@ -33,6 +36,11 @@ Result<void*> SystemLibrary::Symbol(const char* name) const {
                                                "): " + LoaderReason());
   }
   return address;
+}
+
+void ExitWithLoaderError(const Status& status) {
+  std::fprintf(stderr, "headmotion: %s\n", status.error().ToString().c_str());
+  std::abort();
 }
 
 }  // namespace headmotion::internal

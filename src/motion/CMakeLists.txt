@@ -4,7 +4,7 @@ if(HEADMOTION_MOTION_SOURCES)
   headmotion_module(NAME motion FUZZED
     SOURCES ${HEADMOTION_MOTION_SOURCES}
     PUBLIC_DEPS headmotion::core Eigen3::Eigen
-    PRIVATE_DEPS PkgConfig::LIBZIP PkgConfig::ZLIB nlohmann_json::nlohmann_json
+    PRIVATE_DEPS PkgConfig::ZLIB nlohmann_json::nlohmann_json
     PRECOMPILE <Eigen/Geometry> <nlohmann/json.hpp>)
   target_include_directories(headmotion_motion SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR})
   # tinygltf's implementation is configured by macros (tinygltf.h): its own unit.
@@ -16,3 +16,4 @@ endif()
 target_compile_definitions(headmotion_motion PRIVATE
     HEADMOTION_FACEMESH_DIR="${PROJECT_SOURCE_DIR}/facemesh")
 headmotion_system_library(headmotion_motion MATIO SONAME)
+headmotion_system_library(headmotion_motion LIBZIP SONAME)

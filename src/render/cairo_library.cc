@@ -1,37 +1,19 @@
 #include "render/cairo_library.h"
 
-#include <cstdio>
-#include <cstdlib>
-
 #include "headmotion/core/system_library.h"
 
 namespace headmotion::render {
 namespace {
 
-struct Loaded {
-  CairoLibrary functions;
-  Status status;
-};
-
-Loaded Load() {
-  Loaded out;
-  Result<headmotion::internal::SystemLibrary> library =
-      headmotion::internal::SystemLibrary::Open(HEADMOTION_CAIRO_SONAME, HEADMOTION_CAIRO_PACKAGE);
-  if (!library) {
-    out.status = library.error();
-    return out;
-  }
-#define HEADMOTION_CAIRO_BIND(name)                                                    \
-  if (Status bound = library->Bind(#name, out.functions.name); !bound && out.status) { \
-    out.status = bound;                                                                \
-  }
-  HEADMOTION_CAIRO_FUNCTIONS(HEADMOTION_CAIRO_BIND)
+const headmotion::internal::LoadedLibrary<CairoLibrary>& Library() {
+  static const auto loaded = headmotion::internal::OpenLibrary<CairoLibrary>(
+      HEADMOTION_CAIRO_SONAME, HEADMOTION_CAIRO_PACKAGE,
+      [](const headmotion::internal::SystemLibrary& library, CairoLibrary& table) -> Status {
+#define HEADMOTION_CAIRO_BIND(name) HEADMOTION_BIND_FUNCTION(library, table, name)
+        HEADMOTION_CAIRO_FUNCTIONS(HEADMOTION_CAIRO_BIND)
 #undef HEADMOTION_CAIRO_BIND
-  return out;
-}
-
-const Loaded& Library() {
-  static const Loaded loaded = Load();
+        return Status();
+      });
   return loaded;
 }
 
@@ -39,13 +21,6 @@ const Loaded& Library() {
 
 Status LoadCairo() { return Library().status; }
 
-const CairoLibrary& Cairo() {
-  const Loaded& loaded = Library();
-  if (!loaded.status) {
-    std::fprintf(stderr, "headmotion: %s\n", loaded.status.error().ToString().c_str());
-    std::abort();
-  }
-  return loaded.functions;
-}
+const CairoLibrary& Cairo() { return headmotion::internal::FunctionsOrExit(Library()); }
 
 }  // namespace headmotion::render

@@ -37,17 +37,19 @@ std::string LoaderTrace(const std::vector<std::string>& args) {
   return r.err;
 }
 
-// matio, cairo and PortAudio (with the HDF5, X11 and JACK libraries behind them) are opened by
-// the commands that use them, not by every command at start-up.
+// matio, cairo, PortAudio, libzip and libsoxr (with the HDF5, X11, JACK, OpenSSL and OpenMP
+// libraries behind them) are opened by the commands that use them, not by every command at
+// start-up.
 TEST(PitchCliTest, LoadsNeitherTheFigureNorTheMatlabNorTheMicrophoneLibraries) {
   auto dir = TempDir();
   const std::string pitch = LoaderTrace({"pitch", VoiceFile(dir), "-o", (dir / "f0.csv").string()});
   EXPECT_NE(pitch.find("file=libsndfile.so"), std::string::npos) << "no loader trace";
   for (const char* lazy : {"file=libcairo.so", "file=libmatio.so", "file=libportaudio.so",
-                           "file=libhdf5", "file=libX11.so"}) {
+                           "file=libhdf5", "file=libX11.so", "file=libzip.so", "file=libcrypto.so",
+                           "file=libsoxr.so", "file=libgomp.so"}) {
     EXPECT_EQ(pitch.find(lazy), std::string::npos) << lazy;
   }
-  // A figure opens cairo when it draws.
+  // A figure opens cairo when it draws (resampling opens libsoxr: DecodeTest.Resampling*).
   const std::string figure =
       LoaderTrace({"plot-pitch", VoiceFile(dir), "-o", (dir / "f0.png").string()});
   EXPECT_NE(figure.find("file=libcairo.so"), std::string::npos);

@@ -3,9 +3,11 @@
 // A few of the CLI's libraries serve one or two commands each but bring large trees of their
 // own: matio (MATLAB files) brings HDF5 and with it curl, GnuTLS, Kerberos and LDAP; cairo
 // (figures and text) brings X11 and fontconfig; PortAudio (the microphone) brings JACK and
-// ALSA. Linked normally, the dynamic loader maps and relocates all of them before main() of
-// every command, about 20 ms of CPU each time. They are opened with dlopen instead, by the
-// code that uses them, and their functions are looked up into a table of pointers (the
+// ALSA; libzip (NumPy .npz archives) brings OpenSSL's libcrypto; libsoxr (resampling) brings
+// the OpenMP runtime. Linked normally, the dynamic
+// loader maps and relocates all of them before main() of every command, about 20 ms of CPU each
+// time. They are opened with dlopen instead, by the code that uses them, and their functions are
+// looked up into a table of pointers (the
 // *_library.h headers of the stages that use them). A library that is missing or too old is
 // then one error of the command that needs it, naming the package to install, rather than a
 // program that does not start at all.
@@ -50,4 +52,41 @@ class SystemLibrary {
   std::string package_;
 };
 
+// A table of one library's functions and the outcome of opening it: what OpenLibrary gives.
+template <typename Table>
+struct LoadedLibrary {
+  Table functions;
+  Status status;
+};
+
+// Opens `soname` and binds the table's functions with bind_all(library, table), a Status
+// (HEADMOTION_BIND_FUNCTION below, once per function). Meant for a function-local static, so
+// that the library is opened once per process, by the first call.
+template <typename Table, typename BindAll>
+LoadedLibrary<Table> OpenLibrary(const char* soname, const char* package, BindAll&& bind_all) {
+  LoadedLibrary<Table> out;
+  Result<SystemLibrary> library = SystemLibrary::Open(soname, package);
+  if (!library) {
+    out.status = library.error();
+    return out;
+  }
+  out.status = bind_all(*library, out.functions);
+  return out;
+}
+
+// Prints "headmotion: <the error>" to stderr and aborts.
+[[noreturn]] void ExitWithLoaderError(const Status& status);
+
+// The functions of a table that must be open: a caller that skipped its stage's Load*()
+// (a programming error) gets them loaded here, or the process ends with the loader's message.
+template <typename Table>
+const Table& FunctionsOrExit(const LoadedLibrary<Table>& loaded) {
+  if (!loaded.status) ExitWithLoaderError(loaded.status);
+  return loaded.functions;
+}
 }  // namespace headmotion::internal
+
+// In a bind_all of OpenLibrary: binds table.name to the library's function `name`, returning
+// the error if it is missing.
+#define HEADMOTION_BIND_FUNCTION(library, table, name) \
+  if (Status bound = (library).Bind(#name, (table).name); !bound) return bound;

@@ -1,7 +1,5 @@
 #include "headmotion/motion/formats/npz/npy.h"
 
-#include <zip.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -10,6 +8,7 @@
 
 #include "headmotion/core/atomic_file.h"
 #include "headmotion/core/text.h"
+#include "motion/formats/npz/zip_library.h"
 #include "motion/quote.h"
 
 namespace headmotion::motion {
@@ -427,7 +426,7 @@ struct NpzArchive::Impl {
   std::string bytes;
   zip_t* archive = nullptr;
   ~Impl() {
-    if (archive) zip_discard(archive);
+    if (archive) Zip().zip_discard(archive);
   }
 };
 
@@ -445,6 +444,7 @@ Result<NpzArchive> NpzArchive::Open(const std::string& path) {
 }
 
 Result<NpzArchive> NpzArchive::FromBuffer(std::string bytes, const std::string& source_name) {
+  if (Status zip = LoadZip(); !zip) return zip.error().InFile(source_name);
   auto impl = std::make_unique<Impl>();
   impl->bytes = std::move(bytes);
   if (impl->bytes.size() < 22) {
@@ -452,25 +452,27 @@ Result<NpzArchive> NpzArchive::FromBuffer(std::string bytes, const std::string& 
                      "not a zip archive (too short for an end-of-directory record)");
   }
   zip_error_t zerr;
-  zip_error_init(&zerr);
-  zip_source_t* src = zip_source_buffer_create(impl->bytes.data(), impl->bytes.size(), 0, &zerr);
+  Zip().zip_error_init(&zerr);
+  zip_source_t* src =
+      Zip().zip_source_buffer_create(impl->bytes.data(), impl->bytes.size(), 0, &zerr);
   if (!src) {
-    std::string msg = zip_error_strerror(&zerr);
-    zip_error_fini(&zerr);
+    std::string msg = Zip().zip_error_strerror(&zerr);
+    Zip().zip_error_fini(&zerr);
     return MakeError(ErrorCode::kInternal, source_name, "", "libzip: " + msg);
   }
-  impl->archive = zip_open_from_source(src, ZIP_RDONLY, &zerr);
+  impl->archive = Zip().zip_open_from_source(src, ZIP_RDONLY, &zerr);
   if (!impl->archive) {
-    std::string msg = zip_error_strerror(&zerr);
-    zip_error_fini(&zerr);
-    zip_source_free(src);
+    std::string msg = Zip().zip_error_strerror(&zerr);
+    Zip().zip_error_fini(&zerr);
+    Zip().zip_source_free(src);
     return MakeError(ErrorCode::kFormat, source_name, "", "not a readable zip archive: " + msg);
   }
-  zip_error_fini(&zerr);
-  zip_int64_t n = zip_get_num_entries(impl->archive, 0);
+  Zip().zip_error_fini(&zerr);
+  zip_int64_t n = Zip().zip_get_num_entries(impl->archive, 0);
   std::vector<std::string> entries;
   for (zip_int64_t i = 0; i < n; ++i) {
-    const char* name = zip_get_name(impl->archive, static_cast<zip_uint64_t>(i), ZIP_FL_ENC_RAW);
+    const char* name =
+        Zip().zip_get_name(impl->archive, static_cast<zip_uint64_t>(i), ZIP_FL_ENC_RAW);
     if (!name) {
       return MakeError(ErrorCode::kFormat, source_name, "entry " + std::to_string(i),
                        "unreadable entry name");
@@ -494,11 +496,11 @@ bool NpzArchive::Has(const std::string& key) const { return !EntryName(key).empt
 
 Result<std::string> NpzArchive::ReadEntryBytes(const std::string& entry_name) const {
   const std::string loc = "entry " + entry_name;
-  zip_int64_t index = zip_name_locate(impl_->archive, entry_name.c_str(), ZIP_FL_ENC_RAW);
+  zip_int64_t index = Zip().zip_name_locate(impl_->archive, entry_name.c_str(), ZIP_FL_ENC_RAW);
   if (index < 0) return MakeError(ErrorCode::kNotFound, source_name_, loc, "no such entry");
   zip_stat_t st;
-  zip_stat_init(&st);
-  if (zip_stat_index(impl_->archive, static_cast<zip_uint64_t>(index), 0, &st) != 0 ||
+  Zip().zip_stat_init(&st);
+  if (Zip().zip_stat_index(impl_->archive, static_cast<zip_uint64_t>(index), 0, &st) != 0 ||
       !(st.valid & ZIP_STAT_SIZE) || !(st.valid & ZIP_STAT_COMP_SIZE)) {
     return MakeError(ErrorCode::kFormat, source_name_, loc, "unreadable entry header");
   }
@@ -516,19 +518,19 @@ Result<std::string> NpzArchive::ReadEntryBytes(const std::string& entry_name) co
                      "entry claims " + std::to_string(st.size) + " bytes, implausible for " +
                          std::to_string(st.comp_size) + " stored bytes");
   }
-  zip_file_t* file = zip_fopen_index(impl_->archive, static_cast<zip_uint64_t>(index), 0);
+  zip_file_t* file = Zip().zip_fopen_index(impl_->archive, static_cast<zip_uint64_t>(index), 0);
   if (!file) {
-    zip_error_t* e = zip_get_error(impl_->archive);
+    zip_error_t* e = Zip().zip_get_error(impl_->archive);
     return MakeError(ErrorCode::kFormat, source_name_, loc,
-                     std::string("cannot open entry: ") + zip_error_strerror(e));
+                     std::string("cannot open entry: ") + Zip().zip_error_strerror(e));
   }
   std::string out(static_cast<size_t>(st.size), '\0');
   uint64_t got = 0;
   std::string failure;
   while (got < st.size) {
-    zip_int64_t r = zip_fread(file, out.data() + got, st.size - got);
+    zip_int64_t r = Zip().zip_fread(file, out.data() + got, st.size - got);
     if (r < 0) {
-      failure = zip_file_strerror(file);
+      failure = Zip().zip_file_strerror(file);
       break;
     }
     if (r == 0) break;
@@ -536,11 +538,11 @@ Result<std::string> NpzArchive::ReadEntryBytes(const std::string& entry_name) co
   }
   if (failure.empty() && got == st.size) {
     char extra = 0;
-    zip_int64_t r = zip_fread(file, &extra, 1);
-    if (r < 0) failure = zip_file_strerror(file);
+    zip_int64_t r = Zip().zip_fread(file, &extra, 1);
+    if (r < 0) failure = Zip().zip_file_strerror(file);
     if (r > 0) failure = "entry holds more bytes than its header states";
   }
-  zip_fclose(file);
+  Zip().zip_fclose(file);
   if (!failure.empty()) {
     return MakeError(ErrorCode::kCorrupt, source_name_, loc + ", byte " + std::to_string(got),
                      "cannot read entry: " + failure);
@@ -608,54 +610,56 @@ std::string EncodeNpyInt32(const std::vector<int64_t>& shape, const std::vector<
 }
 
 Result<std::string> EncodeNpz(const std::vector<NpzEntry>& entries, bool compress) {
+  HM_RETURN_IF_ERROR(LoadZip());
   zip_error_t zerr;
-  zip_error_init(&zerr);
-  zip_source_t* sink = zip_source_buffer_create(nullptr, 0, 0, &zerr);
+  Zip().zip_error_init(&zerr);
+  zip_source_t* sink = Zip().zip_source_buffer_create(nullptr, 0, 0, &zerr);
   if (!sink) {
-    zip_error_fini(&zerr);
+    Zip().zip_error_fini(&zerr);
     return MakeError(ErrorCode::kInternal, "libzip: cannot create a memory buffer");
   }
-  zip_source_keep(sink);
-  zip_t* archive = zip_open_from_source(sink, ZIP_TRUNCATE, &zerr);
+  Zip().zip_source_keep(sink);
+  zip_t* archive = Zip().zip_open_from_source(sink, ZIP_TRUNCATE, &zerr);
   auto fail = [&](const std::string& what) {
     std::string msg = "libzip: " + what;
-    zip_error_fini(&zerr);
-    zip_source_free(sink);
+    Zip().zip_error_fini(&zerr);
+    Zip().zip_source_free(sink);
     return MakeError(ErrorCode::kInternal, msg);
   };
   if (!archive) {
-    zip_source_free(sink);  // drops the reference taken by zip_open_from_source's failure
-    return fail(zip_error_strerror(&zerr));
+    Zip().zip_source_free(sink);  // drops the reference taken by zip_open_from_source's failure
+    return fail(Zip().zip_error_strerror(&zerr));
   }
   for (const NpzEntry& entry : entries) {
-    zip_source_t* data = zip_source_buffer(archive, entry.bytes.data(), entry.bytes.size(), 0);
+    zip_source_t* data =
+        Zip().zip_source_buffer(archive, entry.bytes.data(), entry.bytes.size(), 0);
     zip_int64_t index =
-        data ? zip_file_add(archive, entry.name.c_str(), data, ZIP_FL_ENC_UTF_8) : -1;
+        data ? Zip().zip_file_add(archive, entry.name.c_str(), data, ZIP_FL_ENC_UTF_8) : -1;
     if (index < 0) {
-      if (data) zip_source_free(data);
-      std::string msg = zip_error_strerror(zip_get_error(archive));
-      zip_discard(archive);
+      if (data) Zip().zip_source_free(data);
+      std::string msg = Zip().zip_error_strerror(Zip().zip_get_error(archive));
+      Zip().zip_discard(archive);
       return fail("cannot add " + entry.name + ": " + msg);
     }
-    zip_set_file_compression(archive, static_cast<zip_uint64_t>(index),
-                             compress ? ZIP_CM_DEFLATE : ZIP_CM_STORE, 0);
+    Zip().zip_set_file_compression(archive, static_cast<zip_uint64_t>(index),
+                                   compress ? ZIP_CM_DEFLATE : ZIP_CM_STORE, 0);
   }
-  if (zip_close(archive) != 0) {
-    std::string msg = zip_error_strerror(zip_get_error(archive));
-    zip_discard(archive);
+  if (Zip().zip_close(archive) != 0) {
+    std::string msg = Zip().zip_error_strerror(Zip().zip_get_error(archive));
+    Zip().zip_discard(archive);
     return fail("cannot finish the archive: " + msg);
   }
   zip_stat_t st;
-  zip_stat_init(&st);
-  if (zip_source_stat(sink, &st) != 0 || zip_source_open(sink) != 0) {
+  Zip().zip_stat_init(&st);
+  if (Zip().zip_source_stat(sink, &st) != 0 || Zip().zip_source_open(sink) != 0) {
     return fail("cannot read the archive back");
   }
   std::string out(static_cast<size_t>(st.size), '\0');
-  zip_int64_t got = out.empty() ? 0 : zip_source_read(sink, out.data(), out.size());
-  zip_source_close(sink);
+  zip_int64_t got = out.empty() ? 0 : Zip().zip_source_read(sink, out.data(), out.size());
+  Zip().zip_source_close(sink);
   if (got < 0 || static_cast<uint64_t>(got) != st.size) return fail("short read of the archive");
-  zip_error_fini(&zerr);
-  zip_source_free(sink);
+  Zip().zip_error_fini(&zerr);
+  Zip().zip_source_free(sink);
   return out;
 }
 
