@@ -30,15 +30,14 @@ std::vector<Eigen::Vector3d> SyntheticFace() {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<Eigen::Vector3d> face(kFaceMeshLandmarks);
   for (auto& p : face) p = Eigen::Vector3d(0.8 * u(random), 1.1 * u(random), 0.3 * u(random));
-  const int pairs[][2] = {{33, 263}, {133, 362}, {127, 356}, {162, 389}, {21, 251},
-                          {54, 284}, {103, 332}, {67, 297},  {109, 338}, {108, 337},
-                          {69, 299}, {104, 333}, {71, 301},  {139, 368}};
+  const int pairs[][2] = {{33, 263},  {133, 362}, {127, 356}, {162, 389}, {21, 251}, {54, 284},
+                          {103, 332}, {67, 297},  {109, 338}, {71, 301},  {139, 368}};
   for (const auto& pair : pairs) {
     Eigen::Vector3d left(0.2 + 0.6 * std::abs(u(random)), 0.8 * u(random), 0.2 * u(random));
     face[pair[1]] = left;
     face[pair[0]] = Eigen::Vector3d(-left.x(), left.y(), left.z());
   }
-  const int midline[] = {151, 9, 8, 168, 6, 197, 195};
+  const int midline[] = {8, 168, 6, 197, 195};
   for (int i : midline) face[i] = Eigen::Vector3d(0.0, 0.8 * u(random), 0.3 + 0.2 * u(random));
   face[10] = Eigen::Vector3d(0.0, 1.0, 0.1);
   face[152] = Eigen::Vector3d(0.0, -1.2, 0.1);
@@ -197,6 +196,75 @@ TEST(VideoFitTest, VariableFrameTimesAreResampledToTheRate) {
     ASSERT_TRUE(track->is_valid(k)) << k;
     EXPECT_NEAR(ToYawPitchRoll(track->rotations[k]).yaw * kDegreesPerRadian, k, 0.01) << k;
   }
+}
+
+// Face Mesh stretches the stable points with expression; on a face whose upper points lie
+// deeper (as the forehead does), a rigid fit turns a vertical stretch into pitch. The fit with
+// the shape's scales along the face's axes keeps the pose.
+TEST(VideoFitTest, AStretchOfTheFaceDoesNotBecomePitch) {
+  auto face = SyntheticFace();
+  // Deeper with height, and not in one plane (which would confound pitch with the scales); the
+  // forehead top stays level with the chin, so the face's axes are the model's.
+  for (int i : StableFaceLandmarks()) {
+    if (i != 10) face[i].z() += 0.1 - 0.3 * face[i].y();
+  }
+  const YawPitchRoll pose = Degrees(10, 5, -4);
+  std::vector<LandmarkFrame> frames(60);
+  for (size_t f = 0; f < frames.size(); ++f) {
+    const double stretch = 1.0 + 0.04 * std::sin(0.5 * static_cast<double>(f));
+    auto stretched = face;
+    for (auto& p : stretched) p.y() *= stretch;
+    frames[f].faces.push_back(Pose(stretched, pose, 160, 120, 50));
+  }
+  // The pitch's range over the clip.
+  auto pitch_range = [&](bool fit_axis_scales) {
+    VideoFitOptions options = Options();
+    options.fit_axis_scales = fit_axis_scales;
+    options.smooth = false;
+    Result<HeadTrack> track =
+        FitLandmarkTrack(frames, Times(frames.size(), 30), 30, options, nullptr);
+    EXPECT_TRUE(track) << track.error().ToString();
+    double lo = 1e9, hi = -1e9;
+    for (int64_t i = 0; track && i < track->size(); ++i) {
+      EXPECT_TRUE(track->is_valid(i)) << i;
+      const double pitch = ToYawPitchRoll(track->rotations[i]).pitch * kDegreesPerRadian;
+      lo = std::min(lo, pitch);
+      hi = std::max(hi, pitch);
+    }
+    return hi - lo;
+  };
+  const double rigid = pitch_range(false);
+  const double scaled = pitch_range(true);
+  EXPECT_GT(rigid, 0.5);    // The stretch does leak into a rigid fit's pitch...
+  EXPECT_LT(scaled, 0.02);  // ...and not into the scaled fit's.
+}
+
+// Stable points in one tilted plane leave a turn about X and the scales apart not at all: the
+// fit keeps the rigid rotation there rather than drifting with the landmarks' noise.
+TEST(VideoFitTest, AFlatFaceKeepsTheRigidFit) {
+  auto face = SyntheticFace();
+  for (int i : StableFaceLandmarks()) face[i].z() = 0.3 - 0.3 * face[i].y();
+  const YawPitchRoll pose = Degrees(10, 5, -4);
+  std::mt19937 noise(11);
+  std::vector<LandmarkFrame> frames(40);
+  for (auto& frame : frames) frame.faces.push_back(Pose(face, pose, 160, 120, 50, &noise, 0.7));
+  auto pitches = [&](bool fit_axis_scales) {
+    VideoFitOptions options = Options();
+    options.fit_axis_scales = fit_axis_scales;
+    options.smooth = false;
+    Result<HeadTrack> track =
+        FitLandmarkTrack(frames, Times(frames.size(), 30), 30, options, nullptr);
+    EXPECT_TRUE(track) << track.error().ToString();
+    std::vector<double> out;
+    for (int64_t i = 0; track && i < track->size(); ++i) {
+      out.push_back(ToYawPitchRoll(track->rotations[i]).pitch * kDegreesPerRadian);
+    }
+    return out;
+  };
+  const std::vector<double> rigid = pitches(false);
+  const std::vector<double> scaled = pitches(true);
+  ASSERT_EQ(rigid.size(), scaled.size());
+  for (size_t i = 0; i < rigid.size(); ++i) EXPECT_NEAR(scaled[i], rigid[i], 1e-6) << i;
 }
 
 TEST(VideoFitTest, RefusesMismatchedTimes) {

@@ -1,5 +1,6 @@
 // Face Mesh landmarks to a head track: the subject's face over time, its neutral shape in its
 // own axes, one rigid fit per frame, resampling onto the video's rate (video.h).
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -16,6 +17,10 @@ namespace {
 
 // Face Mesh indices (the canonical face model's numbering). Subject's right / left pairs: the
 // first of each pair lies on the subject's right, which the camera sees on the image's left.
+// The forehead just above the brows is left out: the brows pull its skin up as they rise (on
+// the StyleTalk clips, seen from the eye corners, temples and nose bridge, 9 rose by 0.60 of the
+// brows' rise, 69 by 0.46, 104 by 0.43, 108 by 0.37, 151 by 0.32; the upper forehead 10, 109,
+// 67, 103 by 0.25-0.29 and the forehead side 54 by 0.18), and that leaked into pitch.
 constexpr int kSymmetricPairs[][2] = {
     {33, 263},   // outer eye corners
     {133, 362},  // inner eye corners
@@ -26,15 +31,12 @@ constexpr int kSymmetricPairs[][2] = {
     {103, 332},  // upper forehead sides
     {67, 297},   // forehead
     {109, 338},  // upper forehead
-    {108, 337},  // mid forehead
-    {69, 299},   // lower forehead
-    {104, 333},  // forehead above the brows' outer ends
     {71, 301},   // temples at brow level
     {139, 368},  // outer orbit
 };
-// The midline: forehead to nose bridge (the nose tip and below move with the mouth and the
-// upper lip, the brows with expression).
-constexpr int kMidline[] = {10, 151, 9, 8, 168, 6, 197, 195};
+// The midline: forehead top and nose bridge (the nose tip and below move with the mouth and the
+// upper lip, the brows and the forehead just above them with expression).
+constexpr int kMidline[] = {10, 8, 168, 6, 197, 195};
 // The face's "up" for its axes: forehead top and chin of the neutral mesh (median shape, so the
 // jaw's motion does not enter the fit, only the axes).
 constexpr int kForeheadTop = 10;
@@ -236,6 +238,76 @@ void SmoothWithoutLag(HeadTrack& track) {
   }
 }
 
+// Refines a rigid fit of `shape` (in the face's own axes) to `points` into target ~ R diag(scale)
+// shape + t, a scale of the shape along each of those axes fitted too (Gauss-Newton on the
+// rotation, the three scales and the translation, from the rigid fit). Face Mesh stretches the
+// stable points with expression (the forehead moves down and the eye corners and nose bridge
+// up as the mouth opens), and the shape's points differ in depth with their height, so a rigid
+// fit turns that stretch into pitch; a stretch along the face's axes goes into the scales
+// instead. Keeps the rigid fit if the refinement does not lower the residual.
+RigidTransform FitAxisScales(const Points& shape, const Points& points,
+                             const std::vector<double>& weights, const RigidFit& rigid) {
+  Eigen::Matrix3d rotation = rigid.transform.rotation;
+  Eigen::Vector3d translation = rigid.transform.translation;
+  Eigen::Vector3d scales = Eigen::Vector3d::Ones();
+  auto cost = [&](const Eigen::Matrix3d& r, const Eigen::Vector3d& s, const Eigen::Vector3d& t) {
+    double sum = 0.0;
+    for (size_t i = 0; i < shape.size(); ++i) {
+      if (weights[i] > 0)
+        sum += weights[i] * (r * shape[i].cwiseProduct(s) + t - points[i]).squaredNorm();
+    }
+    return sum;
+  };
+  double current = cost(rotation, scales, translation);
+  const double rigid_cost = current;
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    // Unknowns: a rotation w applied after R (R <- exp([w]) R), the scales' change, t's change.
+    Eigen::Matrix<double, 9, 9> normal = Eigen::Matrix<double, 9, 9>::Zero();
+    Eigen::Matrix<double, 9, 1> rhs = Eigen::Matrix<double, 9, 1>::Zero();
+    for (size_t i = 0; i < shape.size(); ++i) {
+      if (!(weights[i] > 0)) continue;
+      const Eigen::Vector3d q = rotation * shape[i].cwiseProduct(scales);
+      const Eigen::Vector3d error = q + translation - points[i];
+      Eigen::Matrix<double, 3, 9> jacobian;
+      jacobian.block<3, 3>(0, 0) << 0, q.z(), -q.y(), -q.z(), 0, q.x(), q.y(), -q.x(), 0;
+      for (int c = 0; c < 3; ++c) jacobian.col(3 + c) = rotation.col(c) * shape[i][c];
+      jacobian.block<3, 3>(0, 6).setIdentity();
+      normal += weights[i] * jacobian.transpose() * jacobian;
+      rhs -= weights[i] * jacobian.transpose() * error;
+    }
+    // A shape that leaves a turn and the scales apart only barely (points near one plane) is
+    // left to the rigid fit: the smallest curvature of the fit is then near zero, where a face's
+    // stable points give about 0.15 of the largest (the StyleTalk clips: 0.14-0.16).
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> solver(normal);
+    if (solver.info() != Eigen::Success) break;
+    const Eigen::Matrix<double, 9, 1> values = solver.eigenvalues();
+    if (!(values.minCoeff() > 0.01 * values.maxCoeff())) break;
+    const Eigen::Matrix<double, 9, 1> step =
+        solver.eigenvectors() *
+        (solver.eigenvectors().transpose() * rhs).cwiseQuotient(values).eval();
+    if (!step.allFinite()) break;
+    const Eigen::Vector3d w = step.head<3>();
+    const Eigen::Matrix3d turn =
+        w.norm() > 0 ? Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix()
+                     : Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d next_rotation = turn * rotation;
+    const Eigen::Vector3d next_scales = (scales + step.segment<3>(3)).cwiseMax(0.5).cwiseMin(2.0);
+    const Eigen::Vector3d next_translation = translation + step.tail<3>();
+    const double next = cost(next_rotation, next_scales, next_translation);
+    if (!(next <= current)) break;
+    rotation = next_rotation;
+    scales = next_scales;
+    translation = next_translation;
+    const bool settled = current - next <= 1e-14 * std::max(1.0, rigid_cost);
+    current = next;
+    if (settled) break;
+  }
+  RigidTransform out;
+  out.rotation = rotation;
+  out.translation = translation;
+  return out;
+}
+
 }  // namespace
 
 const std::vector<int>& StableFaceLandmarks() {
@@ -375,6 +447,11 @@ Result<HeadTrack> FitLandmarkTrack(const std::vector<LandmarkFrame>& frames,
     const Normalised& n = seen[f];
     Result<RigidFit> fit = FitRigid(face_shape, n.points, n.weights);
     if (!fit) continue;
+    // The residual (and so the frame's confidence) stays the rigid fit's: how far the face is
+    // from its neutral shape.
+    if (options.fit_axis_scales) {
+      fit->transform = FitAxisScales(face_shape, n.points, n.weights, *fit);
+    }
     Eigen::Quaterniond q(fit->transform.rotation);
     q.normalize();
     if (q.w() < 0) q.coeffs() = -q.coeffs();

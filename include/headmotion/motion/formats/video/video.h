@@ -85,6 +85,12 @@ struct VideoFitOptions {
   double link_distance = 0.5;
   // Iterations of the neutral-shape estimate (align to the median, take the median again).
   int shape_iterations = 4;
+  // Each frame's fit also scales the neutral shape along the face's three axes, so that Face
+  // Mesh's stretching of the stable points with expression does not turn into rotation (on the
+  // StyleTalk clips Obama_clip2's pitch correlation with the 3DMM rose from 0.881 to 0.891 and
+  // its RMS difference fell from 1.64 to 1.58 degrees, the other clips within 0.005; false: the
+  // rigid fit alone). The residual stays the rigid fit's.
+  bool fit_axis_scales = true;
   // A zero-phase [1 2 1] / 4 smoothing of the rotation and translation on the output grid
   // (frames with both neighbours valid): no lag, less frame-to-frame jitter; on the StyleTalk
   // clips it raised every axis's correlation of 1-frame changes by 0.01-0.15 and of 5-frame
