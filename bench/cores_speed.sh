@@ -48,8 +48,14 @@ for i in "${!commands[@]}"; do ${commands[$i]} >/dev/null 2>&1; done
 for round in $(seq "$runs"); do
   for i in "${!commands[@]}"; do
     load="$(cut -d' ' -f1 /proc/loadavg)"
-    /usr/bin/time -o "$work/one" -f "%e %U %S %M" ${commands[$i]} >/dev/null 2>&1
-    echo "${names[$i]} $(cat "$work/one") $load" >>"$work/times"
+    # The wall time to the microsecond from bash's clock around /usr/bin/time (whose own %e
+    # has 10 ms steps; its start-up, under 1 ms, is in every command's time alike); CPU time
+    # and peak memory from /usr/bin/time.
+    start="$EPOCHREALTIME"
+    /usr/bin/time -o "$work/one" -f "%U %S %M" ${commands[$i]} >/dev/null 2>&1
+    end="$EPOCHREALTIME"
+    wall="$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.4f", b - a }')"
+    echo "${names[$i]} $wall $(cat "$work/one") $load" >>"$work/times"
   done
 done
 awk -v pitch_s="$pitch_s" -v synth_s="$synth_s" '
@@ -67,7 +73,7 @@ awk -v pitch_s="$pitch_s" -v synth_s="$synth_s" '
     for (k = 1; k <= n; ++k) {
       c = order[k];
       w[c] = median(wall[c]); u[c] = median(cpu[c]); m[c] = median(mem[c]);
-      printf "%-16s %9.3f %9.3f %10.1f %6.2f\n", c, w[c], u[c], m[c] / 1024, median(load[c]);
+      printf "%-16s %9.4f %9.3f %10.1f %6.2f\n", c, w[c], u[c], m[c] / 1024, median(load[c]);
     }
     printf "pitch: %.2fx faster than Praat by wall time, %.2fx by CPU time (targets 8x, 5x); %.0fx real time\n",
            w["praat"] / w["pitch"], u["praat"] / u["pitch"], pitch_s / w["pitch"];

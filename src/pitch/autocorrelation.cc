@@ -60,11 +60,29 @@ double SincBaseline(const float* r, int count, double offset, double s, double c
 // Each unaligned load of x[i + tau ..] serves lags tau, tau + W, tau + 2W, .. (kGroups of
 // them), paired with the aligned x[i ..], x[i - W ..], .. (zero before the frame), so that
 // a pass over the frame yields kGroups * kLags lags for kGroups + kLags loads per step.
+// Lags [first, lags) only; whichever block a lag falls in, its products go to the lane of
+// their first sample's index modulo W and each lane adds them in order (the extra products
+// the blocks read past the frame are zeros), so a lag's sum does not depend on `first`.
+// With first > 0, r[0] as well, by the same lanes (Energy).
+template <typename V, int W>
+__attribute__((always_inline)) inline float Energy(const float* x, int n) {
+  V acc = {};
+  for (int i = 0; i < n; i += W) {
+    V a;
+    __builtin_memcpy(&a, x + i, sizeof(V));
+    acc += a * a;
+  }
+  float sum = 0.0f;
+  for (int j = 0; j < W; ++j) sum += acc[j];
+  return sum;
+}
+
 template <typename V, int W, int kLags, int kGroups>
-__attribute__((always_inline)) inline void DirectBlocked(const float* x, int n, int lags,
+__attribute__((always_inline)) inline void DirectBlocked(const float* x, int n, int first, int lags,
                                                          float* r) {
   static_assert(W % kLags == 0, "the lag blocks tile the vector width");
-  for (int base = 0; base < lags; base += W * kGroups) {
+  if (first > 0) r[0] = Energy<V, W>(x, n);
+  for (int base = first; base < lags; base += W * kGroups) {
     for (int half = 0; half < W; half += kLags) {
       const int l0 = base + half;
       if (l0 >= lags) break;
@@ -102,8 +120,8 @@ __attribute__((always_inline)) inline void DirectBlocked(const float* x, int n, 
 }
 
 // The portable kernel: one group of eight lags, two SSE registers per vector on x86-64.
-void DirectBaseline(const float* x, int n, int lags, float* r) {
-  DirectBlocked<V8F, 8, 8, 1>(x, n, lags, r);
+void DirectBaseline(const float* x, int n, int first, int lags, float* r) {
+  DirectBlocked<V8F, 8, 8, 1>(x, n, first, lags, r);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -120,12 +138,13 @@ __attribute__((target("avx512f,avx2,fma"))) double SincAvx512(const float* r, in
   return SincSum<V8D, V8F, 8>(r, count, offset, s, ca, sa, cos_m, sin_m);
 }
 // 32 registers: 3 groups of 8 lags; 16 registers: 2 groups of 4.
-__attribute__((target("avx512f,avx2,fma"))) void DirectAvx512(const float* x, int n, int lags,
-                                                              float* r) {
-  DirectBlocked<V16F, 16, 8, 3>(x, n, lags, r);
+__attribute__((target("avx512f,avx2,fma"))) void DirectAvx512(const float* x, int n, int first,
+                                                              int lags, float* r) {
+  DirectBlocked<V16F, 16, 8, 3>(x, n, first, lags, r);
 }
-__attribute__((target("avx2,fma"))) void DirectAvx2(const float* x, int n, int lags, float* r) {
-  DirectBlocked<V8F, 8, 4, 2>(x, n, lags, r);
+__attribute__((target("avx2,fma"))) void DirectAvx2(const float* x, int n, int first, int lags,
+                                                    float* r) {
+  DirectBlocked<V8F, 8, 4, 2>(x, n, first, lags, r);
 }
 #endif
 
@@ -184,16 +203,17 @@ Kernel BestKernel() {
   return best;
 }
 
-void DirectAutocorrelation(Kernel kernel, const float* x, int n, int lags, float* r) {
+void DirectAutocorrelation(Kernel kernel, const float* x, int n, int lags, float* r, int first) {
+  HM_ASSERT(first >= 0 && first < lags);
   switch (kernel) {
 #ifdef HEADMOTION_X86_KERNELS
     case Kernel::kAvx512:
-      return DirectAvx512(x, n, lags, r);
+      return DirectAvx512(x, n, first, lags, r);
     case Kernel::kAvx2:
-      return DirectAvx2(x, n, lags, r);
+      return DirectAvx2(x, n, first, lags, r);
 #endif
     default:
-      return DirectBaseline(x, n, lags, r);
+      return DirectBaseline(x, n, first, lags, r);
   }
 }
 
@@ -235,12 +255,13 @@ struct FrameAutocorrelator::Fft {
   std::vector<kiss_fft_cpx> spectrum;
 };
 
-FrameAutocorrelator::FrameAutocorrelator(int n, int lags)
-    : FrameAutocorrelator(n, lags, CheaperRoute(n, lags, BestKernel()), BestKernel()) {}
+FrameAutocorrelator::FrameAutocorrelator(int n, int lags, int first)
+    : FrameAutocorrelator(n, lags, CheaperRoute(n, lags - first, BestKernel()), BestKernel(),
+                          first) {}
 
-FrameAutocorrelator::FrameAutocorrelator(int n, int lags, Route route, Kernel kernel)
-    : n_(n), lags_(lags), route_(route), kernel_(kernel) {
-  HM_ASSERT(n > 0 && lags > 0 && lags <= n);
+FrameAutocorrelator::FrameAutocorrelator(int n, int lags, Route route, Kernel kernel, int first)
+    : n_(n), lags_(lags), first_(first), route_(route), kernel_(kernel) {
+  HM_ASSERT(n > 0 && lags > 0 && lags <= n && first >= 0 && first < lags);
   constexpr int kAlign = 16;  // Floats in 64 bytes.
   storage_.assign(static_cast<size_t>(n + 2 * kDirectPadding + kAlign), 0.0f);
   const auto address = reinterpret_cast<uintptr_t>(storage_.data() + kDirectPadding);
@@ -254,7 +275,7 @@ FrameAutocorrelator::~FrameAutocorrelator() = default;
 
 const float* FrameAutocorrelator::Compute() {
   if (route_ == Route::kDirect) {
-    DirectAutocorrelation(kernel_, frame_, n_, lags_, r_.data());
+    DirectAutocorrelation(kernel_, frame_, n_, lags_, r_.data(), first_);
     return r_.data();
   }
   Fft& f = *fft_;

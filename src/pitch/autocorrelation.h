@@ -28,9 +28,10 @@ Kernel BestKernel();
 // zero.
 constexpr int kDirectPadding = 48;
 
-// r[tau] for tau in [0, lags) of x[0, n); x[-kDirectPadding, 0) and x[n, n + kDirectPadding)
-// must be readable and zero. Writes r[0, lags) only.
-void DirectAutocorrelation(Kernel kernel, const float* x, int n, int lags, float* r);
+// r[tau] for tau = 0 and tau in [first, lags) of x[0, n), each the same number whatever
+// `first`; x[-kDirectPadding, 0) and x[n, n + kDirectPadding) must be readable and zero.
+// Writes r[0] and r[first, lags) only.
+void DirectAutocorrelation(Kernel kernel, const float* x, int n, int lags, float* r, int first = 0);
 
 // The windowed sinc sum that interpolates r between lags (Boersma 1993, eq. 22):
 //   sum over m < count of r[m] * (-1)^m * s / (offset - m) * (0.5 + 0.5 (ca cos_m[m] +
@@ -43,19 +44,21 @@ double WindowedSincSum(Kernel kernel, const float* r, int count, double offset, 
 
 enum class Route { kDirect, kFft };
 
-// Autocorrelates frames of `n` samples at lags [0, lags), lags <= n, reusing its buffers and
-// FFT plans (no allocation per frame).
+// Autocorrelates frames of `n` samples at lag 0 and lags [first, lags), lags <= n, reusing its
+// buffers and FFT plans (no allocation per frame). The direct route computes only those (a
+// search whose shortest period is long reads no short lags); the FFT route gives all.
 class FrameAutocorrelator {
  public:
-  FrameAutocorrelator(int n, int lags);
-  FrameAutocorrelator(int n, int lags, Route route, Kernel kernel);
+  explicit FrameAutocorrelator(int n, int lags, int first = 0);
+  FrameAutocorrelator(int n, int lags, Route route, Kernel kernel, int first = 0);
   ~FrameAutocorrelator();
   FrameAutocorrelator(const FrameAutocorrelator&) = delete;
   FrameAutocorrelator& operator=(const FrameAutocorrelator&) = delete;
 
   // The frame to fill: n samples (whatever is past them is kept zero here).
   float* frame() { return frame_; }
-  // Autocorrelates frame()[0, n); returns r[0, lags).
+  // Autocorrelates frame()[0, n); returns r[0, lags), of which r[0] and r[first, lags) are
+  // the frame's (the rest stale).
   const float* Compute();
 
   Route route() const { return route_; }
@@ -64,7 +67,7 @@ class FrameAutocorrelator {
 
  private:
   struct Fft;
-  int n_, lags_;
+  int n_, lags_, first_;
   Route route_;
   Kernel kernel_;
   std::vector<float> storage_, r_;  // storage_ holds the frame and its zero padding.

@@ -134,14 +134,17 @@ class FrameCorrelator {
         max_lag_(std::min(static_cast<int>(std::floor(fs / params.floor_hz)) + 2, r_max_ - 1)),
         // The search reads r up to the longest lag plus the interpolation depth.
         top_(std::min(r_max_, max_lag_ + std::max(params.interpolation_depth, kSearchDepth))),
-        autocorrelator_(shape.n, top_ + 1) {
+        // ...and down to the shortest lag less that depth (and one for the peak test).
+        first_(std::max(0, min_lag_ - std::max(params.interpolation_depth, kSearchDepth) - 1)),
+        autocorrelator_(shape.n, top_ + 1, first_) {
     // r(tau) is trusted up to half the window (r_max_): beyond it the window's own
     // autocorrelation is too small to divide by. The window's own autocorrelation comes by
     // the same route as the signal's.
     std::copy(shape_.window.begin(), shape_.window.end(), autocorrelator_.frame());
     const float* rw = autocorrelator_.Compute();
-    inv_window_r_.resize(static_cast<size_t>(top_ + 1));
-    for (int lag = 0; lag <= top_; ++lag) inv_window_r_[lag] = rw[0] / rw[lag];
+    inv_window_r_.assign(static_cast<size_t>(top_ + 1), 0.0f);
+    inv_window_r_[0] = 1.0f;
+    for (int lag = std::max(first_, 1); lag <= top_; ++lag) inv_window_r_[lag] = rw[0] / rw[lag];
     // r at lags -top_ .. top_ (r is even), so that the interpolation reads it in one run.
     mirrored_.assign(static_cast<size_t>(2 * top_ + 1), 0.0f);
     r_ = mirrored_.data() + top_;
@@ -167,7 +170,8 @@ class FrameCorrelator {
     const float r0 = raw[0];
     if (!(r0 > 0.0f)) return;
     const float inv_r0 = 1.0f / r0;
-    for (int lag = 0; lag <= top_; ++lag) {
+    r_[0] = raw[0] * inv_r0 * inv_window_r_[0];
+    for (int lag = std::max(first_, 1); lag <= top_; ++lag) {
       r_[lag] = r_[-lag] = raw[lag] * inv_r0 * inv_window_r_[lag];
     }
 
@@ -265,6 +269,7 @@ class FrameCorrelator {
   double fs_;
   const WindowShape& shape_;
   int r_max_, min_lag_, max_lag_, top_;
+  int first_;  // Lags (0, first_) are not computed: no peak's interpolation reaches them.
   internal::FrameAutocorrelator autocorrelator_;
   internal::Kernel kernel_ = internal::BestKernel();
   std::vector<float> inv_window_r_, mirrored_;

@@ -85,5 +85,32 @@ TEST(AutocorrelationTest, TheCheaperRouteIsChosenBySize) {
   EXPECT_EQ(BestKernel(), SupportedKernels().back());
 }
 
+// Leaving out the short lags changes none of the others, bit for bit, on every kernel.
+TEST(AutocorrelationTest, LagsFromAFirstOneAreTheSameNumbers) {
+  std::mt19937 rng(5);
+  std::normal_distribution<float> noise;
+  for (const Size size : {Size{640, 286}, Size{100, 60}, Size{37, 37}}) {
+    constexpr int kPad = kDirectPadding;
+    std::vector<float> padded(static_cast<size_t>(size.n + 2 * kPad), 0.0f);
+    for (int i = 0; i < size.n; ++i) padded[static_cast<size_t>(kPad + i)] = noise(rng);
+    const float* x = padded.data() + kPad;
+    for (Kernel kernel : SupportedKernels()) {
+      std::vector<float> all(static_cast<size_t>(size.lags));
+      DirectAutocorrelation(kernel, x, size.n, size.lags, all.data());
+      for (int first : {1, 7, 8, 13, 25, size.lags - 1}) {
+        if (first >= size.lags) continue;
+        std::vector<float> part(static_cast<size_t>(size.lags), -1.0f);
+        DirectAutocorrelation(kernel, x, size.n, size.lags, part.data(), first);
+        EXPECT_EQ(part[0], all[0]) << KernelName(kernel) << " first " << first;
+        for (int lag = 1; lag < first; ++lag) ASSERT_EQ(part[static_cast<size_t>(lag)], -1.0f);
+        for (int lag = first; lag < size.lags; ++lag) {
+          ASSERT_EQ(part[static_cast<size_t>(lag)], all[static_cast<size_t>(lag)])
+              << KernelName(kernel) << " n " << size.n << " first " << first << " lag " << lag;
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace headmotion::pitch::internal
