@@ -465,19 +465,34 @@ bool MonoStream::integers() const {
   return !s.pcm16.empty() && s.info.channels == 1 && !s.resampler;
 }
 
-Result<bool> MonoStream::ReadIntegers(std::vector<int16_t>& out) {
+Status MonoStream::SeekIntegers(int64_t frame) {
   HM_ASSERT(integers());
   State& s = *state_;
-  if (s.done) return false;
-  // Through the block buffer, so that `out` grows by what was read only (reading into it
-  // directly would grow it by a whole block first, past a capacity reserved for the file).
-  const sf_count_t got = sf_readf_short(s.file.get(), s.pcm16.data(), s.block);
-  if (got > 0) {
-    out.insert(out.end(), s.pcm16.begin(), s.pcm16.begin() + got);
-    s.total += got;
-    return true;
+  HM_ASSERT(s.total == 0 && !s.done);
+  if (frame < 0 || frame > s.info.frames ||
+      sf_seek(s.file.get(), static_cast<sf_count_t>(frame), SEEK_SET) != frame) {
+    return AudioError(ErrorCode::kFormat, s.source.path,
+                      "cannot seek to sample " + std::to_string(frame));
   }
-  return Finish(nullptr);
+  return Status::Ok();
+}
+
+Result<int64_t> MonoStream::ReadIntegersInto(int16_t* out, int64_t count) {
+  HM_ASSERT(integers());
+  State& s = *state_;
+  int64_t done = 0;
+  while (done < count) {
+    const sf_count_t got = sf_readf_short(s.file.get(), out + done,
+                                          static_cast<sf_count_t>(std::min(count - done, s.block)));
+    if (got <= 0) break;
+    done += got;
+  }
+  s.total += done;
+  if (int err = sf_error(s.file.get()); err != SF_ERR_NO_ERROR) {
+    return AudioError(ErrorCode::kFormat, s.source.path,
+                      std::string("decoding failed: ") + sf_error_number(err));
+  }
+  return done;
 }
 
 Result<bool> MonoStream::Finish(std::vector<float>* flush_to) {

@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -944,64 +945,115 @@ PitchTrack TrackWhole(const WholeSignal& whole, double fs, double duration_s,
   return track;
 }
 
-// A file decoded whole, with its levels measured block by block as it is read, while each
-// block is still in the cache, instead of in a pass of their own. One channel of 16-bit PCM
-// at its own rate is kept as the integers (half the memory; converted frame by frame as the
-// analysis reads them, to the same floats), anything else as audio::DecodeMono's floats.
+// A file decoded whole. One channel of 16-bit PCM at its own rate is kept as the integers
+// (half the memory; converted frame by frame as the analysis reads them, to the same floats),
+// read in parts on the threads; anything else as audio::DecodeMono's floats, with the levels
+// measured block by block as it is read, while each block is still in the cache.
 struct DecodedFile {
-  audio::Signal signal;           // Without samples when `integers` holds them.
-  std::vector<int16_t> integers;  // Sample i is integers[i] / 32768.
+  audio::Signal signal;                 // Without samples when `integers` holds them.
+  std::unique_ptr<int16_t[]> integers;  // `count` samples; sample i is integers[i] / 32768.
+  int64_t count = 0;
   SignalLevels levels;
 
   SampleSpan All() const {
-    if (signal.samples.empty()) {
-      const auto n = static_cast<int64_t>(integers.size());
-      return {nullptr, 0, n, n, integers.data()};
-    }
+    if (integers) return {nullptr, 0, count, count, integers.get()};
     return SpanOf(signal);
   }
 };
 
-Result<DecodedFile> DecodeWhole(const std::string& path, const audio::DecodeOptions& decode) {
+// The levels of two parts of a signal as one (the integer levels' sums are exact).
+SignalLevels Join(const SignalLevels& a, const SignalLevels& b) {
+  return {a.sum + b.sum, std::min(a.lo, b.lo), std::max(a.hi, b.hi)};
+}
+
+// The `frames` integers of a one-channel 16-bit PCM file into out.integers, in up to `jobs`
+// parts of at least a million samples, each read by a stream of its own (`first`, already
+// open, reads part 0) into its own pages, which it maps first (PrefaultPages), and measured
+// while in the cache. A part that ends early is the file's truncation.
+Status ReadIntegerParts(const std::string& path, const audio::DecodeOptions& decode,
+                        audio::MonoStream& first, int64_t frames, int jobs, DecodedFile& out) {
+  constexpr int64_t kLeastPart = int64_t{1} << 20;
+  const int64_t parts =
+      std::clamp<int64_t>(frames / kLeastPart, 1, static_cast<int64_t>(ResolveJobs(jobs)));
+  out.integers.reset(new int16_t[static_cast<size_t>(frames)]);
+  out.count = frames;
+  headmotion::internal::AdviseHugePages(out.integers.get(), static_cast<size_t>(frames) * 2);
+  std::vector<Status> status(static_cast<size_t>(parts));
+  std::vector<SignalLevels> levels(static_cast<size_t>(parts));
+  ParallelFor(static_cast<size_t>(parts), jobs, [&](size_t p) {
+    const int64_t from = frames * static_cast<int64_t>(p) / parts;
+    const int64_t to = frames * static_cast<int64_t>(p + 1) / parts;
+    int16_t* part = out.integers.get() + from;
+    headmotion::internal::PrefaultPages(part, static_cast<size_t>(to - from) * 2);
+    std::optional<audio::MonoStream> own;
+    audio::MonoStream* stream = &first;
+    if (p > 0) {
+      Result<audio::MonoStream> opened = audio::MonoStream::Open(path, decode);
+      if (!opened) {
+        status[p] = opened.error();
+        return;
+      }
+      own.emplace(std::move(*opened));
+      stream = &*own;
+      if (Status moved = stream->SeekIntegers(from); !moved) {
+        status[p] = moved;
+        return;
+      }
+    }
+    Result<int64_t> got = stream->ReadIntegersInto(part, to - from);
+    if (!got) {
+      status[p] = got.error();
+      return;
+    }
+    if (*got < to - from) {
+      status[p] =
+          MakeError(ErrorCode::kFormat, path, "",
+                    "truncated: the header declares " + std::to_string(frames) +
+                        " samples but only " + std::to_string(from + *got) + " could be decoded");
+      return;
+    }
+    levels[p] = MeasureIntegerLevels(part, to - from);
+  });
+  for (const Status& s : status) HM_RETURN_IF_ERROR(s);
+  out.levels = levels[0];
+  for (size_t p = 1; p < levels.size(); ++p) out.levels = Join(out.levels, levels[p]);
+  return Status::Ok();
+}
+
+Result<DecodedFile> DecodeWhole(const std::string& path, const audio::DecodeOptions& decode,
+                                int jobs) {
   Result<audio::MonoStream> stream = audio::MonoStream::Open(path, decode);
   if (!stream) return stream.error();
   DecodedFile out;
   audio::Signal& signal = out.signal;
   signal.sample_rate = stream->sample_rate();
+  signal.source = stream->source();
   // As DecodeMono: the header's frame count is a hint, at most what the bytes could hold.
   std::error_code ec;
   uint64_t bytes = std::filesystem::file_size(path, ec);
   if (ec) bytes = 0;
   const audio::AudioInfo& info = stream->source();
+  // One channel of 16-bit PCM holds at most half its bytes in samples: a header that claims
+  // more is read block by block as any other file (and then fails as truncated).
+  if (stream->integers() && static_cast<uint64_t>(info.frames) <= bytes / 2) {
+    HM_RETURN_IF_ERROR(ReadIntegerParts(path, decode, *stream, info.frames, jobs, out));
+    signal.source.frames = out.count;
+    return out;
+  }
   auto hint = std::min<uint64_t>(static_cast<uint64_t>(info.frames), bytes * 16 + 1024);
   hint = static_cast<uint64_t>(static_cast<double>(hint) * signal.sample_rate / info.sample_rate) +
          1024;
-  if (stream->integers()) {
-    // Mapped at once: the header's count of 16-bit samples is what the file holds (a shorter
-    // file fails), and never more than its bytes could hold.
-    const uint64_t most = std::min<uint64_t>(hint, bytes / 2 + 1024);
-    headmotion::internal::ReserveLarge(out.integers, static_cast<size_t>(most),
-                                       headmotion::internal::Prefault::kYes);
-    while (true) {
-      Result<bool> more = stream->ReadIntegers(out.integers);
-      if (!more) return more.error();
-      if (!*more) break;
-    }
-    out.levels = MeasureIntegerLevels(out.integers.data(), std::ssize(out.integers));
-  } else {
-    headmotion::internal::ReserveLarge(signal.samples, static_cast<size_t>(hint));
-    LevelMeter meter;
-    while (true) {
-      const size_t before = signal.samples.size();
-      Result<bool> more = stream->Read(signal.samples);
-      if (!more) return more.error();
-      if (!*more) break;
-      meter.Add(signal.samples.data() + before,
-                static_cast<int64_t>(signal.samples.size() - before));
-    }
-    out.levels = meter.Levels();
+  headmotion::internal::ReserveLarge(signal.samples, static_cast<size_t>(hint));
+  LevelMeter meter;
+  while (true) {
+    const size_t before = signal.samples.size();
+    Result<bool> more = stream->Read(signal.samples);
+    if (!more) return more.error();
+    if (!*more) break;
+    meter.Add(signal.samples.data() + before, static_cast<int64_t>(signal.samples.size() - before));
   }
   signal.source = stream->source();
+  out.levels = meter.Levels();
   return out;
 }
 
@@ -1125,7 +1177,7 @@ Result<PitchTrack> TrackPitchFile(const std::string& path, const PitchParams& pa
   Result<audio::AudioInfo> info = audio::Probe(path, options.decode);
   if (!info) return info.error();
   if (info->duration_s() <= options.whole_below_s) {
-    Result<DecodedFile> decoded = DecodeWhole(path, options.decode);
+    Result<DecodedFile> decoded = DecodeWhole(path, options.decode, options.jobs);
     if (!decoded) return decoded.error();
     const double fs = decoded->signal.sample_rate;
     Result<WholeSignal> whole = Prepare(decoded->All(), fs, params, decoded->levels);

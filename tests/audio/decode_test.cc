@@ -293,7 +293,7 @@ TEST(DecodeTest, StreamGivesTheDecodedSamplesBlockByBlock) {
 }
 
 // One channel of 16-bit PCM at its own rate comes as the file's integers too: the same
-// samples (integer / 32768) in the same blocks, the same end; other layouts do not.
+// samples (integer / 32768), from any sample on; other layouts do not.
 TEST(DecodeTest, StreamGivesTheIntegersOfMono16BitPcm) {
   const auto dir = TempDir();
   const auto path = (dir / "integers.wav").string();
@@ -302,25 +302,26 @@ TEST(DecodeTest, StreamGivesTheIntegersOfMono16BitPcm) {
   options.block_frames = 1000;
   auto whole = DecodeMono(path, options);
   ASSERT_TRUE(whole.ok());
+  const auto n = static_cast<int64_t>(whole->samples.size());
+  for (int64_t from : {int64_t{0}, int64_t{1}, int64_t{12345}, n - 7}) {
+    auto stream = MonoStream::Open(path, options);
+    ASSERT_TRUE(stream.ok());
+    ASSERT_TRUE(stream->integers());
+    if (from > 0) {
+      ASSERT_TRUE(stream->SeekIntegers(from).ok());
+    }
+    std::vector<int16_t> integers(static_cast<size_t>(n - from + 100), 0);
+    Result<int64_t> got = stream->ReadIntegersInto(integers.data(), std::ssize(integers));
+    ASSERT_TRUE(got.ok()) << got.error().ToString();
+    ASSERT_EQ(*got, n - from);  // Fewer than asked for: the end of the file.
+    for (int64_t i = 0; i < *got; ++i) {
+      ASSERT_EQ(static_cast<float>(integers[static_cast<size_t>(i)]) / 32768.0f,
+                whole->samples[static_cast<size_t>(from + i)])
+          << from << " " << i;
+    }
+  }
   auto stream = MonoStream::Open(path, options);
-  ASSERT_TRUE(stream.ok());
-  ASSERT_TRUE(stream->integers());
-  std::vector<int16_t> integers;
-  int blocks = 0;
-  while (true) {
-    const size_t before = integers.size();
-    Result<bool> more = stream->ReadIntegers(integers);
-    ASSERT_TRUE(more.ok()) << more.error().ToString();
-    if (!*more) break;
-    EXPECT_LE(integers.size() - before, 1000u);
-    ++blocks;
-  }
-  EXPECT_GT(blocks, 20);
-  ASSERT_EQ(integers.size(), whole->samples.size());
-  for (size_t i = 0; i < integers.size(); ++i) {
-    ASSERT_EQ(static_cast<float>(integers[i]) / 32768.0f, whole->samples[i]) << i;
-  }
-  EXPECT_EQ(stream->source().frames, static_cast<int64_t>(integers.size()));
+  EXPECT_FALSE(stream->SeekIntegers(n + 1).ok());
   // Resampled, several channels, or floats: not integers.
   DecodeOptions resampled;
   resampled.target_rate_hz = 22050.0;
@@ -332,18 +333,6 @@ TEST(DecodeTest, StreamGivesTheIntegersOfMono16BitPcm) {
   const auto floats = (dir / "float.wav").string();
   ASSERT_TRUE(WriteAudio(floats, Tone(200, 16000, 0.2), 16000, 1, SF_FORMAT_WAV | SF_FORMAT_FLOAT));
   EXPECT_FALSE(MonoStream::Open(floats)->integers());
-  // A file cut short is reported at its end, as Read reports it.
-  const std::string bytes = ReadFile(path);
-  const auto cut = (dir / "cut16.wav").string();
-  WriteFile(cut, bytes.substr(0, bytes.size() - 4000));
-  auto cut_stream = MonoStream::Open(cut);
-  if (cut_stream.ok()) {
-    std::vector<int16_t> out;
-    Result<bool> more = true;
-    while (more.ok() && *more) more = cut_stream->ReadIntegers(out);
-    ASSERT_FALSE(more.ok());
-    EXPECT_NE(more.error().ToString().find("truncated"), std::string::npos);
-  }
 }
 
 TEST(DecodeTest, StreamReportsAShortFileWhenItEnds) {

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <string>
 
@@ -516,6 +517,48 @@ TEST(TrackerRealDataTest, TracksAlikeOnAnyNumberOfThreads) {
 // A file tracked whole measures its levels (the global peak) block by block as it is
 // decoded: the track is that of the decoded signal, whatever the blocks (odd sizes, and the
 // resampler's).
+// A long one-channel 16-bit file is read in parts on the threads, each into its own pages,
+// and kept as its integers: the track is its decoded signal's, bit for bit, on any number of
+// threads; a file cut short fails naming the file (libsndfile's header check, or else the
+// part that ends early).
+TEST(TrackerTest, LongPcmFileReadInPartsTracksAsItsDecodedSignal) {
+  const std::string dir = testing::TempDir().string();
+  const std::string path = dir + "/long16.wav";
+  // 150 s (2.4 million samples: parts of a million or more) of a voice gliding 90-220 Hz.
+  std::vector<float> x = testing::SynthVoice(16000, 150.0, [](double t) {
+    return std::fmod(t, 3.0) < 2.2 ? 155.0 + 65.0 * std::sin(0.7 * t) : 0.0;
+  });
+  ASSERT_TRUE(testing::WriteAudio(path, x, 16000, 1, SF_FORMAT_WAV | SF_FORMAT_PCM_16));
+  Result<audio::Signal> signal = audio::DecodeMono(path);
+  ASSERT_TRUE(signal.ok());
+  Result<PitchTrack> reference = TrackPitch(*signal, PitchParams{});
+  ASSERT_TRUE(reference.ok());
+  for (int jobs : {1, 2, 3}) {
+    FileTrackOptions options;
+    options.jobs = jobs;
+    Result<PitchTrack> file = TrackPitchFile(path, PitchParams{}, options);
+    ASSERT_TRUE(file.ok()) << file.error().ToString();
+    ExpectSameTrack(*reference, *file, "parts on " + std::to_string(jobs) + " threads");
+  }
+  // Cut inside the last part (the header still declares every sample).
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::string cut = dir + "/cut16.wav";
+  {
+    std::ofstream out(cut, std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size() - 200000));
+  }
+  FileTrackOptions options;
+  options.jobs = 2;
+  Result<PitchTrack> broken = TrackPitchFile(cut, PitchParams{}, options);
+  ASSERT_FALSE(broken.ok());
+  EXPECT_NE(broken.error().ToString().find("cut16.wav"), std::string::npos)
+      << broken.error().ToString();
+}
+
 TEST(TrackerRealDataTest, FileTrackedWholeIsItsDecodedSignalsTrack) {
   if (!testing::HaveShared()) GTEST_SKIP() << "shared data not present";
   std::vector<std::string> paths = {testing::SharedPath("corpus/beat2/2_scott_0_1_1.wav")};

@@ -94,9 +94,12 @@ class MonoStream {
   // True when the samples are the file's own 16-bit integers: one channel of 16-bit PCM, not
   // resampled. Each sample Read gives is then exactly the integer / 32768.
   bool integers() const;
-  // Read, for a stream with integers(): appends the next block's integers to `out` (no
-  // conversion, half the memory of the floats). The same blocks, end and errors as Read.
-  Result<bool> ReadIntegers(std::vector<int16_t>& out);
+  // For a stream with integers(), before any read: moves to sample `frame` of the file
+  // (libsndfile seeks PCM exactly), so that several streams of one file can read its parts.
+  Status SeekIntegers(int64_t frame);
+  // For a stream with integers(): reads up to `count` samples into out[0, count) and returns
+  // how many it read (fewer only at the end of the file). A decoding failure is an error.
+  Result<int64_t> ReadIntegersInto(int16_t* out, int64_t count);
 
  private:
   // The end of the file (a block read gave nothing): its errors, or true once (after the
