@@ -40,22 +40,11 @@ using SndfilePtr = std::unique_ptr<SNDFILE, SndfileCloser>;
   X(soxr_delete) X(soxr_io_spec) X(soxr_process) X(soxr_quality_spec) X(soxr_runtime_spec)
 
 struct SoxrLibrary {
-#define HEADMOTION_SOXR_SLOT(name) decltype(&::name) name = nullptr;
-  HEADMOTION_SOXR_FUNCTIONS(HEADMOTION_SOXR_SLOT)
-#undef HEADMOTION_SOXR_SLOT
+  HEADMOTION_SOXR_FUNCTIONS(HEADMOTION_FUNCTION_SLOT)
 };
 
-const headmotion::internal::LoadedLibrary<SoxrLibrary>& SoxrLoaded() {
-  static const auto loaded = headmotion::internal::OpenLibrary<SoxrLibrary>(
-      HEADMOTION_SOXR_SONAME, HEADMOTION_SOXR_PACKAGE,
-      [](const headmotion::internal::SystemLibrary& library, SoxrLibrary& table) -> Status {
-#define HEADMOTION_SOXR_BIND(name) HEADMOTION_BIND_FUNCTION(library, table, name)
-        HEADMOTION_SOXR_FUNCTIONS(HEADMOTION_SOXR_BIND)
-#undef HEADMOTION_SOXR_BIND
-        return Status();
-      });
-  return loaded;
-}
+HEADMOTION_DEFINE_LIBRARY_LOADER(SoxrLoaded, SoxrLibrary, HEADMOTION_SOXR_SONAME,
+                                 HEADMOTION_SOXR_PACKAGE, HEADMOTION_SOXR_FUNCTIONS)
 
 // After SoxrLoaded() succeeded (StreamResampler::Create checks).
 const SoxrLibrary& Soxr() { return headmotion::internal::FunctionsOrExit(SoxrLoaded()); }

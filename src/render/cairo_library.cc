@@ -5,17 +5,8 @@
 namespace headmotion::render {
 namespace {
 
-const headmotion::internal::LoadedLibrary<CairoLibrary>& Library() {
-  static const auto loaded = headmotion::internal::OpenLibrary<CairoLibrary>(
-      HEADMOTION_CAIRO_SONAME, HEADMOTION_CAIRO_PACKAGE,
-      [](const headmotion::internal::SystemLibrary& library, CairoLibrary& table) -> Status {
-#define HEADMOTION_CAIRO_BIND(name) HEADMOTION_BIND_FUNCTION(library, table, name)
-        HEADMOTION_CAIRO_FUNCTIONS(HEADMOTION_CAIRO_BIND)
-#undef HEADMOTION_CAIRO_BIND
-        return Status();
-      });
-  return loaded;
-}
+HEADMOTION_DEFINE_LIBRARY_LOADER(Library, CairoLibrary, HEADMOTION_CAIRO_SONAME,
+                                 HEADMOTION_CAIRO_PACKAGE, HEADMOTION_CAIRO_FUNCTIONS)
 
 }  // namespace
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -198,6 +199,24 @@ TEST(VideoFitTest, VariableFrameTimesAreResampledToTheRate) {
   }
 }
 
+// The pitch (degrees) of the valid frames of `frames` fitted with or without the axis scales,
+// not smoothed.
+std::vector<double> UnsmoothedPitches(const std::vector<LandmarkFrame>& frames,
+                                      bool fit_axis_scales) {
+  VideoFitOptions options = Options();
+  options.fit_axis_scales = fit_axis_scales;
+  options.smooth = false;
+  Result<HeadTrack> track =
+      FitLandmarkTrack(frames, Times(frames.size(), 30), 30, options, nullptr);
+  EXPECT_TRUE(track) << track.error().ToString();
+  std::vector<double> out;
+  for (int64_t i = 0; track && i < track->size(); ++i) {
+    if (track->is_valid(i))
+      out.push_back(ToYawPitchRoll(track->rotations[i]).pitch * kDegreesPerRadian);
+  }
+  return out;
+}
+
 // Face Mesh stretches the stable points with expression; on a face whose upper points lie
 // deeper (as the forehead does), a rigid fit turns a vertical stretch into pitch. The fit with
 // the shape's scales along the face's axes keeps the pose.
@@ -218,20 +237,11 @@ TEST(VideoFitTest, AStretchOfTheFaceDoesNotBecomePitch) {
   }
   // The pitch's range over the clip.
   auto pitch_range = [&](bool fit_axis_scales) {
-    VideoFitOptions options = Options();
-    options.fit_axis_scales = fit_axis_scales;
-    options.smooth = false;
-    Result<HeadTrack> track =
-        FitLandmarkTrack(frames, Times(frames.size(), 30), 30, options, nullptr);
-    EXPECT_TRUE(track) << track.error().ToString();
-    double lo = 1e9, hi = -1e9;
-    for (int64_t i = 0; track && i < track->size(); ++i) {
-      EXPECT_TRUE(track->is_valid(i)) << i;
-      const double pitch = ToYawPitchRoll(track->rotations[i]).pitch * kDegreesPerRadian;
-      lo = std::min(lo, pitch);
-      hi = std::max(hi, pitch);
-    }
-    return hi - lo;
+    const std::vector<double> pitches = UnsmoothedPitches(frames, fit_axis_scales);
+    EXPECT_EQ(pitches.size(), frames.size());  // Every frame valid.
+    return pitches.empty() ? 0.0
+                           : *std::max_element(pitches.begin(), pitches.end()) -
+                                 *std::min_element(pitches.begin(), pitches.end());
   };
   const double rigid = pitch_range(false);
   const double scaled = pitch_range(true);
@@ -248,21 +258,8 @@ TEST(VideoFitTest, AFlatFaceKeepsTheRigidFit) {
   std::mt19937 noise(11);
   std::vector<LandmarkFrame> frames(40);
   for (auto& frame : frames) frame.faces.push_back(Pose(face, pose, 160, 120, 50, &noise, 0.7));
-  auto pitches = [&](bool fit_axis_scales) {
-    VideoFitOptions options = Options();
-    options.fit_axis_scales = fit_axis_scales;
-    options.smooth = false;
-    Result<HeadTrack> track =
-        FitLandmarkTrack(frames, Times(frames.size(), 30), 30, options, nullptr);
-    EXPECT_TRUE(track) << track.error().ToString();
-    std::vector<double> out;
-    for (int64_t i = 0; track && i < track->size(); ++i) {
-      out.push_back(ToYawPitchRoll(track->rotations[i]).pitch * kDegreesPerRadian);
-    }
-    return out;
-  };
-  const std::vector<double> rigid = pitches(false);
-  const std::vector<double> scaled = pitches(true);
+  const std::vector<double> rigid = UnsmoothedPitches(frames, false);
+  const std::vector<double> scaled = UnsmoothedPitches(frames, true);
   ASSERT_EQ(rigid.size(), scaled.size());
   for (size_t i = 0; i < rigid.size(); ++i) EXPECT_NEAR(scaled[i], rigid[i], 1e-6) << i;
 }

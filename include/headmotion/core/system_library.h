@@ -59,9 +59,9 @@ struct LoadedLibrary {
   Status status;
 };
 
-// Opens `soname` and binds the table's functions with bind_all(library, table), a Status
-// (HEADMOTION_BIND_FUNCTION below, once per function). Meant for a function-local static, so
-// that the library is opened once per process, by the first call.
+// Opens `soname` and binds the table's functions with bind_all(library, table), a Status.
+// Meant for a function-local static (HEADMOTION_DEFINE_LIBRARY_LOADER below), so that the
+// library is opened once per process, by the first call.
 template <typename Table, typename BindAll>
 LoadedLibrary<Table> OpenLibrary(const char* soname, const char* package, BindAll&& bind_all) {
   LoadedLibrary<Table> out;
@@ -86,7 +86,30 @@ const Table& FunctionsOrExit(const LoadedLibrary<Table>& loaded) {
 }
 }  // namespace headmotion::internal
 
-// In a bind_all of OpenLibrary: binds table.name to the library's function `name`, returning
-// the error if it is missing.
-#define HEADMOTION_BIND_FUNCTION(library, table, name) \
-  if (Status bound = (library).Bind(#name, (table).name); !bound) return bound;
+// A table of a library's functions from an X-macro list of their names (FUNCTIONS(X) calls
+// X(name) for each): each slot under the function's own name, with its own prototype.
+//
+//   #define MY_ZIP_FUNCTIONS(X) X(zip_open) X(zip_close)
+//   struct ZipTable { MY_ZIP_FUNCTIONS(HEADMOTION_FUNCTION_SLOT) };
+//   HEADMOTION_DEFINE_LIBRARY_LOADER(ZipLoaded, ZipTable, "libzip.so.4", "libzip4",
+//                                    MY_ZIP_FUNCTIONS)
+//
+// defines `const LoadedLibrary<ZipTable>& ZipLoaded()`, which opens the library and binds
+// every slot on its first call (a missing function is its status' error).
+#define HEADMOTION_FUNCTION_SLOT(name) decltype(&::name) name = nullptr;
+
+#define HEADMOTION_DEFINE_LIBRARY_LOADER(loader, Table, soname, package, FUNCTIONS) \
+  const ::headmotion::internal::LoadedLibrary<Table>& loader() {                    \
+    static const auto loaded = ::headmotion::internal::OpenLibrary<Table>(          \
+        soname, package,                                                            \
+        [](const ::headmotion::internal::SystemLibrary& library,                    \
+           Table& table) -> ::headmotion::Status {                                  \
+          FUNCTIONS(HEADMOTION_BIND_TABLE_SLOT)                                     \
+          return ::headmotion::Status();                                            \
+        });                                                                         \
+    return loaded;                                                                  \
+  }
+// One slot in HEADMOTION_DEFINE_LIBRARY_LOADER's binding (the names `library` and `table` are
+// its lambda's): a missing function returns the error.
+#define HEADMOTION_BIND_TABLE_SLOT(name) \
+  if (::headmotion::Status bound = library.Bind(#name, table.name); !bound) return bound;

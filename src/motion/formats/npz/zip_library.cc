@@ -5,17 +5,8 @@
 namespace headmotion::motion {
 namespace {
 
-const headmotion::internal::LoadedLibrary<ZipLibrary>& Library() {
-  static const auto loaded = headmotion::internal::OpenLibrary<ZipLibrary>(
-      HEADMOTION_LIBZIP_SONAME, HEADMOTION_LIBZIP_PACKAGE,
-      [](const headmotion::internal::SystemLibrary& library, ZipLibrary& table) -> Status {
-#define HEADMOTION_ZIP_BIND(name) HEADMOTION_BIND_FUNCTION(library, table, name)
-        HEADMOTION_ZIP_FUNCTIONS(HEADMOTION_ZIP_BIND)
-#undef HEADMOTION_ZIP_BIND
-        return Status();
-      });
-  return loaded;
-}
+HEADMOTION_DEFINE_LIBRARY_LOADER(Library, ZipLibrary, HEADMOTION_LIBZIP_SONAME,
+                                 HEADMOTION_LIBZIP_PACKAGE, HEADMOTION_ZIP_FUNCTIONS)
 
 }  // namespace
 

@@ -6,6 +6,7 @@
 #include <zip.h>
 
 #include "headmotion/core/result.h"
+#include "headmotion/core/system_library.h"
 
 // The functions the project calls, each under its own name and with its own prototype.
 // clang-format off
@@ -22,9 +23,7 @@
 namespace headmotion::motion {
 
 struct ZipLibrary {
-#define HEADMOTION_ZIP_SLOT(name) decltype(&::name) name = nullptr;
-  HEADMOTION_ZIP_FUNCTIONS(HEADMOTION_ZIP_SLOT)
-#undef HEADMOTION_ZIP_SLOT
+  HEADMOTION_ZIP_FUNCTIONS(HEADMOTION_FUNCTION_SLOT)
 };
 
 // Opens libzip once per process (later calls give the first call's outcome). Every entry
