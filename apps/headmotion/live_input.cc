@@ -204,46 +204,30 @@ Error NoDevice(const std::string& why) {
 }
 
 // PortAudio, opened when a microphone is first asked for (headmotion/core/system_library.h).
-#define HEADMOTION_PORTAUDIO_FUNCTIONS(X)                                                 \
-  X(Pa_AbortStream)                                                                       \
-  X(Pa_CloseStream)                                                                       \
-  X(Pa_GetDefaultInputDevice) X(Pa_GetDeviceCount) X(Pa_GetDeviceInfo) X(Pa_GetErrorText) \
-      X(Pa_GetHostApiInfo) X(Pa_Initialize) X(Pa_IsFormatSupported) X(Pa_OpenStream)      \
-          X(Pa_ReadStream) X(Pa_StartStream) X(Pa_Terminate)
+#define HEADMOTION_PORTAUDIO_FUNCTIONS(X)                                                          \
+  X(Pa_AbortStream)                                                                                \
+  X(Pa_CloseStream)                                                                                \
+  X(Pa_GetDefaultInputDevice)                                                                      \
+  X(Pa_GetDeviceCount) X(Pa_GetDeviceInfo) X(Pa_GetErrorText) X(Pa_GetHostApiInfo)                 \
+      X(Pa_Initialize) X(Pa_IsFormatSupported) X(Pa_OpenStream) X(Pa_ReadStream) X(Pa_StartStream) \
+          X(Pa_Terminate)
 
 struct PortAudioLibrary {
-#define HEADMOTION_PORTAUDIO_SLOT(name) decltype(&::name) name = nullptr;
-  HEADMOTION_PORTAUDIO_FUNCTIONS(HEADMOTION_PORTAUDIO_SLOT)
-#undef HEADMOTION_PORTAUDIO_SLOT
+  HEADMOTION_PORTAUDIO_FUNCTIONS(HEADMOTION_FUNCTION_SLOT)
 };
 
-Result<PortAudioLibrary> OpenPortAudio() {
-  Result<headmotion::internal::SystemLibrary> library = headmotion::internal::SystemLibrary::Open(
-      HEADMOTION_PORTAUDIO_SONAME, HEADMOTION_PORTAUDIO_PACKAGE);
-  if (!library) return library.error();
-  PortAudioLibrary functions;
-#define HEADMOTION_PORTAUDIO_BIND(name) \
-  if (Status bound = library->Bind(#name, functions.name); !bound) return bound.error();
-  HEADMOTION_PORTAUDIO_FUNCTIONS(HEADMOTION_PORTAUDIO_BIND)
-#undef HEADMOTION_PORTAUDIO_BIND
-  return functions;
-}
-
-// Opened once per process; later calls give the first call's outcome.
-const Result<PortAudioLibrary>& LoadPortAudio() {
-  static const Result<PortAudioLibrary> library = OpenPortAudio();
-  return library;
-}
+HEADMOTION_DEFINE_LIBRARY_LOADER(LoadPortAudio, PortAudioLibrary, HEADMOTION_PORTAUDIO_SONAME,
+                                 HEADMOTION_PORTAUDIO_PACKAGE, HEADMOTION_PORTAUDIO_FUNCTIONS)
 
 // The functions; only called once a PortAudioSession has started, which loaded them.
-const PortAudioLibrary& Pa() { return *LoadPortAudio(); }
+const PortAudioLibrary& Pa() { return headmotion::internal::FunctionsOrExit(LoadPortAudio()); }
 
 // One Pa_Initialize, matched by its Pa_Terminate.
 class PortAudioSession {
  public:
   static Result<std::unique_ptr<PortAudioSession>> Start() {
-    if (const Result<PortAudioLibrary>& library = LoadPortAudio(); !library) {
-      return NoDevice(library.error().message);
+    if (const Status& loaded = LoadPortAudio().status; !loaded) {
+      return NoDevice(loaded.error().message);
     }
     PaError e;
     {

@@ -446,7 +446,21 @@ Result<bool> MonoStream::Read(std::vector<float>& out) {
     s.total += got;
     return true;
   }
-  return Finish(&out);
+  // The end: report a decoding failure or a short file rather than return part of it.
+  s.done = true;
+  if (int err = sf_error(s.file.get()); err != SF_ERR_NO_ERROR) {
+    return AudioError(ErrorCode::kFormat, name,
+                      std::string("decoding failed: ") + sf_error_number(err));
+  }
+  if (s.total == 0) return AudioError(ErrorCode::kData, name, "contains no audio samples");
+  if (s.total < s.info.frames) {
+    return AudioError(ErrorCode::kFormat, name,
+                      "truncated: the header declares " + std::to_string(s.info.frames) +
+                          " samples but only " + std::to_string(s.total) + " could be decoded");
+  }
+  if (s.resampler) HM_RETURN_IF_ERROR(s.resampler->Flush(out));
+  s.source.frames = s.total;
+  return true;
 }
 
 bool MonoStream::integers() const {
@@ -482,26 +496,6 @@ Result<int64_t> MonoStream::ReadIntegersInto(int16_t* out, int64_t count) {
                       std::string("decoding failed: ") + sf_error_number(err));
   }
   return done;
-}
-
-Result<bool> MonoStream::Finish(std::vector<float>* flush_to) {
-  State& s = *state_;
-  const std::string& name = s.source.path;
-  // The end: report a decoding failure or a short file rather than return part of it.
-  s.done = true;
-  if (int err = sf_error(s.file.get()); err != SF_ERR_NO_ERROR) {
-    return AudioError(ErrorCode::kFormat, name,
-                      std::string("decoding failed: ") + sf_error_number(err));
-  }
-  if (s.total == 0) return AudioError(ErrorCode::kData, name, "contains no audio samples");
-  if (s.total < s.info.frames) {
-    return AudioError(ErrorCode::kFormat, name,
-                      "truncated: the header declares " + std::to_string(s.info.frames) +
-                          " samples but only " + std::to_string(s.total) + " could be decoded");
-  }
-  if (s.resampler) HM_RETURN_IF_ERROR(s.resampler->Flush(*flush_to));
-  s.source.frames = s.total;
-  return true;
 }
 
 Result<AudioInfo> Probe(const std::string& path, const DecodeOptions& options) {

@@ -102,9 +102,6 @@ class MonoStream {
   Result<int64_t> ReadIntegersInto(int16_t* out, int64_t count);
 
  private:
-  // The end of the file (a block read gave nothing): its errors, or true once (after the
-  // resampler's last samples, appended to `flush_to`, which a resampled stream must give).
-  Result<bool> Finish(std::vector<float>* flush_to);
   struct State;
   MonoStream();
   static Result<MonoStream> Start(std::unique_ptr<State> state, const DecodeOptions& options);

@@ -4,13 +4,12 @@
 // own: matio (MATLAB files) brings HDF5 and with it curl, GnuTLS, Kerberos and LDAP; cairo
 // (figures and text) brings X11 and fontconfig; PortAudio (the microphone) brings JACK and
 // ALSA; libzip (NumPy .npz archives) brings OpenSSL's libcrypto; libsoxr (resampling) brings
-// the OpenMP runtime. Linked normally, the dynamic
-// loader maps and relocates all of them before main() of every command, about 20 ms of CPU each
-// time. They are opened with dlopen instead, by the code that uses them, and their functions are
-// looked up into a table of pointers (the
-// *_library.h headers of the stages that use them). A library that is missing or too old is
-// then one error of the command that needs it, naming the package to install, rather than a
-// program that does not start at all.
+// the OpenMP runtime. Linked normally, the dynamic loader maps and relocates all of them before
+// main() of every command, about 20 ms of CPU each time. They are opened with dlopen instead, by
+// the code that uses them, and their functions are looked up into a table of pointers
+// (HEADMOTION_DEFINE_LIBRARY_LOADER below). A library that is missing or too old is then one
+// error of the command that needs it, naming the package to install, rather than a program
+// that does not start at all.
 //
 // Opened libraries stay loaded until the process ends (closing them is not safe while
 // their threads or caches may live on).
@@ -84,6 +83,7 @@ const Table& FunctionsOrExit(const LoadedLibrary<Table>& loaded) {
   if (!loaded.status) ExitWithLoaderError(loaded.status);
   return loaded.functions;
 }
+
 }  // namespace headmotion::internal
 
 // A table of a library's functions from an X-macro list of their names (FUNCTIONS(X) calls

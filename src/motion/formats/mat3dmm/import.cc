@@ -415,35 +415,24 @@ Result<std::vector<MatVarInfo>> ScanMatFile(const std::string& path) {
 }
 
 // matio, opened when the first MATLAB file is read (headmotion/core/system_library.h).
+#define HEADMOTION_MATIO_FUNCTIONS(X) \
+  X(Mat_Open) X(Mat_Close) X(Mat_VarRead) X(Mat_VarFree) X(Mat_LogInitFunc)
+
 struct Matio {
-  decltype(&::Mat_Open) Mat_Open = nullptr;
-  decltype(&::Mat_Close) Mat_Close = nullptr;
-  decltype(&::Mat_VarRead) Mat_VarRead = nullptr;
-  decltype(&::Mat_VarFree) Mat_VarFree = nullptr;
-  decltype(&::Mat_LogInitFunc) Mat_LogInitFunc = nullptr;
+  HEADMOTION_MATIO_FUNCTIONS(HEADMOTION_FUNCTION_SLOT)
 };
 
-Result<Matio> OpenMatio() {
-  Result<headmotion::internal::SystemLibrary> library =
-      headmotion::internal::SystemLibrary::Open(HEADMOTION_MATIO_SONAME, HEADMOTION_MATIO_PACKAGE);
-  if (!library) return library.error();
-  Matio m;
-  for (Status bound :
-       {library->Bind("Mat_Open", m.Mat_Open), library->Bind("Mat_Close", m.Mat_Close),
-        library->Bind("Mat_VarRead", m.Mat_VarRead), library->Bind("Mat_VarFree", m.Mat_VarFree),
-        library->Bind("Mat_LogInitFunc", m.Mat_LogInitFunc)}) {
-    if (!bound) return bound.error();
-  }
-  // matio reports problems through its log; they become our own errors instead.
-  m.Mat_LogInitFunc("headmotion", SilentLog);
-  return m;
-}
+HEADMOTION_DEFINE_LIBRARY_LOADER(MatioLoaded, Matio, HEADMOTION_MATIO_SONAME,
+                                 HEADMOTION_MATIO_PACKAGE, HEADMOTION_MATIO_FUNCTIONS)
 
 // Opened once per process; later calls give the first call's outcome.
 Result<const Matio*> LoadMatio() {
-  static const Result<Matio> matio = OpenMatio();
-  if (!matio) return matio.error();
-  return &*matio;
+  const auto& loaded = MatioLoaded();
+  if (!loaded.status) return loaded.status.error();
+  // matio reports problems through its log; they become our own errors instead (once).
+  static const bool silenced = (loaded.functions.Mat_LogInitFunc("headmotion", SilentLog), true);
+  (void)silenced;
+  return &loaded.functions;
 }
 
 struct MatCloser {
