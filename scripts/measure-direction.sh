@@ -5,10 +5,11 @@
 #   Styles: `headmotion eval MANIFEST --leave-one-out --styles` (the confusion table of a
 #     nearest-centroid speaker classifier over synth --style SPEAKER outputs).
 #   Activity: speech that is in no database take (Debian's LibriVox clips and the 50 FDA
-#     utterances of ../shared/pitch) synthesised on the default database at each --activity;
-#     per value, pooled over the outputs: recorded runs per minute (a run is a stretch of
-#     database segments that follow each other in one recording; a new run is a join to
-#     another place), angular-speed quantiles and the amplitude at the default --intensity.
+#     utterances of ../shared/pitch) synthesised on the default database at each --activity,
+#     five variants each (seeds 0-4); per value, pooled over the outputs: segments per minute,
+#     recorded runs per minute (a run is a stretch of database segments that follow each other
+#     in one recording; a new run is a join to another place), angular-speed quantiles and the
+#     amplitude at the default --intensity.
 #
 #   scripts/measure-direction.sh [BUILD_DIR] [SHARED_DIR]
 #     BUILD_DIR   default build/release (holds apps/headmotion/headmotion and default.hmdb)
@@ -30,10 +31,11 @@ trap 'rm -rf "$work"' EXIT
 
 "$bin" eval "$manifest" --leave-one-out --styles -q -o "$work/styles"
 
-activities="0.25 0.5 1 1.5 2"
+activities="0.25 0.5 0.75 1 1.25 1.5 2"
+variants=5
 inputs=("$librivox"/*.wav "$shared"/pitch/fda_ue/*.wav)
 for a in $activities; do
-  "$bin" synth "${inputs[@]}" --db "$db" --activity "$a" --format csv --no-translation -q \
+  "$bin" synth "${inputs[@]}" --db "$db" --activity "$a" --variants "$variants" --format csv --no-translation -q \
     -o "$work/activity-$a" --explain "$work/explain-$a"
 done
 
@@ -53,7 +55,7 @@ def quantile(xs, p):
 
 rows = []
 for a in activities:
-    speeds, runs, seconds, sq, n = [], 0, 0.0, [0.0, 0.0, 0.0], 0
+    speeds, runs, segments, seconds, sq, n = [], 0, 0, 0.0, [0.0, 0.0, 0.0], 0
     for path in sorted(glob.glob(os.path.join(work, "activity-" + a, "*.csv"))):
         with open(path) as f:
             table = list(csv.DictReader(f))
@@ -73,22 +75,24 @@ for a in activities:
         with open(os.path.join(work, "explain-" + a, stem + ".explain.json")) as f:
             ex = json.load(f)
         prev = None
+        segments += len(ex["segments"])
         for s in ex["segments"]:
             d = s["database"]
             if prev is None or prev[0] != s["phrase"] or prev[1] != d["take"] or prev[2] + 1 != d["segment"]:
                 runs += 1
             prev = (s["phrase"], d["take"], d["segment"])
     amplitude = math.sqrt(sum(sq) / (3 * n))
-    rows.append((a, runs / (seconds / 60.0), quantile(speeds, 50), quantile(speeds, 90),
-                 quantile(speeds, 99), amplitude, seconds))
+    minutes = seconds / 60.0
+    rows.append((a, segments / minutes, runs / minutes, quantile(speeds, 50),
+                 quantile(speeds, 90), quantile(speeds, 99), amplitude, seconds))
 
 base = [r for r in rows if float(r[0]) == 1.0][0]
-print("| --activity | recorded runs per minute | angular speed p50 (deg/s) | p90 | p99 | amplitude (deg RMS) | vs activity 1 |")
-print("|---|---|---|---|---|---|---|")
-for a, rpm, p50, p90, p99, amp, secs in rows:
-    print("| %s | %.1f | %.2f | %.2f | %.2f | %.2f | %+.1f %% |" % (a, rpm, p50, p90, p99, amp, 100.0 * (amp / base[5] - 1.0)))
+print("| --activity | segments per minute | recorded runs per minute | angular speed p50 (deg/s) | p90 | p99 | amplitude (deg RMS) | vs activity 1 |")
+print("|---|---|---|---|---|---|---|---|")
+for a, spm, rpm, p50, p90, p99, amp, secs in rows:
+    print("| %s | %.1f | %.1f | %.2f | %.2f | %.2f | %.2f | %+.1f %% |" % (a, spm, rpm, p50, p90, p99, amp, 100.0 * (amp / base[6] - 1.0)))
 print()
-print("%d inputs, %.1f s of speech per value." % (len(glob.glob(os.path.join(work, "activity-1", "*.csv"))), rows[0][6]))
+print("%d outputs, %.1f s per value." % (len(glob.glob(os.path.join(work, "activity-1", "*.csv"))), rows[0][7]))
 PY
 
 {
@@ -104,9 +108,10 @@ PY
   echo
   echo "Speech in no database take (the LibriVox clips of \`pocketsphinx-testdata\` and the 50"
   echo "utterances of \`../shared/pitch/fda_ue\`) on the default database, \`synth --activity X\`"
-  echo "at the default \`--intensity\`; every value pooled over all outputs (30 fps). A recorded"
-  echo "run is a stretch of chosen segments that follow each other in one recording: the runs per"
-  echo "minute count how often the motion joins to another place of the database."
+  echo "at the default \`--intensity\`, five variants each (\`--variants 5\`, seeds 0-4); every value"
+  echo "pooled over all outputs (30 fps). The segments are the input's, as segmented at the activity; a"
+  echo "recorded run is a stretch of chosen segments that follow each other in one recording: the runs"
+  echo "per minute count how often the motion joins to another place of the database."
   echo
   cat "$work/activity.md"
   # The cue measurements (scripts/measure-cues.sh) are kept as they were.

@@ -16,6 +16,21 @@ std::vector<int64_t> Direction::StyledTakes() const {
   return out;
 }
 
+namespace {
+
+// RMS distance of rotation vectors from their mean; 0 when there are none.
+double RmsAroundMean(const std::vector<Eigen::Vector3d>& phi) {
+  if (phi.empty()) return 0.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& v : phi) mean += v;
+  mean /= static_cast<double>(phi.size());
+  double sum = 0.0;
+  for (const Eigen::Vector3d& v : phi) sum += (v - mean).squaredNorm();
+  return std::sqrt(sum / static_cast<double>(phi.size()));
+}
+
+}  // namespace
+
 std::vector<double> SegmentSpeeds(const database::Database& db) {
   std::vector<double> speeds(db.segment_count(), 0.0);
   const double step = db.build().params.pitch.time_step_s;
@@ -35,37 +50,44 @@ std::vector<double> SegmentSpeeds(const database::Database& db) {
   return speeds;
 }
 
-namespace {
-
-// RMS rotation from the take's neutral pose of every usable segment (rad); 0 for the others.
-std::vector<double> SegmentAmplitudes(const database::Database& db) {
+std::vector<double> SegmentExcursions(const database::Database& db) {
   std::vector<double> out(db.segment_count(), 0.0);
+  std::vector<Eigen::Vector3d> phi;
   for (size_t s = 0; s < db.segment_count(); ++s) {
     const database::SegmentRecord seg = db.segment(s);
     if (!seg.usable()) continue;
     const auto t = static_cast<size_t>(seg.take);
     const Eigen::Quaterniond neutral = db.take(t).neutral.rotation.cast<double>();
-    double sum = 0.0;
+    phi.clear();
     for (int64_t f = seg.begin; f < seg.end; ++f) {
-      sum += RelativeTo(db.pose(t, f).rotation.cast<double>(), neutral).squaredNorm();
+      phi.push_back(RelativeTo(db.pose(t, f).rotation.cast<double>(), neutral));
     }
-    out[s] = std::sqrt(sum / static_cast<double>(seg.length()));
+    out[s] = RmsAroundMean(phi);
   }
   return out;
 }
 
-// -weight * ln(activity) * z per segment, z the standardised log speed over the usable ones.
+namespace {
+
+// -weight * ln(activity) * z per segment, z the standardised log quickness over the usable
+// ones: the mean angular speed over the RMS excursion (at least 1 degree), how often the head
+// turns for how far it goes. By its speed alone a busy segment is mostly a wide one, and
+// width is the intensity's; by its amplitude from the neutral pose a calm one would be one
+// held far from it.
 std::vector<double> ActivityCosts(const database::Database& db, const DirectionParams& params) {
   const std::vector<double> speeds = SegmentSpeeds(db);
+  const std::vector<double> excursions = SegmentExcursions(db);
   // A still segment would give log 0: speeds below a hundredth of a degree per second count as
   // that much.
   constexpr double kFloorRadS = 1.7e-4;
+  constexpr double kExcursionFloorRad = M_PI / 180.0;
   std::vector<double> logs(speeds.size(), 0.0);
   double sum = 0.0, sum2 = 0.0;
   size_t n = 0;
   for (size_t s = 0; s < speeds.size(); ++s) {
     if (!db.segment(s).usable()) continue;
-    logs[s] = std::log(std::max(speeds[s], kFloorRadS));
+    logs[s] = std::log(std::max(speeds[s], kFloorRadS)) -
+              std::log(std::max(excursions[s], kExcursionFloorRad));
     sum += logs[s];
     sum2 += logs[s] * logs[s];
     ++n;
@@ -122,34 +144,34 @@ Result<Direction> PrepareDirection(const database::Database& db, const Direction
   direction.activity = params.activity;
   if (params.activity != 1.0) {
     direction.activity_cost = ActivityCosts(db, params);
-    direction.segment_amplitude = SegmentAmplitudes(db);
   }
   if (!params.styles.empty()) HM_RETURN_IF_ERROR(MarkStyledTakes(db, params, direction));
   return direction;
 }
 
-double AmplitudeGain(const Direction& direction,
-                     const std::vector<std::pair<int64_t, int64_t>>& chosen,
-                     const std::vector<std::pair<int64_t, int64_t>>& reference) {
-  if (direction.segment_amplitude.empty()) return 1.0;
-  auto mean = [&](const std::vector<std::pair<int64_t, int64_t>>& segments) {
-    double sum = 0.0, frames = 0.0;
-    for (const auto& [segment, length] : segments) {
-      sum +=
-          direction.segment_amplitude[static_cast<size_t>(segment)] * static_cast<double>(length);
-      frames += static_cast<double>(length);
-    }
-    return frames > 0.0 ? sum / frames : 0.0;
-  };
-  const double a = mean(chosen), r = mean(reference);
-  if (!(a > 0.0) || !(r > 0.0)) return 1.0;
+double AmplitudeGain(const std::vector<Eigen::Vector3d>& reference,
+                     const std::vector<Eigen::Vector3d>& motion) {
+  // Below a nanoradian a motion counts as still.
+  constexpr double kStillRad = 1e-9;
+  const double r = RmsAroundMean(reference), a = RmsAroundMean(motion);
+  if (!(a > kStillRad) || !(r > kStillRad)) return 1.0;
   return std::clamp(r / a, 0.25, 4.0);
 }
 
 PathParams DirectedPath(const PathParams& path, const DirectionParams& direction) {
   PathParams out = path;
   if (direction.activity != 1.0) {
-    out.consecutive_bonus = path.consecutive_bonus / direction.activity;
+    out.consecutive_bonus = path.consecutive_bonus / (direction.activity * direction.activity);
+  }
+  return out;
+}
+
+prosody::SegmentationParams DirectedSegmentation(const prosody::SegmentationParams& segmentation,
+                                                 const DirectionParams& direction) {
+  prosody::SegmentationParams out = segmentation;
+  if (direction.activity != 1.0) {
+    out.max_gap_s = std::min(segmentation.max_gap_s / direction.activity,
+                             kLongestDirectedGap * segmentation.min_pause_s);
   }
   return out;
 }

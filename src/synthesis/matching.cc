@@ -30,8 +30,14 @@ InputAnalysis WithFeatures(prosody::SpeechAnalysis speech, const database::Datab
 }  // namespace
 
 Result<InputAnalysis> AnalyzeInputPitch(pitch::PitchTrack track, const database::Database& db) {
-  Result<prosody::SpeechAnalysis> speech =
-      prosody::AnalyzeSpeechPitch(std::move(track), db.build().params.speech());
+  return AnalyzeInputPitch(std::move(track), db, db.build().params.segmentation);
+}
+
+Result<InputAnalysis> AnalyzeInputPitch(pitch::PitchTrack track, const database::Database& db,
+                                        const prosody::SegmentationParams& segmentation) {
+  prosody::SpeechParams params = db.build().params.speech();
+  params.segmentation = segmentation;
+  Result<prosody::SpeechAnalysis> speech = prosody::AnalyzeSpeechPitch(std::move(track), params);
   if (!speech) return speech.error();
   return WithFeatures(std::move(*speech), db);
 }

@@ -391,7 +391,7 @@ struct StreamSynthesizer::State {
         sample_rate(audio_rate),
         params(p),
         live(l),
-        seg(database.build().params.segmentation),
+        seg(DirectedSegmentation(database.build().params.segmentation, p.direction)),
         step(database.build().params.pitch.time_step_s),
         pitch(audio_rate, database.build().params.pitch, l.pitch),
         range(seg),
@@ -779,7 +779,9 @@ double StreamSynthesizer::State::TargetRate(int64_t j) const {
     // Unknown end: the input lasts at least to the horizon; only slow down for it.
     return known ? r : std::min(1.0, r);
   };
-  double target = 1.0;
+  // Past the chosen segment (a lead-out, or a recording played on) at the activity's pace, as
+  // the offline lead-outs.
+  double target = source >= static_cast<double>(g.end) ? direction.activity : 1.0;
   if (source < static_cast<double>(g.voiced_end)) {
     target = voiced_end >= 0 ? towards(static_cast<double>(g.voiced_end) - source, voiced_end, true)
                              : towards(static_cast<double>(g.voiced_end) - source, horizon, false);

@@ -188,38 +188,45 @@ double RecordChoices(const database::Database& db, const prosody::Segmentation& 
 }
 
 // Lead-in and lead-out: the recorded motion around the phrase's first and last chosen
-// segments, into at most `room_before` and `room_after` frames; their lengths go to `pc`.
-void AddLeads(const database::Database& db, const JoinParams& params, double step,
+// segments, into at most `room_before` and `room_after` frames, played at `rate` times its
+// recorded speed (the activity, as the idle sway); their lengths go to `pc`.
+void AddLeads(const database::Database& db, const JoinParams& params, double step, double rate,
               int64_t room_before, int64_t room_after, std::vector<Placement>& placements,
               PhraseChoice& pc) {
   const Placement first = placements.front(), last = placements.back();
-  const int64_t lead_in =
-      RecordedRun(db, first.take, first.source_begin, -1,
-                  std::min<int64_t>(room_before, std::llround(params.lead_in_s / step)));
-  const int64_t lead_out =
-      RecordedRun(db, last.take, last.source_end, +1,
-                  std::min<int64_t>(room_after, std::llround(params.lead_out_s / step)));
-  if (lead_in > 0) {
+  // Frames of the output and of the recording: at most `room` and `lead_s` of output, as far
+  // as the recording goes.
+  auto lead = [&](const Placement& at, int direction, int64_t room, double lead_s) {
+    const int64_t out = std::min<int64_t>(room, std::llround(lead_s / step));
+    const int64_t source = RecordedRun(db, at.take, direction < 0 ? at.source_begin : at.source_end,
+                                       direction, std::llround(static_cast<double>(out) * rate));
+    if (source <= 0) return std::pair<int64_t, int64_t>{0, 0};
+    return std::pair<int64_t, int64_t>{
+        std::clamp<int64_t>(std::llround(static_cast<double>(source) / rate), 1, out), source};
+  };
+  const auto [in_frames, in_source] = lead(first, -1, room_before, params.lead_in_s);
+  const auto [out_frames, out_source] = lead(last, +1, room_after, params.lead_out_s);
+  if (in_frames > 0) {
     // Appended and rotated to the front (an insert at begin() trips GCC 12's
     // -Wnull-dereference inside the vector's reallocation).
-    placements.push_back({.begin = first.begin - lead_in,
+    placements.push_back({.begin = first.begin - in_frames,
                           .end = first.begin,
                           .segment = -1,
                           .take = first.take,
-                          .source_begin = first.source_begin - lead_in,
+                          .source_begin = first.source_begin - in_source,
                           .source_end = first.source_begin});
     std::rotate(placements.begin(), placements.end() - 1, placements.end());
   }
-  if (lead_out > 0) {
+  if (out_frames > 0) {
     placements.push_back({.begin = last.end,
-                          .end = last.end + lead_out,
+                          .end = last.end + out_frames,
                           .segment = -1,
                           .take = last.take,
                           .source_begin = last.source_end,
-                          .source_end = last.source_end + lead_out});
+                          .source_end = last.source_end + out_source});
   }
-  pc.lead_in_s = static_cast<double>(lead_in) * step;
-  pc.lead_out_s = static_cast<double>(lead_out) * step;
+  pc.lead_in_s = static_cast<double>(in_frames) * step;
+  pc.lead_out_s = static_cast<double>(out_frames) * step;
 }
 
 // The part's last frame and its change from the one before, for the next part.
@@ -241,34 +248,11 @@ struct Prepared {
   std::optional<PhraseIndex> own_index;
   const PhraseIndex* caller_index = nullptr;
   const PhraseIndex& index() const { return own_index ? *own_index : *caller_index; }
-  // The direction without its activity (styles kept): the reference of the amplitude gain.
-  Direction calm_free;
-  bool gains_amplitude() const { return !direction.segment_amplitude.empty(); }
+  // The direction at activity 1 (styles kept): the reference of the amplitude gain.
+  Direction at_activity_one;
+  bool gains_amplitude() const { return direction.activity != 1.0; }
   std::optional<PreparedCues> cues;  // SynthesisOptions::cues, checked and prepared.
 };
-
-// The segments (and their frames) the path would choose at activity 1 for one phrase, without
-// repeat penalties or variant noise.
-void AddUndirectedChoice(const database::Database& db, const InputAnalysis& input, size_t p,
-                         const std::vector<PhraseMatch>& near, const SynthesisParams& params,
-                         const Prepared& prepared, SearchMode search,
-                         std::vector<std::pair<int64_t, int64_t>>& out) {
-  PhraseLattice ref;
-  ref.candidates = MatchSegments(db, input, p, near, params, &prepared.calm_free);
-  const prosody::Segmentation& seg = input.segmentation;
-  const prosody::Phrase& ph = seg.phrases()[p];
-  if (!PrepareLattice(db, seg, ph, ref)) return;
-  ref.extra.assign(ref.candidates.size(), {});
-  for (size_t k = 0; k < ref.candidates.size(); ++k) {
-    ref.extra[k].assign(ref.candidates[k].size(), 0.0);
-  }
-  int passes = 0;
-  const std::vector<int> path = SearchPath(db, params.path, search, ref, passes);
-  for (size_t k = 0; k < path.size(); ++k) {
-    const prosody::Segment& in = seg.segments()[static_cast<size_t>(ph.first_segment) + k];
-    out.emplace_back(ref.candidates[k][static_cast<size_t>(path[k])].segment, in.length());
-  }
-}
 
 // `duration_s`: of the audio, what the cues must lie within.
 Result<Prepared> Prepare(const database::Database& db, const SynthesisParams& params,
@@ -283,8 +267,9 @@ Result<Prepared> Prepare(const database::Database& db, const SynthesisParams& pa
     out.cues = std::move(*cues);
   }
   out.direction = std::move(*direction);
-  out.calm_free = out.direction;
-  out.calm_free.activity_cost.clear();
+  out.at_activity_one = out.direction;
+  out.at_activity_one.activity_cost.clear();
+  out.at_activity_one.activity = 1.0;
   if (options.index != nullptr && !out.direction.restricts()) {
     out.caller_index = options.index;
   } else {
@@ -293,12 +278,33 @@ Result<Prepared> Prepare(const database::Database& db, const SynthesisParams& pa
   return out;
 }
 
+// An input as analysed with the database's parameters, and as segmented at the activity
+// (DirectedSegmentation) when that is other than 1.
+struct DirectedInput {
+  const InputAnalysis& plain;
+  std::optional<InputAnalysis> at_activity;
+  const InputAnalysis& directed() const { return at_activity ? *at_activity : plain; }
+};
+
+Result<DirectedInput> DirectInput(const InputAnalysis& plain, const database::Database& db,
+                                  const DirectionParams& direction) {
+  DirectedInput out{plain, std::nullopt};
+  if (direction.activity == 1.0) return out;
+  Result<InputAnalysis> at = AnalyzeInputPitch(
+      plain.pitch, db, DirectedSegmentation(db.build().params.segmentation, direction));
+  if (!at) return at.error();
+  at->duration_s = plain.duration_s;
+  out.at_activity = std::move(*at);
+  return out;
+}
+
 // The method on one input: the joined motion on the input's 120 Hz timeline, and `ex` filled
 // with every choice. With `carry`, the motion continues from the previous part's last frame
 // and `carry` is updated for the next part.
-MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database& db,
+MotionCurve SynthesizeCurve(const DirectedInput& in, const database::Database& db,
                             const SynthesisParams& params, const Prepared& prepared,
                             const SynthesisOptions& options, Continuation* carry, Explanation& ex) {
+  const InputAnalysis& input = in.directed();
   const prosody::Segmentation& seg = input.segmentation;
   const int64_t frames = seg.pitch().size();
   const double step = seg.step_s();
@@ -310,6 +316,9 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
   // Continue from the previous part (cut in a pause): the idle sway too, so that a lead-in
   // starts from the continued motion.
   if (continues) ContinueFrom(*carry, params.join.idle_blend_s / step, curve);
+  // The activity's reference (below) starts from the same state of the parts.
+  std::optional<Continuation> reference_carry;
+  if (prepared.gains_amplitude() && carry != nullptr) reference_carry = *carry;
   SplitMix64 noise(seed * 0x2545f4914f6cdd1dULL + 1);
   std::unordered_map<int64_t, double> own_used;
   std::unordered_map<int64_t, double>& used = carry != nullptr ? carry->used : own_used;
@@ -317,8 +326,6 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
   const auto& phrases = seg.phrases();
   const PhraseIndex& index = prepared.index();
   const PathParams path_params = DirectedPath(params.path, params.direction);
-  // Segments and frames of the choice and of the choice at activity 1, for AmplitudeGain.
-  std::vector<std::pair<int64_t, int64_t>> chosen, undirected;
   for (size_t p = 0; p < phrases.size(); ++p) {
     const prosody::Phrase& ph = phrases[p];
     PhraseChoice pc;
@@ -333,9 +340,6 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
                             " s: no database segment with motion to match; idle motion there");
       ex.phrases.push_back(std::move(pc));
       continue;
-    }
-    if (prepared.gains_amplitude()) {
-      AddUndirectedChoice(db, input, p, pc.nearest, params, prepared, options.search, undirected);
     }
     AddExtraCosts(used, path_params, seed != 0, noise, pl);
     if (prepared.cues) AddCueCosts(*prepared.cues, db, seg, ph, pl);
@@ -353,19 +357,26 @@ MotionCurve SynthesizeCurve(const InputAnalysis& input, const database::Database
     const int64_t room_after = p + 1 < phrases.size()
                                    ? (fade_limit - ph.end) / 2
                                    : (part_after ? (frames - ph.end) / 2 : frames - ph.end);
-    AddLeads(db, params.join, step, room_before, room_after, placements, pc);
+    AddLeads(db, params.join, step, prepared.direction.activity, room_before, room_after,
+             placements, pc);
     ex.phrases.push_back(std::move(pc));
-    for (const Placement& placed : placements) {
-      if (placed.segment >= 0) chosen.emplace_back(placed.segment, placed.end - placed.begin);
-    }
     PlacePhrase(db, placements, params.join, fade_limit, curve, &seams);
   }
   SmoothSeams(seams, params.join, curve);
   // A busier or calmer choice moves further or less far too; the activity leaves the amplitude
-  // to output.intensity.
-  const double gain =
-      prepared.gains_amplitude() ? AmplitudeGain(prepared.direction, chosen, undirected) : 1.0;
-  if (gain != 1.0) {
+  // to output.intensity: the motion is scaled to the amplitude of what activity 1 makes of
+  // the same input (with the same seed, from the same part state, without cues).
+  if (prepared.gains_amplitude()) {
+    SynthesisParams reference_params = params;
+    reference_params.direction.activity = 1.0;
+    Prepared reference;
+    reference.direction = prepared.at_activity_one;
+    reference.caller_index = &index;
+    Explanation unused;
+    const MotionCurve at_one =
+        SynthesizeCurve(DirectedInput{in.plain, std::nullopt}, db, reference_params, reference,
+                        options, reference_carry ? &*reference_carry : nullptr, unused);
+    const double gain = AmplitudeGain(at_one.phi, curve.phi);
     for (Eigen::Vector3d& v : curve.phi) v *= gain;
     for (Eigen::Vector3d& v : curve.position) v *= gain;
   }
@@ -399,7 +410,9 @@ Result<SynthesisResult> Synthesize(const InputAnalysis& input, const database::D
   if (input.segmentation.segments().empty()) ex.warnings.push_back(kNoSpeechWarning);
   Result<Prepared> prepared = Prepare(db, params, options, input.duration_s);
   if (!prepared) return prepared.error();
-  const MotionCurve curve = SynthesizeCurve(input, db, params, *prepared, options, nullptr, ex);
+  Result<DirectedInput> directed = DirectInput(input, db, params.direction);
+  if (!directed) return directed.error();
+  const MotionCurve curve = SynthesizeCurve(*directed, db, params, *prepared, options, nullptr, ex);
   result.motion = ToOutput(curve, input.duration_s, params.output);
   ex.frames = result.motion.size();
   return result;
@@ -498,11 +511,15 @@ Result<Explanation> SynthesizeFileInParts(const std::string& audio_path,
     track.duration_s = static_cast<double>(length) * step;
     track.frames.assign(pending.begin(), pending.begin() + length);
     pending.erase(pending.begin(), pending.begin() + length);
-    Result<InputAnalysis> input = AnalyzeInputPitch(std::move(track), db);
-    if (!input) return input.error().InFile(audio_path);
+    Result<InputAnalysis> plain = AnalyzeInputPitch(std::move(track), db);
+    if (!plain) return plain.error().InFile(audio_path);
+    Result<DirectedInput> directed = DirectInput(*plain, db, params.direction);
+    if (!directed) return directed.error().InFile(audio_path);
+    const InputAnalysis* input = &directed->directed();
     Explanation ex;
     carry.last = last;
-    const MotionCurve curve = SynthesizeCurve(*input, db, params, *prepared, options, &carry, ex);
+    const MotionCurve curve =
+        SynthesizeCurve(*directed, db, params, *prepared, options, &carry, ex);
     voiced = voiced || !input->segmentation.segments().empty();
     // This part's output frames: those before the boundary between its last pitch frame and
     // the next part's first.

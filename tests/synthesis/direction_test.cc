@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -150,10 +151,10 @@ DirectionParams WithActivity(double x) {
   return d;
 }
 
-// Mean recorded speed of the chosen segments.
-double ChosenSpeed(const std::vector<double>& speeds, const Explanation& ex) {
+// Mean of a per-segment value over the chosen segments.
+double ChosenMean(const std::vector<double>& values, const Explanation& ex) {
   double sum = 0.0;
-  for (const SegmentChoice& s : ex.segments) sum += speeds[static_cast<size_t>(s.chosen.segment)];
+  for (const SegmentChoice& s : ex.segments) sum += values[static_cast<size_t>(s.chosen.segment)];
   return sum / static_cast<double>(ex.segments.size());
 }
 
@@ -184,9 +185,42 @@ TEST(Activity, SegmentSpeedsAreTheRecordedMeanAngularSpeed) {
   }
 }
 
-TEST(Activity, CostsFavourBusySegmentsAboveOneAndCalmOnesBelow) {
+// Per segment: mean angular speed over RMS excursion (at least 1 degree), what the activity
+// ranks segments by.
+std::vector<double> Quickness(const database::Database& db) {
+  std::vector<double> q = SegmentSpeeds(db);
+  const std::vector<double> excursions = SegmentExcursions(db);
+  for (size_t s = 0; s < q.size(); ++s) q[s] /= std::max(excursions[s], M_PI / 180.0);
+  return q;
+}
+
+TEST(Activity, SegmentExcursionsAreTheSpreadAroundTheSegmentsOwnMean) {
   const database::Database& db = SyntheticDb();
-  const std::vector<double> speeds = SegmentSpeeds(db);
+  const std::vector<double> excursions = SegmentExcursions(db);
+  ASSERT_EQ(excursions.size(), db.segment_count());
+  size_t moving = 0;
+  for (size_t s = 0; s < db.segment_count(); ++s) {
+    const database::SegmentRecord seg = db.segment(s);
+    if (!seg.usable()) {
+      EXPECT_EQ(excursions[s], 0.0);
+      continue;
+    }
+    // No frame can be further from the mean than the largest angle between two frames, and
+    // at least one is half the angle between the first and the last frame away.
+    const auto t = static_cast<size_t>(seg.take);
+    const double chord =
+        db.pose(t, seg.end - 1).rotation.angularDistance(db.pose(t, seg.begin).rotation);
+    EXPECT_GE(1.05 * excursions[s] * std::sqrt(static_cast<double>(seg.length())) + 1e-6,
+              0.5 * chord)
+        << s;
+    moving += excursions[s] > 0.0 ? 1 : 0;
+  }
+  EXPECT_GT(moving, 0u);
+}
+
+TEST(Activity, CostsFavourQuickSegmentsAboveOneAndSlowOnesBelow) {
+  const database::Database& db = SyntheticDb();
+  const std::vector<double> quick = Quickness(db);
   Result<Direction> neutral = PrepareDirection(db, {});
   ASSERT_TRUE(neutral.ok());
   EXPECT_TRUE(neutral->activity_cost.empty());
@@ -195,24 +229,58 @@ TEST(Activity, CostsFavourBusySegmentsAboveOneAndCalmOnesBelow) {
     Result<Direction> d = PrepareDirection(db, WithActivity(x));
     ASSERT_TRUE(d.ok());
     ASSERT_EQ(d->activity_cost.size(), db.segment_count());
-    for (size_t a = 0; a < speeds.size(); a += 5) {
-      for (size_t b = a + 1; b < speeds.size(); b += 11) {
-        if (!db.segment(a).usable() || !db.segment(b).usable() || speeds[a] == speeds[b]) continue;
-        const bool a_busier = speeds[a] > speeds[b];
+    size_t pairs = 0;
+    for (size_t a = 0; a < quick.size(); a += 5) {
+      for (size_t b = a + 1; b < quick.size(); b += 11) {
+        if (!db.segment(a).usable() || !db.segment(b).usable()) continue;
+        if (std::abs(std::log(quick[a] / quick[b])) < 1e-9) continue;
+        const bool a_quicker = quick[a] > quick[b];
         const bool a_cheaper =
             d->ActivityCostOf(static_cast<int64_t>(a)) < d->ActivityCostOf(static_cast<int64_t>(b));
-        EXPECT_EQ(a_cheaper, x > 1.0 ? a_busier : !a_busier) << a << " " << b;
+        EXPECT_EQ(a_cheaper, x > 1.0 ? a_quicker : !a_quicker) << a << " " << b;
+        ++pairs;
       }
     }
+    EXPECT_GT(pairs, 20u);
   }
   PathParams path;
-  EXPECT_EQ(DirectedPath(path, WithActivity(2.0)).consecutive_bonus, path.consecutive_bonus / 2);
+  EXPECT_EQ(DirectedPath(path, WithActivity(2.0)).consecutive_bonus, path.consecutive_bonus / 4);
+  EXPECT_EQ(DirectedPath(path, WithActivity(0.5)).consecutive_bonus, path.consecutive_bonus * 4);
   EXPECT_EQ(DirectedPath(path, {}).consecutive_bonus, path.consecutive_bonus);
 }
 
-TEST(Activity, ChosenSegmentsGetBusierAsItGrows) {
+TEST(Activity, FillsLongerGapsWhenCalmAndShorterWhenBusy) {
+  prosody::SegmentationParams seg;
+  const prosody::SegmentationParams one = DirectedSegmentation(seg, {});
+  EXPECT_EQ(one.max_gap_s, seg.max_gap_s);
+  EXPECT_EQ(DirectedSegmentation(seg, WithActivity(2.0)).max_gap_s, seg.max_gap_s / 2.0);
+  EXPECT_EQ(DirectedSegmentation(seg, WithActivity(0.5)).max_gap_s, seg.max_gap_s * 2.0);
+  // Never so long that a pause would be filled: phrases stay as they are.
+  const prosody::SegmentationParams calm = DirectedSegmentation(seg, WithActivity(0.1));
+  EXPECT_EQ(calm.max_gap_s, kLongestDirectedGap * seg.min_pause_s);
+  EXPECT_TRUE(calm.Validate().ok());
+}
+
+TEST(Activity, TheGainIsTheRatioOfTheSpreadsAroundTheMeans) {
+  std::vector<Eigen::Vector3d> motion, twice;
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::Vector3d v(std::sin(0.3 * i), 0.2 * std::cos(0.1 * i), 0.05);
+    motion.push_back(v + Eigen::Vector3d(0.4, 0.0, 0.0));  // An offset does not count.
+    twice.push_back(2.0 * v);
+  }
+  EXPECT_NEAR(AmplitudeGain(twice, motion), 2.0, 1e-12);
+  EXPECT_NEAR(AmplitudeGain(motion, twice), 0.5, 1e-12);
+  std::vector<Eigen::Vector3d> wide = motion;
+  for (Eigen::Vector3d& v : wide) v *= 100.0;
+  EXPECT_EQ(AmplitudeGain(wide, motion), 4.0);
+  const std::vector<Eigen::Vector3d> still(50, Eigen::Vector3d(0.1, 0.0, 0.0));
+  EXPECT_EQ(AmplitudeGain(motion, still), 1.0);
+  EXPECT_EQ(AmplitudeGain({}, motion), 1.0);
+}
+
+TEST(Activity, ChosenSegmentsGetQuickerAsItGrows) {
   const database::Database& db = SyntheticDb();
-  const std::vector<double> speeds = SegmentSpeeds(db);
+  const std::vector<double> quick = Quickness(db);
   const InputAnalysis in = SelfInput(20.0, 3);
   std::vector<double> chosen;
   for (double x : {0.25, 1.0, 4.0}) {
@@ -220,7 +288,7 @@ TEST(Activity, ChosenSegmentsGetBusierAsItGrows) {
     params.direction.activity = x;
     Result<SynthesisResult> r = Synthesize(in, db, params);
     ASSERT_TRUE(r.ok()) << r.error().ToString();
-    chosen.push_back(ChosenSpeed(speeds, r->explanation));
+    chosen.push_back(ChosenMean(quick, r->explanation));
     double activity_terms = 0.0;
     for (const SegmentChoice& s : r->explanation.segments) {
       activity_terms += std::abs(s.chosen.activity);
@@ -297,6 +365,62 @@ TEST_F(DefaultDatabaseStyles, TheStreamingSynthesiserKeepsToTheStyle) {
   }
   params.direction.styles = {"nobody"};
   EXPECT_FALSE(StreamSynthesizer::Create(*db_, speech->sample_rate, params, LiveParams{}).ok());
+}
+
+// Angular speed (rad per output frame) of every frame step and the RMS rotation around the
+// mean of an output track.
+struct Kinematics {
+  std::vector<double> speeds;
+  double amplitude = 0.0;
+};
+
+Kinematics KinematicsOf(const motion::HeadTrack& track) {
+  Kinematics k;
+  std::vector<Eigen::Vector3d> phi;
+  for (size_t i = 0; i < track.rotations.size(); ++i) {
+    const Eigen::Quaterniond& q = track.rotations[i];
+    const Eigen::AngleAxisd aa(q);
+    phi.push_back(aa.angle() * aa.axis());
+    if (i > 0) k.speeds.push_back(q.angularDistance(track.rotations[i - 1]));
+  }
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& v : phi) mean += v;
+  mean /= static_cast<double>(phi.size());
+  for (const Eigen::Vector3d& v : phi) k.amplitude += (v - mean).squaredNorm();
+  k.amplitude = std::sqrt(k.amplitude / static_cast<double>(phi.size()));
+  std::sort(k.speeds.begin(), k.speeds.end());
+  return k;
+}
+
+double Quantile(const std::vector<double>& sorted, double p) {
+  return sorted[static_cast<size_t>(p * static_cast<double>(sorted.size() - 1))];
+}
+
+class DefaultDatabaseActivity : public DefaultDatabaseStyles {};
+
+TEST_F(DefaultDatabaseActivity, OnRealSpeechItChangesHowOftenAndHowQuicklyNotHowFar) {
+  const std::string wav = testing::SharedPath("corpus/styletalk/feifeili_clip1.wav");
+  std::vector<size_t> segments;
+  std::vector<Kinematics> k;
+  for (double x : {0.5, 1.0, 2.0}) {
+    SynthesisParams params;
+    params.direction.activity = x;
+    params.output.fps = 60.0;
+    Result<SynthesisResult> r = SynthesizeFile(wav, *db_, params);
+    ASSERT_TRUE(r.ok()) << r.error().ToString();
+    segments.push_back(r->explanation.segments.size());
+    k.push_back(KinematicsOf(r->motion));
+  }
+  // More segments to move on as it grows, and the head quicker on them.
+  EXPECT_LT(segments[0], segments[1]);
+  EXPECT_LE(segments[1], segments[2]);
+  EXPECT_LT(Quantile(k[0].speeds, 0.5), Quantile(k[1].speeds, 0.5));
+  EXPECT_LT(Quantile(k[1].speeds, 0.5), Quantile(k[2].speeds, 0.5));
+  EXPECT_LT(Quantile(k[0].speeds, 0.9), Quantile(k[2].speeds, 0.9));
+  // The amplitude stays the intensity's.
+  for (size_t i : {0u, 2u}) {
+    EXPECT_NEAR(k[i].amplitude / k[1].amplitude, 1.0, 0.1) << i;
+  }
 }
 
 }  // namespace

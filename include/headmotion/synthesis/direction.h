@@ -1,20 +1,22 @@
 // headmotion synthesis, direction: what the user's controls (DirectionParams: synth --style,
 // --style-weight, --activity) make of a database before a synthesis. Styles decide which
 // takes the motion may come from and what a candidate from another take pays; the activity
-// what a calm or busy segment pays, how much staying in one recording is worth and how fast
-// the idle sway plays.
+// how finely the input is segmented, what a quick or slow segment pays, how much staying in
+// one recording is worth, how fast pauses play and how the amplitude is kept.
 //
 //   Result<Direction> d = PrepareDirection(db, params.direction);  // unknown styles fail
 //   PhraseIndex index = PhraseIndex::Build(db, &*d);               // stage 1 on allowed takes
 //   double extra = d->SegmentCost(segment, take);                  // stage 2, per candidate
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <utility>
 #include <vector>
 
 #include "headmotion/core/result.h"
 #include "headmotion/database/database.h"
+#include "headmotion/prosody/segmentation.h"
 #include "headmotion/synthesis/params.h"
 
 namespace headmotion::synthesis {
@@ -25,14 +27,10 @@ struct Direction {
   std::vector<uint8_t> styled;
   double style_weight = 0.0;  // DirectionParams::style_weight.
   // Per database segment: -activity_weight * ln(activity) * z, z the segment's standardised
-  // log mean angular speed (DirectionParams). Empty at activity 1.
+  // log quickness, its mean angular speed over its RMS excursion (DirectionParams). Empty at
+  // activity 1.
   std::vector<double> activity_cost;
   double activity = 1.0;  // DirectionParams::activity.
-  // At an activity other than 1: per segment the RMS rotation (rad) of its recorded motion
-  // from its take's neutral pose. Busy segments also move further; the synthesis scales its
-  // motion by the amplitude of the segments activity 1 would choose over that of the chosen
-  // ones (AmplitudeGain), so that the activity leaves the amplitude to output.intensity.
-  std::vector<double> segment_amplitude;
 
   bool active() const { return !styled.empty(); }
   // Only the styled takes may be used (a style without --style-weight).
@@ -59,15 +57,28 @@ Result<Direction> PrepareDirection(const database::Database& db, const Direction
 // not usable. What the activity prefers or avoids.
 std::vector<double> SegmentSpeeds(const database::Database& db);
 
-// The length-weighted mean segment_amplitude of `reference` (the segments the path chooses at
-// activity 1, each with its length in frames) over that of `chosen`, within [0.25, 4]; 1 at
-// activity 1 or when either is empty.
-double AmplitudeGain(const Direction& direction,
-                     const std::vector<std::pair<int64_t, int64_t>>& chosen,
-                     const std::vector<std::pair<int64_t, int64_t>>& reference);
+// The RMS rotation (rotation vectors, rad) of `reference` around its mean over that of
+// `motion`, within [0.25, 4]; 1 when either is still or empty. Busy segments also move
+// further: at an activity other than 1 the synthesis scales its motion by this gain against
+// what activity 1 makes of the same input, so that the activity leaves the amplitude to
+// output.intensity.
+double AmplitudeGain(const std::vector<Eigen::Vector3d>& reference,
+                     const std::vector<Eigen::Vector3d>& motion);
 
-// `path` with the consecutive bonus scaled by 1 / activity: a calm head stays in one
+// RMS rotation (rad) of every usable database segment's recorded motion around its own mean
+// (rotation vectors from the take's neutral pose); 0 for the others.
+std::vector<double> SegmentExcursions(const database::Database& db);
+
+// `path` with the consecutive bonus scaled by 1 / activity^2: a calm head stays in one
 // recording longer, a busy one switches more often.
 PathParams DirectedPath(const PathParams& path, const DirectionParams& direction);
+
+// The input's segmentation at the activity: unvoiced gaps up to max_gap_s / activity inside
+// speech are filled (at most kLongestDirectedGap of min_pause_s, so that phrases stay as they
+// are). A calm head has fewer, longer segments to move on, a busy one more, shorter ones:
+// the motion changes at their onsets.
+inline constexpr double kLongestDirectedGap = 0.8;
+prosody::SegmentationParams DirectedSegmentation(const prosody::SegmentationParams& segmentation,
+                                                 const DirectionParams& direction);
 
 }  // namespace headmotion::synthesis

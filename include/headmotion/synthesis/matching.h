@@ -47,6 +47,9 @@ Result<InputAnalysis> AnalyzeInputFile(const std::string& audio_path, const data
                                        const pitch::FileTrackOptions& options = {});
 // The same from a pitch track made with the database's pitch parameters.
 Result<InputAnalysis> AnalyzeInputPitch(pitch::PitchTrack track, const database::Database& db);
+// The same with other cleaning and segmentation parameters (DirectedSegmentation).
+Result<InputAnalysis> AnalyzeInputPitch(pitch::PitchTrack track, const database::Database& db,
+                                        const prosody::SegmentationParams& segmentation);
 
 struct PhraseMatch {
   int64_t phrase = 0;     // Database phrase.

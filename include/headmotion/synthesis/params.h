@@ -115,10 +115,13 @@ struct DirectionParams {
   // takes.
   double style_weight = 0.0;
   // How often and how quickly the head moves, independently of output.intensity (which scales
-  // the amplitude): below 1 calmer, above 1 busier. A candidate segment pays
-  // -activity_weight * ln(activity) * z more, z its recorded motion's standardised log mean
-  // angular speed; the consecutive bonus is divided by the activity (a calm head stays in one
-  // recording longer); the idle sway plays at activity times its recorded speed.
+  // the amplitude): below 1 calmer, above 1 busier. The input is segmented with gaps up to
+  // max_gap_s / activity filled (synthesis::DirectedSegmentation: fewer, longer segments when
+  // calm); a candidate segment pays -activity_weight * ln(activity) * z more, z its recorded
+  // motion's standardised log quickness (mean angular speed over RMS excursion); the
+  // consecutive bonus is divided by the activity squared (a calm head stays in one recording
+  // longer); the idle sway, lead-ins and lead-outs play at activity times their recorded
+  // speed; the batch synthesis scales the motion to activity 1's amplitude.
   double activity = 1.0;
   double activity_weight = 1.0;
 };
@@ -140,7 +143,7 @@ struct ParamInfo {
   static constexpr double kUnbounded = std::numeric_limits<double>::infinity();
   std::string_view name = {};  // "group.field", e.g. "match.phrases".
   std::string_view unit = {};  // "s", "rad", "rad/s", "Hz"; empty for counts, weights, flags.
-  double min = 0.0;       // Valid range; a real value must also be finite.
+  double min = 0.0;            // Valid range; a real value must also be finite.
   double max = kUnbounded;
   bool above_min = false;  // min itself is excluded (a scale > 0).
   // Set by name (SetSynthesisParam, `eval --synthesis-param`); the rest of the output
