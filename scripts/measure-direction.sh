@@ -2,7 +2,7 @@
 # Regenerates docs/direction-results.md: what the direction controls of `synth` measurably do
 # (docs/synthesis.md, "Directing the motion"); its "Cues" section is scripts/measure-cues.sh's
 # and is kept.
-#   Styles: `headmotion eval MANIFEST --leave-one-out --styles` (the confusion table of a
+#   Styles: `headmotion eval MANIFEST --leave-one-out --styles --seeds 10` (the confusion table of a
 #     nearest-centroid speaker classifier over synth --style SPEAKER outputs).
 #   Activity: speech that is in no database take (Debian's LibriVox clips and the 50 FDA
 #     utterances of ../shared/pitch) synthesised on the default database at each --activity,
@@ -29,7 +29,7 @@ librivox=/usr/share/pocketsphinx/test/data/librivox
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
-"$bin" eval "$manifest" --leave-one-out --styles -q -o "$work/styles"
+"$bin" eval "$manifest" --leave-one-out --styles --seeds 10 -q -o "$work/styles"
 
 activities="0.25 0.5 0.75 1 1.25 1.5 2"
 variants=5

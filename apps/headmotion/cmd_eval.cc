@@ -124,7 +124,9 @@ HM_REGISTER_COMMAND(eval, [](CLI::App& app) -> headmotion::cli::CommandRunner {
                 "Hold out every primary take in turn");
   sub->add_option("--db-manifest", args->request.db_manifest,
                   "Build the databases from this manifest's takes (default: MANIFEST)");
-  sub->add_option("--seeds", args->seeds, "Seeds per random system and headmotion variant")
+  sub->add_option("--seeds", args->seeds,
+                  "Seeds per random system and headmotion variant; with --styles, syntheses per "
+                  "style (seed 0 and variants)")
       ->check(headmotion::cli::WholeNumber(1, 100))
       ->capture_default_str();
   sub->add_option("--write-motion", args->request.write_motion_dir,

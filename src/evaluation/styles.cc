@@ -225,19 +225,27 @@ Result<HeldOutStyles> EvaluateHeldOut(const internal::HeldOutCorpus& c, size_t h
   const int64_t n = internal::TimelineFrames(analysed, params.fps);
   const double t0 = analysed.pitch.grid.first_time_s;
   HeldOutStyles out;
+  // Every speaker's style, with the best path and params.seeds - 1 variants.
+  const int seeds = std::max(1, params.seeds);
   for (const std::string& speaker : classifier->classes()) {
-    synthesis::SynthesisParams sp = params.synthesis;
-    sp.output.fps = params.fps;
-    sp.output.translation = false;
-    sp.output.seed = 0;
-    sp.direction.styles = {speaker};
-    Result<synthesis::SynthesisResult> r = synthesis::Synthesize(*input, *db, sp);
-    if (!r) return r.error();
-    Result<AngleSeries> a = internal::EvalAngles(r->motion, t0, params.fps, n);
-    if (!a) return a.error();
-    StyleRun run{.take_id = held.id, .requested = speaker, .assigned = {}, .distances = {}};
-    run.assigned = classifier->Classify(StyleFeatures(*a, style), &run.distances);
-    out.runs.push_back(std::move(run));
+    for (int k = 0; k < seeds; ++k) {
+      synthesis::SynthesisParams sp = params.synthesis;
+      sp.output.fps = params.fps;
+      sp.output.translation = false;
+      sp.output.seed = static_cast<uint64_t>(k);
+      sp.direction.styles = {speaker};
+      Result<synthesis::SynthesisResult> r = synthesis::Synthesize(*input, *db, sp);
+      if (!r) return r.error();
+      Result<AngleSeries> a = internal::EvalAngles(r->motion, t0, params.fps, n);
+      if (!a) return a.error();
+      StyleRun run{.take_id = held.id,
+                   .seed = sp.output.seed,
+                   .requested = speaker,
+                   .assigned = {},
+                   .distances = {}};
+      run.assigned = classifier->Classify(StyleFeatures(*a, style), &run.distances);
+      out.runs.push_back(std::move(run));
+    }
   }
   const auto& classes = classifier->classes();
   if (std::find(classes.begin(), classes.end(), held.speaker) != classes.end()) {
@@ -276,6 +284,7 @@ Result<StyleReport> RunStyleEvaluation(const EvalRequest& request, const EvalPar
   StyleReport report;
   report.manifest = request.manifest;
   report.params = style;
+  report.seeds = std::max(1, params.seeds);
   size_t recorded_right = 0;
   for (size_t h = 0; h < results.size(); ++h) {
     if (!results[h]->ok()) return results[h]->error();
@@ -320,6 +329,7 @@ std::string StyleReportToJson(const StyleReport& report) {
   json runs = json::array();
   for (const StyleRun& r : report.runs) {
     runs.push_back({{"take", r.take_id},
+                    {"seed", r.seed},
                     {"requested", r.requested},
                     {"assigned", r.assigned},
                     {"distances", r.distances}});
@@ -330,6 +340,7 @@ std::string StyleReportToJson(const StyleReport& report) {
       {"version", 1},
       {"manifest", report.manifest},
       {"features", StyleFeatureNames()},
+      {"seeds", report.seeds},
       {"window_s", report.params.window_s},
       {"hop_s", report.params.hop_s},
       {"speakers", report.speakers},
@@ -348,7 +359,10 @@ std::string StyleReportToMarkdown(const StyleReport& report) {
   for (const StyleRun& r : report.runs) right += r.requested == r.assigned ? 1 : 0;
   out << "# Styles\n\n";
   out << "Each held-out take's speech synthesised once per speaker style of a database without "
-         "it (`synth --style SPEAKER`), each output assigned to the nearest speaker centroid of "
+         "it and per seed (`synth --style SPEAKER --seed S`, S = 0 .. "
+      << report.seeds - 1
+      << ": the best path and its variants), each output assigned to the nearest speaker centroid "
+         "of "
          "motion statistics fitted on the database's recorded takes (docs/evaluation.md, "
          "\"Styles\"). Rows: the requested speaker; columns: the assigned one.\n\n";
   out << "| requested \\ assigned |";
@@ -370,6 +384,17 @@ std::string StyleReportToMarkdown(const StyleReport& report) {
       << FormatDouble(
              report.speakers.empty() ? 0.0 : 100.0 / static_cast<double>(report.speakers.size()), 3)
       << " %).\n";
+  size_t best = 0, best_right = 0;
+  for (const StyleRun& r : report.runs) {
+    if (r.seed != 0) continue;
+    ++best;
+    best_right += r.requested == r.assigned ? 1 : 0;
+  }
+  if (report.seeds > 1 && best > 0) {
+    out << "The best paths alone (seed 0): " << best_right << " of " << best << " ("
+        << FormatDouble(100.0 * static_cast<double>(best_right) / static_cast<double>(best), 3)
+        << " %).\n";
+  }
   out << "The same classifier on the held-out takes' own recorded motion: "
       << FormatDouble(100.0 * report.recorded_accuracy, 3) << " % of " << report.recorded_count
       << " takes (those whose speaker has another take).\n";

@@ -141,18 +141,20 @@ TEST_F(DirectionCliTest, EvalStylesWritesTheConfusionTable) {
   const fs::path report = dir_ / "styles";
   const testing::CommandResult r =
       RunCli({"eval", testing::SharedPath("corpus/manifest.json"), "--holdout",
-              "styletalk-obama-clip1", "--styles", "-o", report.string()});
+              "styletalk-obama-clip1", "--styles", "--seeds", "2", "-o", report.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json doc = nlohmann::json::parse(ReadFile(report / "styles.json"));
   ASSERT_EQ(doc.at("speakers").size(), 6u);
-  ASSERT_EQ(doc.at("runs").size(), 6u);  // Obama has a second take: every speaker is a style.
+  EXPECT_EQ(doc.at("seeds"), 2);
+  // Obama has a second take: every speaker is a style, each with seeds 0 and 1.
+  ASSERT_EQ(doc.at("runs").size(), 12u);
   int total = 0, diagonal = 0;
   for (size_t i = 0; i < 6; ++i) {
     for (size_t j = 0; j < 6; ++j) total += doc.at("confusion")[i][j].get<int>();
     diagonal += doc.at("confusion")[i][i].get<int>();
   }
-  EXPECT_EQ(total, 6);
-  EXPECT_NEAR(doc.at("accuracy").get<double>(), diagonal / 6.0, 1e-12);
+  EXPECT_EQ(total, 12);
+  EXPECT_NEAR(doc.at("accuracy").get<double>(), diagonal / 12.0, 1e-12);
   EXPECT_NE(ReadFile(report / "styles.md").find("| requested \\ assigned |"), std::string::npos);
   EXPECT_FALSE(fs::exists(report / "report.json"));
 }

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <random>
+#include <set>
 
 #include "support/test_support.h"
 
@@ -86,28 +88,36 @@ TEST(RunStyleEvaluation, ClassifiesTheStylesOfAHeldOutTake) {
   EvalRequest request;
   request.manifest = testing::SharedPath("corpus/manifest.json");
   request.holdout = {"styletalk-obama-clip1", "beat2-scott-0-1-1"};
-  Result<StyleReport> r = RunStyleEvaluation(request, EvalParams{}, {}, {});
+  EvalParams params;
+  params.seeds = 2;  // The best path and one variant per style.
+  Result<StyleReport> r = RunStyleEvaluation(request, params, {}, {});
   ASSERT_TRUE(r.ok()) << r.error().ToString();
   ASSERT_EQ(r->speakers.size(), 6u);
+  EXPECT_EQ(r->seeds, 2);
   // Scott has one take: while it is held out there are five styles.
-  EXPECT_EQ(r->runs.size(), 11u);
+  EXPECT_EQ(r->runs.size(), 22u);
   int total = 0, right = 0;
   for (size_t i = 0; i < r->speakers.size(); ++i) {
     for (size_t j = 0; j < r->speakers.size(); ++j) total += r->confusion[i][j];
     right += r->confusion[i][i];
   }
-  EXPECT_EQ(total, 11);
-  EXPECT_NEAR(r->accuracy, right / 11.0, 1e-12);
-  EXPECT_GE(right, 6) << StyleReportToMarkdown(*r);  // Chance is about 2.
+  EXPECT_EQ(total, 22);
+  EXPECT_NEAR(r->accuracy, right / 22.0, 1e-12);
+  EXPECT_GE(right, 12) << StyleReportToMarkdown(*r);  // Chance is about 4.
+  std::map<std::pair<std::string, std::string>, std::set<uint64_t>> seeds;
   for (const StyleRun& run : r->runs) {
     if (run.take_id == "beat2-scott-0-1-1") {
       EXPECT_NE(run.requested, "beat-scott");
     }
     EXPECT_EQ(run.distances.size(), run.take_id == "beat2-scott-0-1-1" ? 5u : 6u);
+    seeds[{run.take_id, run.requested}].insert(run.seed);
   }
+  EXPECT_EQ(seeds.size(), 11u);
+  for (const auto& [key, s] : seeds) EXPECT_EQ(s, (std::set<uint64_t>{0, 1})) << key.second;
   EXPECT_EQ(r->recorded_count, 1u);  // Obama's own motion (Scott has no other take).
   const std::string md = StyleReportToMarkdown(*r);
   EXPECT_NE(md.find("| styletalk-obama |"), std::string::npos) << md;
+  EXPECT_NE(md.find("The best paths alone (seed 0)"), std::string::npos) << md;
   EXPECT_NE(StyleReportToJson(*r).find("\"confusion\""), std::string::npos);
 }
 

@@ -61,6 +61,7 @@ class NearestCentroid {
 // One synthesis with --style `requested`.
 struct StyleRun {
   std::string take_id;  // The held-out take whose speech was used.
+  uint64_t seed = 0;    // Of the synthesis: 0 the best path, others variants (EvalParams::seeds).
   std::string requested;
   std::string assigned;
   std::vector<double> distances;  // To every speaker, in StyleReport::speakers order.
@@ -68,6 +69,7 @@ struct StyleRun {
 
 struct StyleReport {
   std::string manifest;
+  int seeds = 1;  // Syntheses per held-out take and speaker (seeds 0 .. seeds - 1).
   std::vector<std::string> speakers;        // Sorted: the rows and columns of the table.
   std::vector<std::vector<int>> confusion;  // [requested][assigned] counts.
   std::vector<StyleRun> runs;
