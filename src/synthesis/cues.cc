@@ -253,8 +253,25 @@ GestureShape MakeShape(const database::Database& db, database::GestureKind kind,
     if (i >= 0 && i < frames && db.has_motion(take, i)) last = RecordedPhi(db, take, i)[axis];
     v[static_cast<size_t>(k)] = last;
   }
-  // Detrended (the line between its ends removed), tapered to zero at both ends.
-  const double a = v[0], b = v[static_cast<size_t>(n - 1)];
+  // Detrended, then tapered to zero at both ends. A nod or a tilt is an excursion from where
+  // the head was and returns to: the line between the ends is removed. A shake swings to both
+  // sides of its own centre: the least-squares line is removed, so that its turning points lie
+  // either side of zero and the taper's return to zero does not compete with them.
+  double a = v[0], b = v[static_cast<size_t>(n - 1)];
+  if (kind == database::GestureKind::kShake) {
+    double su = 0.0, sv = 0.0, suu = 0.0, suv = 0.0;
+    for (int64_t i = 0; i < n; ++i) {
+      const double u = static_cast<double>(i) / static_cast<double>(n - 1);
+      su += u;
+      sv += v[static_cast<size_t>(i)];
+      suu += u * u;
+      suv += u * v[static_cast<size_t>(i)];
+    }
+    const auto count = static_cast<double>(n);
+    const double slope = (count * suv - su * sv) / (count * suu - su * su);
+    a = (sv - slope * su) / count;
+    b = a + slope;
+  }
   for (int64_t i = 0; i < n; ++i) {
     const double u = static_cast<double>(i) / static_cast<double>(n - 1);
     const double edge = std::min(u, 1.0 - u) / kGestureRamp;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -259,6 +260,31 @@ TEST_F(CueSynthesis, NodsShakesAndTiltsAppearAtTheirTimes) {
   // Before the first cue's span (and its phrase) the motion is the same.
   const auto first = static_cast<size_t>(0.3 * cued.fps);
   EXPECT_LT(cued.rotations[first].angularDistance(plain.rotations[first]), 1e-9);
+}
+
+// A shake swings to both sides of its centre, so that what the cue blends in reads as one
+// oscillation wherever the head is: on short utterances too, where the span reaches the
+// pauses around the speech.
+TEST_F(CueSynthesis, AShakeSwingsToBothSidesAndIsFoundOnShortUtterances) {
+  Result<PreparedCues> shapes = PrepareCueShapes(*db_);
+  ASSERT_TRUE(shapes.ok()) << shapes.error().ToString();
+  const std::vector<double>& v = shapes->shapes[static_cast<size_t>(GestureKind::kShake)].values;
+  ASSERT_FALSE(v.empty());
+  EXPECT_GT(*std::max_element(v.begin(), v.end()), 0.5);
+  EXPECT_LT(*std::min_element(v.begin(), v.end()), -0.5);
+  for (const char* name : {"rl002", "rl022", "sb015"}) {
+    Result<audio::Signal> s =
+        audio::DecodeMono(testing::SharedPath(std::string("pitch/fda_ue/") + name + ".wav"));
+    ASSERT_TRUE(s.ok()) << s.error().ToString();
+    CueList cues;
+    cues.source = name;
+    cues.cues.push_back({.time_s = 1.0, .kind = CueKind::kShake, .where = "line 2"});
+    SynthesisOptions options;
+    options.cues = &cues;
+    Result<SynthesisResult> r = SynthesizeSignal(*s, *db_, params_, options);
+    ASSERT_TRUE(r.ok()) << r.error().ToString();
+    EXPECT_EQ(Near(r->motion, GestureKind::kShake, 1.0).kind, GestureKind::kShake) << name;
+  }
 }
 
 TEST_F(CueSynthesis, StillRestsAndLookAtTurnsTheMeanOrientation) {
