@@ -158,6 +158,12 @@ double AmplitudeGain(const std::vector<Eigen::Vector3d>& reference,
   return std::clamp(r / a, 0.25, 4.0);
 }
 
+MatchParams DirectedMatch(const MatchParams& match, const DirectionParams& direction) {
+  MatchParams out = match;
+  if (!direction.styles.empty()) out.c = direction.style_contour_weight;
+  return out;
+}
+
 PathParams DirectedPath(const PathParams& path, const DirectionParams& direction) {
   PathParams out = path;
   if (direction.activity != 1.0) {

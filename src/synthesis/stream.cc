@@ -890,6 +890,7 @@ Result<StreamSynthesizer> StreamSynthesizer::Create(const database::Database& db
   if (!direction) return direction.error();
   SynthesisParams directed = params;
   directed.path = DirectedPath(params.path, params.direction);
+  directed.match = DirectedMatch(params.match, params.direction);
   auto state = std::make_unique<State>(db, sample_rate, directed, live, std::move(*direction));
   HM_RETURN_IF_ERROR(state->pitch.status());
   return StreamSynthesizer(std::move(state));

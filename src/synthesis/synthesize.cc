@@ -326,6 +326,8 @@ MotionCurve SynthesizeCurve(const DirectedInput& in, const database::Database& d
   const auto& phrases = seg.phrases();
   const PhraseIndex& index = prepared.index();
   const PathParams path_params = DirectedPath(params.path, params.direction);
+  SynthesisParams matching = params;
+  matching.match = DirectedMatch(params.match, params.direction);
   for (size_t p = 0; p < phrases.size(); ++p) {
     const prosody::Phrase& ph = phrases[p];
     PhraseChoice pc;
@@ -334,7 +336,7 @@ MotionCurve SynthesizeCurve(const DirectedInput& in, const database::Database& d
     pc.end_s = seg.pitch().time_s(ph.end - 1) + step;
     pc.nearest = NearestPhrases(index, input.phrase_features[p], params.match);
     PhraseLattice pl;
-    pl.candidates = MatchSegments(db, input, p, pc.nearest, params, &prepared.direction);
+    pl.candidates = MatchSegments(db, input, p, pc.nearest, matching, &prepared.direction);
     if (!PrepareLattice(db, seg, ph, pl)) {
       ex.warnings.push_back("phrase at " + FormatDouble(pc.begin_s, 4) +
                             " s: no database segment with motion to match; idle motion there");

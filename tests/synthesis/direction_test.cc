@@ -343,6 +343,35 @@ TEST_F(DefaultDatabaseStyles, EverySpeakerIsAStyleAndDrawsOnlyOnItsTakes) {
   }
 }
 
+TEST(StyleSynthesis, AStyleWeighsTheLengthsMoreInStageTwo) {
+  MatchParams match;
+  DirectionParams none;
+  EXPECT_EQ(DirectedMatch(match, none).c, match.c);
+  DirectionParams styled;
+  styled.styles = {"anyone"};
+  styled.style_contour_weight = 0.2;
+  EXPECT_EQ(DirectedMatch(match, styled).c, 0.2);
+  EXPECT_EQ(DirectedMatch(match, styled).candidates, match.candidates);
+}
+
+TEST_F(DefaultDatabaseStyles, AStyleKeepsMoreOfItsSpeakersTiming) {
+  const std::string wav = testing::SharedPath("corpus/styletalk/feifeili_clip1.wav");
+  std::vector<double> mean_ldist;
+  for (double c : {0.25, 0.5}) {
+    SynthesisParams params;
+    params.direction.styles = {"zeggs-actress"};
+    params.direction.style_contour_weight = c;
+    Result<SynthesisResult> r = SynthesizeFile(wav, *db_, params);
+    ASSERT_TRUE(r.ok()) << r.error().ToString();
+    ASSERT_GT(r->explanation.segments.size(), 5u);
+    double sum = 0.0;
+    for (const SegmentChoice& sc : r->explanation.segments) sum += sc.chosen.ldist;
+    mean_ldist.push_back(sum / static_cast<double>(r->explanation.segments.size()));
+  }
+  // The chosen segments' lengths are nearer the input's: less warping of the speaker's motion.
+  EXPECT_LT(mean_ldist[0], mean_ldist[1]);
+}
+
 TEST_F(DefaultDatabaseStyles, TheStreamingSynthesiserKeepsToTheStyle) {
   Result<audio::Signal> speech =
       audio::DecodeMono(testing::SharedPath("corpus/styletalk/feifeili_clip1.wav"));

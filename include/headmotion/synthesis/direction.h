@@ -69,6 +69,10 @@ double AmplitudeGain(const std::vector<Eigen::Vector3d>& reference,
 // (rotation vectors from the take's neutral pose); 0 for the others.
 std::vector<double> SegmentExcursions(const database::Database& db);
 
+// `match` with c = direction.style_contour_weight when styles are requested: the styled
+// speaker's segments keep more of their own timing.
+MatchParams DirectedMatch(const MatchParams& match, const DirectionParams& direction);
+
 // `path` with the consecutive bonus scaled by 1 / activity^2: a calm head stays in one
 // recording longer, a busy one switches more often.
 PathParams DirectedPath(const PathParams& path, const DirectionParams& direction);

@@ -114,6 +114,11 @@ struct DirectionParams {
   // is about a semitone of RMS contour difference), and the idle sway comes from the styled
   // takes.
   double style_weight = 0.0;
+  // With styles, stage 2's c (MatchParams::c) is this instead: the styled speaker's segments
+  // are warped to the input's lengths less, keeping more of the speaker's own tempo, which is
+  // part of its manner (docs/evaluation.md, "Styles": with the default c of 0.5 the outputs
+  // moved like the requested speaker in 79 % of cases, with 0.25 in 82 %).
+  double style_contour_weight = 0.25;
   // How often and how quickly the head moves, independently of output.intensity (which scales
   // the amplitude): below 1 calmer, above 1 busier. The input is segmented with gaps up to
   // max_gap_s / activity filled (synthesis::DirectedSegmentation: fewer, longer segments when
@@ -187,6 +192,7 @@ void VisitSynthesisParams(Params& params, Visit&& visit) {
   visit(ParamInfo{.name = "join.idle_piece_s", .unit = "s", .min = 0.1}, j.idle_piece_s);
   auto& d = params.direction;
   visit(ParamInfo{.name = "direction.style_weight"}, d.style_weight);
+  visit(ParamInfo{.name = "direction.style_contour_weight", .max = 1}, d.style_contour_weight);
   visit(ParamInfo{.name = "direction.activity", .min = 0.1, .max = 10}, d.activity);
   visit(ParamInfo{.name = "direction.activity_weight"}, d.activity_weight);
   auto& o = params.output;
