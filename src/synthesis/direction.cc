@@ -172,6 +172,12 @@ PathParams DirectedPath(const PathParams& path, const DirectionParams& direction
   return out;
 }
 
+JoinParams DirectedJoin(const JoinParams& join, const DirectionParams& direction) {
+  JoinParams out = join;
+  if (direction.activity != 1.0) out.drift_time_s = join.drift_time_s / direction.activity;
+  return out;
+}
+
 prosody::SegmentationParams DirectedSegmentation(const prosody::SegmentationParams& segmentation,
                                                  const DirectionParams& direction) {
   prosody::SegmentationParams out = segmentation;

@@ -891,6 +891,7 @@ Result<StreamSynthesizer> StreamSynthesizer::Create(const database::Database& db
   SynthesisParams directed = params;
   directed.path = DirectedPath(params.path, params.direction);
   directed.match = DirectedMatch(params.match, params.direction);
+  directed.join = DirectedJoin(params.join, params.direction);
   auto state = std::make_unique<State>(db, sample_rate, directed, live, std::move(*direction));
   HM_RETURN_IF_ERROR(state->pitch.status());
   return StreamSynthesizer(std::move(state));

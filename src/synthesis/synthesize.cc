@@ -326,6 +326,7 @@ MotionCurve SynthesizeCurve(const DirectedInput& in, const database::Database& d
   const auto& phrases = seg.phrases();
   const PhraseIndex& index = prepared.index();
   const PathParams path_params = DirectedPath(params.path, params.direction);
+  const JoinParams join_params = DirectedJoin(params.join, params.direction);
   SynthesisParams matching = params;
   matching.match = DirectedMatch(params.match, params.direction);
   for (size_t p = 0; p < phrases.size(); ++p) {
@@ -362,7 +363,7 @@ MotionCurve SynthesizeCurve(const DirectedInput& in, const database::Database& d
     AddLeads(db, params.join, step, prepared.direction.activity, room_before, room_after,
              placements, pc);
     ex.phrases.push_back(std::move(pc));
-    PlacePhrase(db, placements, params.join, fade_limit, curve, &seams);
+    PlacePhrase(db, placements, join_params, fade_limit, curve, &seams);
   }
   SmoothSeams(seams, params.join, curve);
   // A busier or calmer choice moves further or less far too; the activity leaves the amplitude

@@ -261,6 +261,14 @@ TEST(Activity, FillsLongerGapsWhenCalmAndShorterWhenBusy) {
   EXPECT_TRUE(calm.Validate().ok());
 }
 
+TEST(Activity, ACalmHeadReturnsToTheRecordedPoseMoreSlowly) {
+  JoinParams join;
+  EXPECT_EQ(DirectedJoin(join, {}).drift_time_s, join.drift_time_s);
+  EXPECT_EQ(DirectedJoin(join, WithActivity(0.5)).drift_time_s, 2.0 * join.drift_time_s);
+  EXPECT_EQ(DirectedJoin(join, WithActivity(2.0)).drift_time_s, 0.5 * join.drift_time_s);
+  EXPECT_EQ(DirectedJoin(join, WithActivity(2.0)).seam_smooth_s, join.seam_smooth_s);
+}
+
 TEST(Activity, TheGainIsTheRatioOfTheSpreadsAroundTheMeans) {
   std::vector<Eigen::Vector3d> motion, twice;
   for (int i = 0; i < 50; ++i) {

@@ -77,6 +77,10 @@ MatchParams DirectedMatch(const MatchParams& match, const DirectionParams& direc
 // recording longer, a busy one switches more often.
 PathParams DirectedPath(const PathParams& path, const DirectionParams& direction);
 
+// `join` with drift_time_s divided by the activity: after a join a calm head returns to the
+// recorded pose more slowly, a busy one more quickly.
+JoinParams DirectedJoin(const JoinParams& join, const DirectionParams& direction);
+
 // The input's segmentation at the activity: unvoiced gaps up to max_gap_s / activity inside
 // speech are filled (at most kLongestDirectedGap of min_pause_s, so that phrases stay as they
 // are). A calm head has fewer, longer segments to move on, a busy one more, shorter ones:

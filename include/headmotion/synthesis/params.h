@@ -125,8 +125,9 @@ struct DirectionParams {
   // calm); a candidate segment pays -activity_weight * ln(activity) * z more, z its recorded
   // motion's standardised log quickness (mean angular speed over RMS excursion); the
   // consecutive bonus is divided by the activity squared (a calm head stays in one recording
-  // longer); the idle sway, lead-ins and lead-outs play at activity times their recorded
-  // speed; the batch synthesis scales the motion to activity 1's amplitude.
+  // longer) and the return after a join, join.drift_time_s, by the activity; the idle sway,
+  // lead-ins and lead-outs play at activity times their recorded speed; the batch synthesis
+  // scales the motion to activity 1's amplitude.
   double activity = 1.0;
   double activity_weight = 1.0;
 };
