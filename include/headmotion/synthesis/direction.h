@@ -11,7 +11,6 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <utility>
 #include <vector>
 
 #include "headmotion/core/result.h"
