@@ -165,24 +165,35 @@ double MeanStep(const MotionCurve& c) {
   return sum / static_cast<double>(c.phi.size() - 1);
 }
 
-TEST(Activity, SegmentSpeedsAreTheRecordedMeanAngularSpeed) {
+TEST(Activity, SegmentSpeedsAndExcursionsAreBoundedByTheTurnFromFirstToLastFrame) {
   const database::Database& db = SyntheticDb();
   const std::vector<double> speeds = SegmentSpeeds(db);
+  const std::vector<double> excursions = SegmentExcursions(db);
   ASSERT_EQ(speeds.size(), db.segment_count());
-  for (size_t s = 0; s < db.segment_count(); s += 7) {
+  ASSERT_EQ(excursions.size(), db.segment_count());
+  size_t moving = 0;
+  for (size_t s = 0; s < db.segment_count(); ++s) {
     const database::SegmentRecord seg = db.segment(s);
     if (!seg.usable()) {
       EXPECT_EQ(speeds[s], 0.0);
+      EXPECT_EQ(excursions[s], 0.0);
       continue;
     }
-    // The first and last frames bound the mean speed from below.
     const auto t = static_cast<size_t>(seg.take);
     const double chord =
         db.pose(t, seg.end - 1).rotation.angularDistance(db.pose(t, seg.begin).rotation);
+    // The mean speed is at least the turn over the segment's span; the first or the last
+    // frame lies at least half the turn from the mean (rotation vectors near the neutral pose
+    // measure angles to within a few per cent).
     const double span = static_cast<double>(seg.length() - 1) / db.frame_rate_hz();
     EXPECT_GE(speeds[s] + 1e-6, chord / span) << s;
     EXPECT_GT(speeds[s], 0.0);
+    EXPECT_GE(1.05 * excursions[s] * std::sqrt(static_cast<double>(seg.length())) + 1e-6,
+              0.5 * chord)
+        << s;
+    moving += excursions[s] > 0.0 ? 1 : 0;
   }
+  EXPECT_GT(moving, 0u);
 }
 
 // Per segment: mean angular speed over RMS excursion (at least 1 degree), what the activity
@@ -192,30 +203,6 @@ std::vector<double> Quickness(const database::Database& db) {
   const std::vector<double> excursions = SegmentExcursions(db);
   for (size_t s = 0; s < q.size(); ++s) q[s] /= std::max(excursions[s], M_PI / 180.0);
   return q;
-}
-
-TEST(Activity, SegmentExcursionsAreTheSpreadAroundTheSegmentsOwnMean) {
-  const database::Database& db = SyntheticDb();
-  const std::vector<double> excursions = SegmentExcursions(db);
-  ASSERT_EQ(excursions.size(), db.segment_count());
-  size_t moving = 0;
-  for (size_t s = 0; s < db.segment_count(); ++s) {
-    const database::SegmentRecord seg = db.segment(s);
-    if (!seg.usable()) {
-      EXPECT_EQ(excursions[s], 0.0);
-      continue;
-    }
-    // No frame can be further from the mean than the largest angle between two frames, and
-    // at least one is half the angle between the first and the last frame away.
-    const auto t = static_cast<size_t>(seg.take);
-    const double chord =
-        db.pose(t, seg.end - 1).rotation.angularDistance(db.pose(t, seg.begin).rotation);
-    EXPECT_GE(1.05 * excursions[s] * std::sqrt(static_cast<double>(seg.length())) + 1e-6,
-              0.5 * chord)
-        << s;
-    moving += excursions[s] > 0.0 ? 1 : 0;
-  }
-  EXPECT_GT(moving, 0u);
 }
 
 TEST(Activity, CostsFavourQuickSegmentsAboveOneAndSlowOnesBelow) {
