@@ -75,8 +75,6 @@ int Run(const EvalArgs& args) {
     files.push_back({(fs::path(args.output) / name).string(), "the report", true});
   }
   if (int refused = cli::CheckFiles(files)) return refused;
-  Status ready = PrepareFolder(args.output);
-  if (!ready) return cli::ReportError(ready.error());
   evaluation::EvalParams params;
   params.seeds = args.seeds;
   params.jobs = args.jobs;
@@ -88,6 +86,9 @@ int Run(const EvalArgs& args) {
     Status set = evaluation::SetSynthesisParam(&params.synthesis, assignment);
     if (!set) return cli::ReportError(set.error());
   }
+  // The report folder only once the arguments hold: a refused run leaves none behind.
+  Status ready = PrepareFolder(args.output);
+  if (!ready) return cli::ReportError(ready.error());
   const bool terminal = isatty(STDERR_FILENO) != 0 && !args.quiet;
   std::function<void(const evaluation::EvalProgress&)> progress;
   if (terminal) {

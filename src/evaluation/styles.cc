@@ -362,8 +362,7 @@ std::string StyleReportToMarkdown(const StyleReport& report) {
          "it and per seed (`synth --style SPEAKER --seed S`, S = 0 .. "
       << report.seeds - 1
       << ": the best path and its variants), each output assigned to the nearest speaker centroid "
-         "of "
-         "motion statistics fitted on the database's recorded takes (docs/evaluation.md, "
+         "of motion statistics fitted on the database's recorded takes (docs/evaluation.md, "
          "\"Styles\"). Rows: the requested speaker; columns: the assigned one.\n\n";
   out << "| requested \\ assigned |";
   for (const std::string& s : report.speakers) out << " " << s << " |";

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 
 #include "support/test_support.h"
 
@@ -40,6 +41,19 @@ TEST(EvalCli, UnwritableReportFolderIsOneLine) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_EQ(Lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("report folder"), std::string::npos) << r.err;
+}
+
+TEST(EvalCli, ABadSynthesisParamIsOneLineAndLeavesNoReportFolder) {
+  if (!headmotion::testing::HaveShared()) GTEST_SKIP() << "no shared corpus";
+  const auto dir = TempDir() / "eval_cli_bad_param";
+  std::filesystem::remove_all(dir);
+  const auto r = RunCli({"eval", SharedPath("corpus/manifest.json"), "--holdout",
+                         "styletalk-feifeili-clip1", "--styles", "--synthesis-param",
+                         "direction.style_contour_weight=2", "-o", dir.string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("direction.style_contour_weight"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir));
 }
 
 TEST(EvalCli, NoHoldoutIsOneLine) {
