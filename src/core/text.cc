@@ -1,9 +1,12 @@
 #include "headmotion/core/text.h"
 
+#include <algorithm>
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 namespace headmotion {
 
@@ -29,13 +32,111 @@ std::optional<long long> ParseInt(std::string_view text) {
   return value;
 }
 
+namespace {
+
+__extension__ typedef unsigned __int128 U128;  // GCC's and Clang's, on 64-bit targets.
+
+// 10^0 .. 10^19, all that 64 bits hold.
+constexpr std::array<uint64_t, 20> kPowersOfTen = [] {
+  std::array<uint64_t, 20> powers{};
+  uint64_t power = 1;
+  for (uint64_t& p : powers) {
+    p = power;
+    power *= 10;  // Wraps after the last, unused.
+  }
+  return powers;
+}();
+
+// `digits` significant digits of |value| as n (10^(digits - 1) <= n < 10^digits) and the
+// decimal exponent e of its first digit, rounded from the exact binary value, ties to even,
+// as printf rounds; false where fixed notation does not apply (-4 <= e < digits) or the
+// value's scale is beyond 128-bit arithmetic (left to std::to_chars).
+bool FixedDigits(uint64_t bits, int digits, uint64_t* n, int* e) {
+  const int biased = static_cast<int>((bits >> 52) & 0x7ff);
+  const uint64_t m = (bits & ((uint64_t{1} << 52) - 1)) | (uint64_t{1} << 52);
+  const int shift = 1075 - biased;  // |value| = m * 2^-shift
+  if (biased == 0 || biased == 0x7ff || shift <= 0 || shift >= 128) return false;
+  // |value| lies in [2^b, 2^(b + 1)) with b = biased - 1023, so its exponent is
+  // floor(b log10 2) or one more; a wrong guess shows in the count of q's digits.
+  int exponent = ((biased - 1023) * 1233) >> 12;
+  for (int guess = 0; guess < 3; ++guess) {
+    const int k = digits - 1 - exponent;  // q = |value| * 10^k has `digits` digits.
+    if (exponent < -4 || exponent >= digits || k > 19) return false;
+    const U128 product = static_cast<U128>(m) * kPowersOfTen[k];
+    U128 q = product >> shift;
+    if (q >= kPowersOfTen[digits]) {
+      ++exponent;
+      continue;
+    }
+    if (q < kPowersOfTen[digits - 1]) {
+      --exponent;
+      continue;
+    }
+    const U128 rest = product - (q << shift), half = U128{1} << (shift - 1);
+    if (rest > half || (rest == half && (q & 1) != 0)) ++q;
+    if (q == kPowersOfTen[digits]) {  // Rounded up to the next power of ten.
+      q = kPowersOfTen[digits - 1];
+      if (++exponent >= digits) return false;
+    }
+    *n = static_cast<uint64_t>(q);
+    *e = exponent;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+char* FormatGeneral(double value, int digits, char* out) {
+  const int p = std::clamp(digits, 1, 17);
+  uint64_t bits = 0;
+  std::memcpy(&bits, &value, sizeof bits);
+  const bool negative = (bits >> 63) != 0;
+  if ((bits << 1) == 0) {  // +-0
+    if (negative) *out++ = '-';
+    *out++ = '0';
+    return out;
+  }
+  uint64_t n = 0;
+  int e = 0;
+  if (!FixedDigits(bits, p, &n, &e)) {
+    return std::to_chars(out, out + kMaxGeneralChars, value, std::chars_format::general, p).ptr;
+  }
+  char digit[20];
+  for (int i = p - 1; i >= 0; --i) {
+    digit[i] = static_cast<char>('0' + n % 10);
+    n /= 10;
+  }
+  // Fixed notation with p - 1 - e decimals, without trailing zeros (nor a bare point).
+  const int whole = e + 1;  // Digits before the point (none when e < 0).
+  int last = p - 1;
+  while (last >= std::max(whole, 1) && digit[last] == '0') --last;
+  if (negative) *out++ = '-';
+  if (whole <= 0) {
+    *out++ = '0';
+    *out++ = '.';
+    for (int i = 0; i < -whole; ++i) *out++ = '0';
+    return std::copy(digit, digit + last + 1, out);
+  }
+  out = std::copy(digit, digit + whole, out);
+  if (last >= whole) {
+    *out++ = '.';
+    out = std::copy(digit + whole, digit + last + 1, out);
+  }
+  return out;
+}
+
 std::string FormatDouble(double value, int digits) {
   // Same text as printf's %.*g, several times faster (no locale, no parsing of a format).
-  char buffer[64];
-  auto [end, ec] =
-      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, digits);
-  if (ec != std::errc()) return "nan";
-  return std::string(buffer, end);
+  if (digits > 17) {
+    char buffer[64];
+    auto [end, ec] =
+        std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, digits);
+    if (ec != std::errc()) return "nan";
+    return std::string(buffer, end);
+  }
+  char buffer[kMaxGeneralChars];
+  return std::string(buffer, FormatGeneral(value, digits, buffer));
 }
 
 std::string_view Trim(std::string_view text) {
@@ -91,10 +192,14 @@ namespace {
 size_t Utf8Length(std::string_view text, size_t i) {
   const auto b = static_cast<unsigned char>(text[i]);
   size_t n = 0;
-  if (b >= 0xC2 && b <= 0xDF) n = 2;
-  else if (b >= 0xE0 && b <= 0xEF) n = 3;
-  else if (b >= 0xF0 && b <= 0xF4) n = 4;
-  else return 0;
+  if (b >= 0xC2 && b <= 0xDF)
+    n = 2;
+  else if (b >= 0xE0 && b <= 0xEF)
+    n = 3;
+  else if (b >= 0xF0 && b <= 0xF4)
+    n = 4;
+  else
+    return 0;
   if (i + n > text.size()) return 0;
   for (size_t k = 1; k < n; ++k) {
     if ((static_cast<unsigned char>(text[i + k]) & 0xC0) != 0x80) return 0;

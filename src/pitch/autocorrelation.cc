@@ -78,10 +78,9 @@ __attribute__((always_inline)) inline float Energy(const float* x, int n) {
 }
 
 template <typename V, int W, int kLags, int kGroups>
-__attribute__((always_inline)) inline void DirectBlocked(const float* x, int n, int first, int lags,
-                                                         float* r) {
+__attribute__((always_inline)) inline void DirectBlocks(const float* x, int n, int first, int lags,
+                                                        float* r) {
   static_assert(W % kLags == 0, "the lag blocks tile the vector width");
-  if (first > 0) r[0] = Energy<V, W>(x, n);
   for (int base = first; base < lags; base += W * kGroups) {
     for (int half = 0; half < W; half += kLags) {
       const int l0 = base + half;
@@ -119,9 +118,24 @@ __attribute__((always_inline)) inline void DirectBlocked(const float* x, int n, 
   }
 }
 
+// Lags [first, lags) in blocks of kGroups * W, the rest in blocks of W lags (one group), so
+// that a short range computes few lags it does not need; with `zero`, r[0] as well.
+template <typename V, int W, int kLags, int kGroups>
+__attribute__((always_inline)) inline void DirectBlocked(const float* x, int n, int first, int lags,
+                                                         float* r, bool zero) {
+  if (zero && first > 0) r[0] = Energy<V, W>(x, n);
+  if constexpr (kGroups == 1) {
+    DirectBlocks<V, W, kLags, 1>(x, n, first, lags, r);
+  } else {
+    const int split = first + (lags - first) / (W * kGroups) * (W * kGroups);
+    DirectBlocks<V, W, kLags, kGroups>(x, n, first, split, r);
+    DirectBlocks<V, W, kLags, 1>(x, n, split, lags, r);
+  }
+}
+
 // The portable kernel: one group of eight lags, two SSE registers per vector on x86-64.
-void DirectBaseline(const float* x, int n, int first, int lags, float* r) {
-  DirectBlocked<V8F, 8, 8, 1>(x, n, first, lags, r);
+void DirectBaseline(const float* x, int n, int first, int lags, float* r, bool zero) {
+  DirectBlocked<V8F, 8, 8, 1>(x, n, first, lags, r, zero);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -139,12 +153,12 @@ __attribute__((target("avx512f,avx2,fma"))) double SincAvx512(const float* r, in
 }
 // 32 registers: 3 groups of 8 lags; 16 registers: 2 groups of 4.
 __attribute__((target("avx512f,avx2,fma"))) void DirectAvx512(const float* x, int n, int first,
-                                                              int lags, float* r) {
-  DirectBlocked<V16F, 16, 8, 3>(x, n, first, lags, r);
+                                                              int lags, float* r, bool zero) {
+  DirectBlocked<V16F, 16, 8, 3>(x, n, first, lags, r, zero);
 }
 __attribute__((target("avx2,fma"))) void DirectAvx2(const float* x, int n, int first, int lags,
-                                                    float* r) {
-  DirectBlocked<V8F, 8, 4, 2>(x, n, first, lags, r);
+                                                    float* r, bool zero) {
+  DirectBlocked<V8F, 8, 4, 2>(x, n, first, lags, r, zero);
 }
 #endif
 
@@ -203,18 +217,31 @@ Kernel BestKernel() {
   return best;
 }
 
-void DirectAutocorrelation(Kernel kernel, const float* x, int n, int lags, float* r, int first) {
-  HM_ASSERT(first >= 0 && first < lags);
+namespace {
+
+void Direct(Kernel kernel, const float* x, int n, int first, int lags, float* r, bool zero) {
   switch (kernel) {
 #ifdef HEADMOTION_X86_KERNELS
     case Kernel::kAvx512:
-      return DirectAvx512(x, n, first, lags, r);
+      return DirectAvx512(x, n, first, lags, r, zero);
     case Kernel::kAvx2:
-      return DirectAvx2(x, n, first, lags, r);
+      return DirectAvx2(x, n, first, lags, r, zero);
 #endif
     default:
-      return DirectBaseline(x, n, first, lags, r);
+      return DirectBaseline(x, n, first, lags, r, zero);
   }
+}
+
+}  // namespace
+
+void DirectAutocorrelation(Kernel kernel, const float* x, int n, int lags, float* r, int first) {
+  HM_ASSERT(first >= 0 && first < lags);
+  Direct(kernel, x, n, first, lags, r, true);
+}
+
+void DirectLags(Kernel kernel, const float* x, int n, int from, int to, float* r) {
+  HM_ASSERT(from >= 1 && from <= to);
+  if (from < to) Direct(kernel, x, n, from, to, r, false);
 }
 
 double WindowedSincSum(Kernel kernel, const float* r, int count, double offset, double s, double ca,
@@ -273,9 +300,16 @@ FrameAutocorrelator::FrameAutocorrelator(int n, int lags, Route route, Kernel ke
 
 FrameAutocorrelator::~FrameAutocorrelator() = default;
 
-const float* FrameAutocorrelator::Compute() {
+void FrameAutocorrelator::More(int from, int to) {
+  HM_ASSERT(first_ <= from && from <= to && to <= lags_);
+  if (route_ == Route::kDirect) DirectLags(kernel_, frame_, n_, std::max(from, 1), to, r_.data());
+}
+
+const float* FrameAutocorrelator::Compute(int from, int to) {
+  HM_ASSERT(first_ <= from && from <= to && to <= lags_);
   if (route_ == Route::kDirect) {
-    DirectAutocorrelation(kernel_, frame_, n_, lags_, r_.data(), first_);
+    // An empty range still gives r[0].
+    DirectAutocorrelation(kernel_, frame_, n_, from < to ? to : 1, r_.data(), from < to ? from : 0);
     return r_.data();
   }
   Fft& f = *fft_;

@@ -32,6 +32,8 @@ constexpr int kDirectPadding = 48;
 // `first`; x[-kDirectPadding, 0) and x[n, n + kDirectPadding) must be readable and zero.
 // Writes r[0] and r[first, lags) only.
 void DirectAutocorrelation(Kernel kernel, const float* x, int n, int lags, float* r, int first = 0);
+// r[tau] for tau in [from, to) only (1 <= from <= to), the same numbers; writes nothing else.
+void DirectLags(Kernel kernel, const float* x, int n, int from, int to, float* r);
 
 // The windowed sinc sum that interpolates r between lags (Boersma 1993, eq. 22):
 //   sum over m < count of r[m] * (-1)^m * s / (offset - m) * (0.5 + 0.5 (ca cos_m[m] +
@@ -59,7 +61,15 @@ class FrameAutocorrelator {
   float* frame() { return frame_; }
   // Autocorrelates frame()[0, n); returns r[0, lags), of which r[0] and r[first, lags) are
   // the frame's (the rest stale).
-  const float* Compute();
+  const float* Compute() { return Compute(first_, lags_); }
+  // The same for r[0] and r[from, to) only (first <= from <= to <= lags) when the route is
+  // direct; the FFT route computes every lag (has_every_lag()).
+  const float* Compute(int from, int to);
+  // Adds r[from, to) of the same frame (first <= from <= to <= lags), for a caller that finds
+  // out which lags it needs from the ones it has; nothing to do on the FFT route.
+  void More(int from, int to);
+  bool has_every_lag() const { return route_ == Route::kFft; }
+  int first() const { return first_; }
 
   Route route() const { return route_; }
   int n() const { return n_; }

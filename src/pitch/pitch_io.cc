@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <charconv>
+#include <condition_variable>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <tuple>
@@ -27,19 +29,14 @@ namespace {
 // numbers' text of FormatDouble, without a string for each).
 void AppendCsvLines(const std::vector<PitchFrame>& frames, size_t from, size_t to,
                     std::string& text) {
-  // Four numbers of at most 24 characters (sign, digits, point, exponent) and separators.
-  constexpr size_t kMaxNumber = 24;
-  char line[4 * (kMaxNumber + 1)];
+  char line[4 * (kMaxGeneralChars + 1)];
   for (size_t k = from; k < to; ++k) {
     const PitchFrame& f = frames[k];
     char* out = line;
     for (const auto& [value, digits, end] :
          {std::tuple{f.time_s, 10, ','}, std::tuple{f.f0_hz, 8, ','},
           std::tuple{f.strength, 6, ','}, std::tuple{f.intensity_db, 6, '\n'}}) {
-      const std::to_chars_result r =
-          std::to_chars(out, out + kMaxNumber, value, std::chars_format::general, digits);
-      HM_ASSERT(r.ec == std::errc());  // Any double at up to 17 digits fits.
-      out = r.ptr;
+      out = FormatGeneral(value, digits, out);
       *out++ = end;
     }
     text.append(line, out);
@@ -50,22 +47,44 @@ void AppendCsvLines(const std::vector<PitchFrame>& frames, size_t from, size_t t
 
 void WriteCsv(const PitchTrack& track, std::ostream& out) {
   out << "time_s,f0_hz,strength,intensity_db\n";
-  // Blocks of lines formatted on the threads (ParallelFor with jobs 0) and written in order,
-  // a bounded number at a time (memory for about 64k lines, whatever the length).
-  constexpr size_t kBlock = 4096, kBlocksAtOnce = 16;
+  // Blocks of lines are formatted on the threads (ParallelFor with jobs 0) into a ring of
+  // buffers and written in order on this thread as they complete, while later ones are
+  // formatted. A block waits for its buffer to be written before it reuses it, so memory
+  // holds a few blocks whatever the length, and the pages are touched once, not per block.
+  constexpr size_t kBlock = 1024;
   constexpr size_t kTypicalLine = 40;  // Characters (33 on average for speech).
   const size_t count = track.frames.size();
-  std::vector<std::string> text(kBlocksAtOnce);
-  for (size_t first = 0; first < count; first += kBlock * kBlocksAtOnce) {
-    const size_t blocks = std::min(kBlocksAtOnce, (count - first + kBlock - 1) / kBlock);
-    ParallelFor(blocks, 0, [&](size_t b) {
-      const size_t from = first + b * kBlock;
-      text[b].clear();
-      text[b].reserve(kBlock * kTypicalLine);  // Grown once, not by doubling and copying.
-      AppendCsvLines(track.frames, from, std::min(count, from + kBlock), text[b]);
-    });
-    for (size_t b = 0; b < blocks; ++b) out << text[b];
-  }
+  const size_t blocks = (count + kBlock - 1) / kBlock;
+  const size_t ring = 4 * static_cast<size_t>(ResolveJobs(0));
+  std::vector<std::string> text(std::min(ring, blocks));
+  std::vector<char> formatted(blocks, 0);
+  std::mutex mutex;
+  std::condition_variable written_cv;
+  size_t written = 0;  // Blocks [0, written) are written; their buffers are free.
+  ParallelFor(
+      blocks, 0,
+      [&](size_t b) {
+        {
+          std::unique_lock<std::mutex> lock(mutex);
+          written_cv.wait(lock, [&] { return written + text.size() > b; });
+        }
+        std::string& buffer = text[b % text.size()];
+        buffer.clear();
+        buffer.reserve(kBlock * kTypicalLine);  // Grown once, not by doubling and copying.
+        const size_t from = b * kBlock;
+        AppendCsvLines(track.frames, from, std::min(count, from + kBlock), buffer);
+      },
+      [&](size_t b) {
+        formatted[b] = 1;
+        size_t next = written;
+        while (next < blocks && formatted[next]) out << text[next++ % text.size()];
+        if (next == written) return;
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          written = next;
+        }
+        written_cv.notify_all();
+      });
 }
 
 void WriteJson(const PitchTrack& track, const std::string& source, std::ostream& out) {

@@ -137,6 +137,8 @@ class FrameCorrelator {
         top_(std::min(r_max_, max_lag_ + std::max(params.interpolation_depth, kSearchDepth))),
         // ...and down to the shortest lag less that depth (and one for the peak test).
         first_(std::max(0, min_lag_ - std::max(params.interpolation_depth, kSearchDepth) - 1)),
+        core_from_(std::max({first_, 1, min_lag_ - 1 - kSearchDepth})),
+        core_to_(std::max(core_from_, std::min(top_, max_lag_ + 1 + kSearchDepth) + 1)),
         autocorrelator_(shape.n, top_ + 1, first_) {
     // r(tau) is trusted up to half the window (r_max_): beyond it the window's own
     // autocorrelation is too small to divide by. The window's own autocorrelation comes by
@@ -167,14 +169,17 @@ class FrameCorrelator {
     const int n = shape_.n;
     float* frame = autocorrelator_.frame();
     for (int i = 0; i < n; ++i) frame[i] = static_cast<float>(x[i] - mean) * shape_.window[i];
-    const float* raw = autocorrelator_.Compute();
-    const float r0 = raw[0];
+    // The lags the peak search and the refinement read; the full-depth heights add the lags
+    // around each peak as they need them (Need), so that a frame whose peaks lie in one part
+    // of the range does not correlate the rest. Each lag is the same number either way.
+    raw_ = autocorrelator_.Compute(core_from_, core_to_);
+    const float r0 = raw_[0];
     if (!(r0 > 0.0f)) return;
-    const float inv_r0 = 1.0f / r0;
-    r_[0] = raw[0] * inv_r0 * inv_window_r_[0];
-    for (int lag = std::max(first_, 1); lag <= top_; ++lag) {
-      r_[lag] = r_[-lag] = raw[lag] * inv_r0 * inv_window_r_[lag];
-    }
+    inv_r0_ = 1.0f / r0;
+    r_[0] = raw_[0] * inv_r0_ * inv_window_r_[0];
+    from_ = to_ = core_from_;
+    if (autocorrelator_.has_every_lag()) from_ = to_ = std::max(first_, 1);
+    Normalize(from_, autocorrelator_.has_every_lag() ? top_ + 1 : core_to_);
 
     const int keep = p_.max_candidates - 1;
     const double threshold = 0.5 * p_.voicing_threshold;
@@ -220,15 +225,16 @@ class FrameCorrelator {
 
   // r at a fractional lag by windowed sinc interpolation (r is even: r(-t) = r(t)); `which`
   // selects the search depth (0) or the full depth (1).
-  double Interpolate(double x, int which) const {
+  double Interpolate(double x, int which) {
     const int depth =
         which == 0 ? std::min(kSearchDepth, p_.interpolation_depth) : p_.interpolation_depth;
     const WindowSteps& steps = steps_[which == 0 && p_.interpolation_depth >= kSearchDepth ? 0 : 1];
     auto left = static_cast<int>(std::floor(x));
-    if (x == std::floor(x)) return r_[left];  // Exactly on a sample.
     // Stay inside the range computed, using the symmetry on the left.
     int lo = std::max(left - depth + 1, -top_);
     int hi = std::min(left + depth, top_);
+    Need(lo, hi);
+    if (x == std::floor(x)) return r_[left];  // Exactly on a sample.
     double s = std::sin(kPi * x) / kPi;
     // The window 0.5 + 0.5 cos(pi d / (depth + 0.5)) at d = x - j = (x - lo) - m for
     // m = j - lo: cos(a - m delta) = cos a cos(m delta) + sin a sin(m delta), from the table,
@@ -242,7 +248,7 @@ class FrameCorrelator {
   // Parabolic estimate, then two parabolic refinements on a short sinc interpolant (the
   // place of the maximum depends on the nearest samples only), then the height at that place
   // with the full interpolation depth.
-  void RefineMaximum(int lag, double* place, double* strength) const {
+  void RefineMaximum(int lag, double* place, double* strength) {
     double a = r_[lag - 1], b = r_[lag], c = r_[lag + 1];
     double d2 = 2.0 * b - a - c;
     double x = lag + (d2 > 0.0 ? 0.5 * (c - a) / d2 : 0.0);
@@ -266,12 +272,41 @@ class FrameCorrelator {
     *strength = Interpolate(x, 1);
   }
 
+  // r_[lag] (and r_[-lag]) for lags [from, to) from the frame's raw autocorrelation.
+  void Normalize(int from, int to) {
+    for (int lag = from; lag < to; ++lag) {
+      r_[lag] = r_[-lag] = raw_[lag] * inv_r0_ * inv_window_r_[lag];
+    }
+    from_ = std::min(from_, from);
+    to_ = std::max(to_, to);
+  }
+
+  // Makes r_[lo ..= hi] (lo >= -top_, hi <= top_) the frame's, adding the lags missing.
+  void Need(int lo, int hi) {
+    const int from = std::max(lo, 1);  // r_[-lag] is r_[lag]; lag 0 is always there.
+    const int to = std::max(hi, -lo) + 1;
+    if (from < from_) {
+      autocorrelator_.More(from, from_);
+      Normalize(from, from_);
+    }
+    if (to > to_) {
+      autocorrelator_.More(to_, to);
+      Normalize(to_, to);
+    }
+  }
+
   PitchParams p_;
   double fs_;
   const WindowShape& shape_;
   int r_max_, min_lag_, max_lag_, top_;
   int first_;  // Lags (0, first_) are not computed: no peak's interpolation reaches them.
+  // The lags the peak search reads (the tests of each lag's neighbours and the refinement's
+  // short interpolation), computed first: [core_from_, core_to_).
+  int core_from_, core_to_;
   internal::FrameAutocorrelator autocorrelator_;
+  const float* raw_ = nullptr;  // The frame's raw autocorrelation (autocorrelator_'s).
+  float inv_r0_ = 0.0f;
+  int from_ = 0, to_ = 0;  // r_ holds the frame's lags [from_, to_) (and lag 0).
   internal::Kernel kernel_ = internal::BestKernel();
   std::vector<float> inv_window_r_, mirrored_;
   float* r_ = nullptr;  // mirrored_[top_]: r_[lag] for |lag| <= top_.

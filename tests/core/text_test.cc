@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -26,9 +27,9 @@ TEST(ParseDouble, AcceptsWholeFiniteNumbers) {
 }
 
 TEST(ParseDouble, RefusesEverythingElse) {
-  for (const char* text : {"", "   ", "+", "-", "abc", "1.5x", "x1.5", "1 2", "1,5", "0x10",
-                           "nan", "NaN", "inf", "-inf", "infinity", "1e999", "-1e999", "++1",
-                           "1e", "e5", "."}) {
+  for (const char* text :
+       {"",    "   ", "+",    "-",        "abc",   "1.5x",   "x1.5", "1 2", "1,5", "0x10", "nan",
+        "NaN", "inf", "-inf", "infinity", "1e999", "-1e999", "++1",  "1e",  "e5",  "."}) {
     EXPECT_FALSE(ParseDouble(text).has_value()) << "'" << text << "'";
   }
 }
@@ -69,6 +70,54 @@ TEST(FormatDouble, GivesTheShortestTextOfPrintfG) {
     char expected[64];
     std::snprintf(expected, sizeof expected, "%.*g", d, value);
     EXPECT_EQ(FormatDouble(value, d), expected) << value << " with " << d << " digits";
+  }
+}
+
+// FormatGeneral formats fixed notation from the exact binary value itself: it must give
+// std::to_chars's text for every double and digit count, including those whose rounding is
+// decided by the last bit, the ties, the powers of ten it may round up to, and the values
+// it leaves to std::to_chars (exponent notation, subnormals, infinities).
+TEST(FormatGeneral, GivesStdToCharsTextForEveryKindOfValue) {
+  auto check = [](double value, int digits) {
+    char want[64], got[kMaxGeneralChars];
+    char* want_end =
+        std::to_chars(want, want + sizeof want, value, std::chars_format::general, digits).ptr;
+    char* got_end = FormatGeneral(value, digits, got);
+    ASSERT_EQ(std::string(got, got_end), std::string(want, want_end))
+        << std::hexfloat << value << " with " << digits << " digits";
+  };
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> log_magnitude(-8.0, 20.0);
+  std::uniform_int_distribution<int> digits(1, 17);
+  for (int i = 0; i < 200000; ++i) {
+    const double value = std::pow(10.0, log_magnitude(rng));
+    check((i & 1) ? -value : value, digits(rng));
+    check(static_cast<float>(value), digits(rng));  // The tracker's floats, widened.
+  }
+  for (int k = 0; k < 100000; ++k) check(0.02083333333333 + k / 120.0, 10);  // Frame times.
+  // Exact ties (dyadic values with few digits), the neighbours of powers of ten, and the
+  // values just below a rounding up to the next power.
+  for (int i = 1; i < 4000; ++i) {
+    for (int d = 1; d <= 17; ++d) {
+      check(i / 8.0, d);
+      check(i / 1024.0, d);
+    }
+  }
+  for (int k = -10; k <= 20; ++k) {
+    const double power = std::pow(10.0, k);
+    for (int d = 1; d <= 17; ++d) {
+      for (double v : {power, std::nextafter(power, 0.0), std::nextafter(power, 1e300),
+                       0.95 * power, 0.9999999 * power, 9.5 * power, 0.5 * power}) {
+        check(v, d);
+        check(-v, d);
+      }
+    }
+  }
+  for (double v :
+       {0.0, -0.0, 5e-324, 2.2250738585072014e-308, 1e-300, 1e300, 1.7976931348623157e308,
+        std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+        std::numeric_limits<double>::quiet_NaN(), 0.0001, 0.00009999999999, 123456.0}) {
+    for (int d = 1; d <= 17; ++d) check(v, d);
   }
 }
 

@@ -112,5 +112,43 @@ TEST(AutocorrelationTest, LagsFromAFirstOneAreTheSameNumbers) {
   }
 }
 
+// Any range of lags, computed alone (DirectLags) or added to a frame's range afterwards
+// (FrameAutocorrelator::More), gives the same numbers as all the lags at once, bit for bit,
+// on every kernel: the tracker computes the lags around each peak only as it needs them.
+TEST(AutocorrelationTest, AnyRangeOfLagsGivesTheSameNumbers) {
+  std::mt19937 rng(9);
+  std::normal_distribution<float> noise;
+  std::uniform_int_distribution<int> pick(1, 285);
+  constexpr int kN = 640, kLags = 286, kPad = kDirectPadding;
+  std::vector<float> padded(static_cast<size_t>(kN + 2 * kPad), 0.0f);
+  for (int i = 0; i < kN; ++i) padded[static_cast<size_t>(kPad + i)] = noise(rng);
+  const float* x = padded.data() + kPad;
+  for (Kernel kernel : SupportedKernels()) {
+    std::vector<float> all(static_cast<size_t>(kLags));
+    DirectAutocorrelation(kernel, x, kN, kLags, all.data());
+    for (int trial = 0; trial < 300; ++trial) {
+      int from = pick(rng), to = pick(rng) + 1;
+      if (from > to) std::swap(from, to);
+      std::vector<float> part(static_cast<size_t>(kLags), -1.0f);
+      DirectLags(kernel, x, kN, from, to, part.data());
+      for (int lag = 0; lag < kLags; ++lag) {
+        const bool inside = lag >= from && lag < to;
+        ASSERT_EQ(part[static_cast<size_t>(lag)], inside ? all[static_cast<size_t>(lag)] : -1.0f)
+            << KernelName(kernel) << " lags [" << from << ", " << to << ") lag " << lag;
+      }
+    }
+    // A frame's core range first, then the lags below and above it.
+    FrameAutocorrelator ac(kN, kLags, Route::kDirect, kernel, 25);
+    std::copy(x, x + kN, ac.frame());
+    const float* r = ac.Compute(88, 224);
+    ac.More(25, 88);
+    ac.More(224, kLags);
+    EXPECT_EQ(r[0], all[0]) << KernelName(kernel);
+    for (int lag = 25; lag < kLags; ++lag) {
+      ASSERT_EQ(r[lag], all[static_cast<size_t>(lag)]) << KernelName(kernel) << " lag " << lag;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace headmotion::pitch::internal

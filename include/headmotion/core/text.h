@@ -15,6 +15,13 @@ std::optional<double> ParseDouble(std::string_view text);
 std::optional<long long> ParseInt(std::string_view text);
 // Formats a double with up to `digits` significant digits, shortest form ("0.25", "1e-05").
 std::string FormatDouble(double value, int digits = 9);
+// Writes FormatDouble's text for `digits` in [1, 17] (printf's %.*g, as std::to_chars with
+// chars_format::general writes it) at `out`, which has room for kMaxGeneralChars, and
+// returns its end.
+// The numbers writers print most (fixed notation, up to 17 digits) are formatted from the
+// exact binary value in integer arithmetic, about twice as fast as std::to_chars.
+constexpr int kMaxGeneralChars = 32;
+char* FormatGeneral(double value, int digits, char* out);
 std::string_view Trim(std::string_view text);
 std::vector<std::string_view> Split(std::string_view text, char separator);
 // The lines of a text ended by LF, CRLF or a lone CR (classic Mac OS), without their ends; a
