@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <iostream>
 #include <map>
+#include <string_view>
 
 #include "command.h"
 #include "headmotion/core/file_safety.h"
@@ -51,16 +52,24 @@ int main(int argc, char** argv) {
   auto entries = CommandTable();
   std::sort(entries.begin(), entries.end(),
             [](const CommandEntry& a, const CommandEntry& b) { return a.name < b.name; });
-  std::map<std::string, CommandRunner> runners;
-  for (const auto& entry : entries) runners[entry.name] = entry.setup(app);
   // A first word that names no command is said to be one (CLI11 alone would ask for a
   // subcommand, as if none had been given).
-  if (argc > 1 && argv[1][0] != '-' && runners.count(argv[1]) == 0) {
+  const bool named = argc > 1 && argv[1][0] != '-';
+  const auto is_named = [&](const CommandEntry& entry) { return named && entry.name == argv[1]; };
+  if (named && std::none_of(entries.begin(), entries.end(), is_named)) {
     std::string names;
     for (const auto& entry : entries) names += (names.empty() ? "" : ", ") + entry.name;
     std::cerr << "headmotion: error: unknown command '" << headmotion::EscapeForTerminal(argv[1])
               << "' (commands: " << names << "; headmotion --help)\n";
     return 2;
+  }
+  // The command named is the only one whose options are made (all of them took a
+  // millisecond of every run), unless it describes them all (`generate`: the manual page
+  // and the completion script); without one (--help, --version) every command is listed.
+  const bool all = !named || std::string_view(argv[1]) == "generate";
+  std::map<std::string, CommandRunner> runners;
+  for (const auto& entry : entries) {
+    if (all || is_named(entry)) runners[entry.name] = entry.setup(app);
   }
   // Temporary files are removed and child processes ended on SIGINT and SIGTERM.
   headmotion::InstallInterruptCleanup();
