@@ -19,6 +19,7 @@
 #include "headmotion/pitch/path_finder.h"
 #include "pitch/autocorrelation.h"
 #include "pitch/frame_analyzer.h"
+#include "pitch/frame_kernels.h"
 #include "pitch/speaker_range.h"
 
 namespace headmotion::pitch {
@@ -67,14 +68,14 @@ struct WindowShape {
   // Local mean over one longest period on either side of the centre (not the whole window),
   // so the DC removed is that of the part that dominates the windowed frame.
   double LocalMean(const float* x) const {
-    const float* from = x + half - half_period;
     const int count = 2 * half_period;
-    return ChainedSum(count, [from](int64_t i) { return static_cast<double>(from[i]); }) / count;
+    return internal::ChainedSum(kernel, x + half - half_period, count) / count;
   }
 
   int half = 0, n = 0, half_period = 0;
   std::vector<float> window;
   double sum = 0.0;
+  internal::Kernel kernel = internal::BestKernel();  // For the loops over the frame.
 };
 
 // Peak and intensity of a frame.
@@ -87,26 +88,11 @@ class FrameLevels {
   double Measure(const float* x, double global_peak, FrameAnalysis& out) const {
     const double mean = shape_.LocalMean(x);
     const float* w = shape_.window.data();
-    const double power = ChainedSum(shape_.n,
-                                    [x, w, mean](int64_t k) {
-                                      const double v = x[k] - mean;
-                                      return w[k] * v * v;
-                                    }) /
-                         shape_.sum;
+    const double power = internal::WindowedPower(shape_.kernel, x, w, shape_.n, mean) / shape_.sum;
     // Local peak of the windowed frame within half a longest period of the centre.
-    // In four running maxima (the same maximum in any order), so that the comparisons do
-    // not wait on each other.
     const int lo = std::max(0, shape_.half - shape_.half_period);
     const int hi = std::min(shape_.n, shape_.half + shape_.half_period);
-    double lane[4] = {0.0, 0.0, 0.0, 0.0};
-    int i = lo;
-    for (; i + 4 <= hi; i += 4) {
-      for (int j = 0; j < 4; ++j) {
-        lane[j] = std::max(lane[j], std::abs((x[i + j] - mean) * w[i + j]));
-      }
-    }
-    for (; i < hi; ++i) lane[0] = std::max(lane[0], std::abs((x[i] - mean) * w[i]));
-    const double peak = std::max(std::max(lane[0], lane[1]), std::max(lane[2], lane[3]));
+    const double peak = internal::WindowedPeak(shape_.kernel, x, w, lo, hi, mean);
     out.intensity_db =
         power > 0.0 ? std::max(kMinIntensityDb,
                                static_cast<float>(10.0 * std::log10(power / kReferencePower)))
@@ -168,7 +154,7 @@ class FrameCorrelator {
                  std::vector<Candidate>& candidates) {
     const int n = shape_.n;
     float* frame = autocorrelator_.frame();
-    for (int i = 0; i < n; ++i) frame[i] = static_cast<float>(x[i] - mean) * shape_.window[i];
+    internal::WindowFrame(shape_.kernel, x, shape_.window.data(), n, mean, frame);
     // The lags the peak search and the refinement read; the full-depth heights add the lags
     // around each peak as they need them (Need), so that a frame whose peaks lie in one part
     // of the range does not correlate the rest. Each lag is the same number either way.
