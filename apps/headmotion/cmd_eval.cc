@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include "cli_args.h"
 #include "command.h"
@@ -33,26 +34,54 @@ struct EvalArgs {
 };
 
 // The report folder is checked before the (long) evaluation runs.
-Status PrepareFolder(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
-    return MakeError(ErrorCode::kIo, dir, "",
-                     "cannot create the report folder: " + (ec ? ec.message() : "not a folder"));
+// The report folder, and the folders above it that it needs, made for this run. Unless the
+// report is written (Keep), they are removed again as the run ends, each if it is still
+// empty: a run that fails leaves no folder behind.
+class ReportFolder {
+ public:
+  ReportFolder() = default;
+  ReportFolder(const ReportFolder&) = delete;
+  ReportFolder& operator=(const ReportFolder&) = delete;
+  ~ReportFolder() {
+    for (const std::filesystem::path& dir : made_) {
+      std::error_code ec;
+      std::filesystem::remove(dir, ec);  // Only an empty folder: rmdir.
+    }
   }
-  if (access(dir.c_str(), W_OK) != 0) {
-    return MakeError(ErrorCode::kIo, dir, "", "the report folder is not writable");
+
+  Status Make(const std::string& dir) {
+    std::error_code ec;
+    for (std::filesystem::path p = std::filesystem::absolute(dir, ec); !ec && !p.empty();
+         p = p.parent_path()) {
+      if (std::filesystem::exists(p, ec) || p == p.parent_path()) break;
+      made_.push_back(p);  // Deepest first, the order to remove them in.
+    }
+    std::filesystem::create_directories(dir, ec);
+    if (ec || !std::filesystem::is_directory(dir)) {
+      return MakeError(ErrorCode::kIo, dir, "",
+                       "cannot create the report folder: " + (ec ? ec.message() : "not a folder"));
+    }
+    if (access(dir.c_str(), W_OK) != 0) {
+      return MakeError(ErrorCode::kIo, dir, "", "the report folder is not writable");
+    }
+    return Status::Ok();
   }
-  return Status::Ok();
-}
+
+  void Keep() { made_.clear(); }
+
+ private:
+  std::vector<std::filesystem::path> made_;
+};
 
 int RunStyles(const EvalArgs& args, const evaluation::EvalParams& params,
-              const std::function<void(const evaluation::EvalProgress&)>& progress) {
+              const std::function<void(const evaluation::EvalProgress&)>& progress,
+              ReportFolder& folder) {
   Result<evaluation::StyleReport> report =
       evaluation::RunStyleEvaluation(args.request, params, {}, progress);
   if (!report) return cli::ReportError(report.error());
   Status written = evaluation::WriteStyleReport(*report, args.output);
   if (!written) return cli::ReportError(written.error());
+  folder.Keep();
   if (!args.quiet) {
     std::cout << "styles: " << report->runs.size() << " syntheses, "
               << FormatDouble(100.0 * report->accuracy, 3)
@@ -86,8 +115,9 @@ int Run(const EvalArgs& args) {
     Status set = evaluation::SetSynthesisParam(&params.synthesis, assignment);
     if (!set) return cli::ReportError(set.error());
   }
-  // The report folder only once the arguments hold: a refused run leaves none behind.
-  Status ready = PrepareFolder(args.output);
+  // The report folder only once the arguments hold, and removed again if the run fails.
+  ReportFolder folder;
+  Status ready = folder.Make(args.output);
   if (!ready) return cli::ReportError(ready.error());
   const bool terminal = isatty(STDERR_FILENO) != 0 && !args.quiet;
   std::function<void(const evaluation::EvalProgress&)> progress;
@@ -99,11 +129,12 @@ int Run(const EvalArgs& args) {
       std::fflush(stderr);
     };
   }
-  if (args.styles) return RunStyles(args, params, progress);
+  if (args.styles) return RunStyles(args, params, progress, folder);
   Result<evaluation::EvalReport> report = evaluation::RunEvaluation(args.request, params, progress);
   if (!report) return cli::ReportError(report.error());
   Status written = evaluation::WriteReport(*report, args.output);
   if (!written) return cli::ReportError(written.error());
+  folder.Keep();
   if (!args.quiet) {
     std::cout << "evaluated " << report->takes.size() << " held-out take(s) in "
               << FormatDouble(report->runtime_s, 3)

@@ -56,12 +56,21 @@ TEST(EvalCli, ABadSynthesisParamIsOneLineAndLeavesNoReportFolder) {
   EXPECT_FALSE(std::filesystem::exists(dir));
 }
 
-TEST(EvalCli, NoHoldoutIsOneLine) {
+// A run that fails once it has started (here: no take held out) removes the report folder
+// it made, and the folder above it that it made for it, but not a folder that was there.
+TEST(EvalCli, NoHoldoutIsOneLineAndLeavesNoReportFolder) {
   if (!headmotion::testing::HaveShared()) GTEST_SKIP() << "no shared corpus";
-  const auto r = RunCli(
-      {"eval", SharedPath("corpus/manifest.json"), "-o", (TempDir() / "eval_cli_none").string()});
+  const auto parent = TempDir() / "eval_cli_none";
+  std::filesystem::remove_all(parent);
+  const auto r =
+      RunCli({"eval", SharedPath("corpus/manifest.json"), "-o", (parent / "report").string()});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(parent));
+  std::filesystem::create_directories(parent);
+  const auto again = RunCli({"eval", SharedPath("corpus/manifest.json"), "-o", parent.string()});
+  EXPECT_NE(again.exit_code, 0);
+  EXPECT_TRUE(std::filesystem::is_directory(parent));
 }
 
 TEST(EvalCli, HoldoutWritesTheReport) {
