@@ -69,7 +69,6 @@ class FrameAutocorrelator {
   // out which lags it needs from the ones it has; nothing to do on the FFT route.
   void More(int from, int to);
   bool has_every_lag() const { return route_ == Route::kFft; }
-  int first() const { return first_; }
 
   Route route() const { return route_; }
   int n() const { return n_; }

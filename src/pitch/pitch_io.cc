@@ -1,7 +1,6 @@
 #include "headmotion/pitch/pitch_io.h"
 
 #include <algorithm>
-#include <charconv>
 #include <condition_variable>
 #include <mutex>
 #include <nlohmann/json.hpp>
