@@ -7,12 +7,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
 #include <random>
+#include <string>
+#include <unordered_map>
+#include <vector>
 
 #include "headmotion/core/text.h"
 
@@ -140,8 +145,8 @@ Error UnreadableError(const std::string& path, int error_number) {
     case ENAMETOOLONG:
       return MakeError(ErrorCode::kInvalidArgument, path, "", "the name is too long");
     default:
-      return MakeError(ErrorCode::kIo, path, "", std::string("cannot read: ") +
-                                                     std::strerror(error_number));
+      return MakeError(ErrorCode::kIo, path, "",
+                       std::string("cannot read: ") + std::strerror(error_number));
   }
 }
 
@@ -177,7 +182,8 @@ Status ReadBounded(int fd, const std::string& name, uint64_t limit,
     const ssize_t n = read(fd, buffer, sizeof buffer);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) {
-      return MakeError(ErrorCode::kIo, name, "", std::string("read failed: ") + std::strerror(errno));
+      return MakeError(ErrorCode::kIo, name, "",
+                       std::string("read failed: ") + std::strerror(errno));
     }
     if (n == 0) return Status::Ok();
     total += static_cast<uint64_t>(n);
@@ -321,25 +327,71 @@ std::string TemporaryPathBeside(const std::string& target, const std::string& su
       .string();
 }
 
+namespace {
+
+// The hidden entries (names starting with '.') of each folder written to, listed once per
+// process: a batch writing thousands of outputs into one folder would otherwise read the
+// whole folder for each of them (2.5 ms for 9000 entries). Temporaries left by processes that
+// died are what is looked for; those that die while this one runs are left to the next.
+class HiddenEntries {
+ public:
+  // Calls `visit(name)` for each hidden entry of `dir`; an entry it returns true for (removed)
+  // is forgotten.
+  template <typename Visit>
+  void ForEach(const fs::path& dir, Visit&& visit) {
+    std::error_code ec;
+    fs::path key = fs::absolute(dir, ec).lexically_normal();
+    if (ec) key = dir;
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = folders_.find(key.string());
+    if (it == folders_.end()) it = folders_.emplace(key.string(), List(dir)).first;
+    std::vector<std::string>& names = it->second;
+    names.erase(std::remove_if(names.begin(), names.end(), visit), names.end());
+  }
+
+ private:
+  static std::vector<std::string> List(const fs::path& dir) {
+    std::vector<std::string> names;
+    DIR* d = opendir(dir.c_str());
+    if (!d) return names;
+    while (const dirent* e = readdir(d)) {
+      if (e->d_name[0] == '.' && std::strcmp(e->d_name, ".") != 0 &&
+          std::strcmp(e->d_name, "..") != 0) {
+        names.emplace_back(e->d_name);
+      }
+    }
+    closedir(d);
+    return names;
+  }
+
+  std::mutex mutex_;
+  std::unordered_map<std::string, std::vector<std::string>> folders_;
+};
+
+HiddenEntries& Hidden() {
+  static HiddenEntries entries;
+  return entries;
+}
+
+}  // namespace
+
 void RemoveStaleTemporaries(const std::string& target) {
   const fs::path t(target);
   const fs::path dir = t.has_parent_path() ? t.parent_path() : fs::path(".");
   const std::string name = t.filename().string();
   // Today's names, and the ".<name>.tmp<pid>-<n>" of earlier versions.
   const std::string prefixes[] = {TemporaryPrefix(name), "." + name + ".tmp"};
-  DIR* d = opendir(dir.c_str());
-  if (!d) return;
-  while (const dirent* e = readdir(d)) {
-    const std::string entry = e->d_name;
+  Hidden().ForEach(dir, [&](const std::string& entry) {
     for (const std::string& prefix : prefixes) {
       if (entry.compare(0, prefix.size(), prefix) != 0) continue;
       const long pid = PidAfter(entry, prefix.size());
       if (pid <= 0 || pid == getpid()) continue;
       if (kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // Still running.
       unlink((dir / entry).c_str());
+      return true;
     }
-  }
-  closedir(d);
+    return false;
+  });
 }
 
 }  // namespace headmotion

@@ -146,6 +146,12 @@ TEST(AtomicFileTest, StaleTemporariesOfDeadProcessesAreRemoved) {
   EXPECT_FALSE(fs::exists(older));
   EXPECT_TRUE(fs::exists(alive));  // Its writer may still be at work.
   EXPECT_TRUE(fs::exists(other));  // Another target's.
+  // The folder was listed for the first output: the next target's stale temporary is still
+  // found, and this process's own temporaries (none left after a commit) are not listed.
+  ASSERT_TRUE(WriteFileAtomic((dir / "p.csv").string(), "z").ok());
+  EXPECT_FALSE(fs::exists(other));
+  EXPECT_TRUE(fs::exists(alive));
+  EXPECT_EQ(ReadFile(dir / "p.csv"), "z");
 }
 
 TEST(ExternalOutputTest, CommitRenamesAndAFailureLeavesNothing) {

@@ -115,7 +115,9 @@ void InstallInterruptCleanup();
 std::string TemporaryPathBeside(const std::string& target, const std::string& suffix = "");
 
 // Removes temporaries beside `target` left by processes that no longer run (killed by
-// SIGKILL or a power cut). Temporaries of running processes are left alone.
+// SIGKILL or a power cut). Temporaries of running processes are left alone. Each folder is
+// listed once per process (its hidden entries kept), so that writing many outputs into one
+// folder does not read it once for each.
 void RemoveStaleTemporaries(const std::string& target);
 
 // An input argument that may be a pipe, a device or standard input ("-"), made readable as
