@@ -9,27 +9,14 @@ namespace {
 
 // The portable loops: the reference every kernel equals.
 double ChainedSumBaseline(const float* x, int n) {
-  double part[4] = {0.0, 0.0, 0.0, 0.0};
-  int i = 0;
-  for (; i + 4 <= n; i += 4) {
-    for (int j = 0; j < 4; ++j) part[j] += static_cast<double>(x[i + j]);
-  }
-  for (; i < n; ++i) part[0] += static_cast<double>(x[i]);
-  return (part[0] + part[1]) + (part[2] + part[3]);
+  return ChainedTerms(n, [x](int64_t i) { return static_cast<double>(x[i]); });
 }
 
 double WindowedPowerBaseline(const float* x, const float* w, int n, double mean) {
-  double part[4] = {0.0, 0.0, 0.0, 0.0};
-  auto term = [&](int k) {
+  return ChainedTerms(n, [x, w, mean](int64_t k) {
     const double v = x[k] - mean;
     return w[k] * v * v;
-  };
-  int i = 0;
-  for (; i + 4 <= n; i += 4) {
-    for (int j = 0; j < 4; ++j) part[j] += term(i + j);
-  }
-  for (; i < n; ++i) part[0] += term(i);
-  return (part[0] + part[1]) + (part[2] + part[3]);
+  });
 }
 
 double WindowedPeakBaseline(const float* x, const float* w, int lo, int hi, double mean) {

@@ -7,9 +7,24 @@
 // operations in the same order (no fused multiply-add), and maxima do not depend on order.
 #pragma once
 
+#include <cstdint>
+
 #include "pitch/autocorrelation.h"
 
 namespace headmotion::pitch::internal {
+
+// The sum of term(i) over i in [0, n) in the four chains (i mod 4, the tail in the first),
+// so that the additions do not wait on each other: the portable form of every sum here.
+template <typename Term>
+double ChainedTerms(int64_t n, Term&& term) {
+  double part[4] = {0.0, 0.0, 0.0, 0.0};
+  int64_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    for (int j = 0; j < 4; ++j) part[j] += term(i + j);
+  }
+  for (; i < n; ++i) part[0] += term(i);
+  return (part[0] + part[1]) + (part[2] + part[3]);
+}
 
 // The sum of x[0, n) as doubles, in the four chains.
 double ChainedSum(Kernel kernel, const float* x, int n);

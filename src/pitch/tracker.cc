@@ -34,19 +34,6 @@ Error ParamError(const std::string& message) {
   return MakeError(ErrorCode::kInvalidArgument, message);
 }
 
-// Sum of term(i) over i in [0, n) in four running sums (i mod 4, the tail in the first), so
-// that the additions do not wait on each other.
-template <typename Term>
-double ChainedSum(int64_t n, Term&& term) {
-  double part[4] = {0.0, 0.0, 0.0, 0.0};
-  int64_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    for (int j = 0; j < 4; ++j) part[j] += term(i + j);
-  }
-  for (; i < n; ++i) part[0] += term(i);
-  return (part[0] + part[1]) + (part[2] + part[3]);
-}
-
 // The Hanning window of Boersma (1993) and its frame geometry at one sample rate:
 // window length 2 * half samples (a whole number of samples close to periods_per_window
 // periods of the floor), centred between samples half - 1 and half.
@@ -572,7 +559,7 @@ SignalLevels MeasureLevels(const float* x, int64_t n, SignalLevels levels = {}, 
   if (n <= 0) return levels;
   if (first) levels.lo = levels.hi = x[0];
   float lo = levels.lo, hi = levels.hi;
-  levels.sum += ChainedSum(n, [x, &lo, &hi](int64_t i) {
+  levels.sum += internal::ChainedTerms(n, [x, &lo, &hi](int64_t i) {
     lo = std::min(lo, x[i]);
     hi = std::max(hi, x[i]);
     return static_cast<double>(x[i]);
@@ -614,9 +601,9 @@ double GlobalPeak(double mean, float lo, float hi) {
 }
 
 // MeasureLevels of a decoded signal that arrives in blocks of any size, with the same numbers
-// as one call over all of it: ChainedSum's four running sums carry over from block to block
+// as one call over all of it: ChainedTerms' four running sums carry over from block to block
 // (a quad that a block leaves incomplete waits for the next), and the last samples that make
-// no quad go to the first sum at the end, as ChainedSum's tail does.
+// no quad go to the first sum at the end, as ChainedTerms' tail does.
 class LevelMeter {
  public:
   void Add(const float* x, int64_t n) {
