@@ -1,5 +1,6 @@
 // Database load time: opening (mapping or reading, validating every checksum and structural
-// rule) the built-in default database, and touching every segment after opening.
+// rule) the built-in default database, touching every segment after opening, and fitting
+// the synthesis' coupling model on it (once per run of `synth`).
 //   build/release/bench/database_bench [--benchmark_filter=...]
 // The database is the one the build made (HEADMOTION_DEFAULT_DB_FILE) or $HEADMOTION_DB.
 #include <benchmark/benchmark.h>
@@ -8,6 +9,7 @@
 #include <string>
 
 #include "headmotion/database/database.h"
+#include "headmotion/synthesis/coupling.h"
 
 namespace {
 
@@ -56,6 +58,20 @@ void BM_ScanSegments(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * db->segment_count()));
 }
 BENCHMARK(BM_ScanSegments)->Unit(benchmark::kMicrosecond);
+
+void BM_FitCouplingModel(benchmark::State& state) {
+  Result<database::Database> db = database::Database::Open(DatabasePath());
+  if (!db) {
+    state.SkipWithError(db.error().ToString().c_str());
+    return;
+  }
+  for (auto _ : state) {
+    const synthesis::CouplingModel model = synthesis::CouplingModel::Fit(*db);
+    benchmark::DoNotOptimize(model.fitted());
+  }
+  state.counters["frames"] = static_cast<double>(db->frame_count());
+}
+BENCHMARK(BM_FitCouplingModel)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

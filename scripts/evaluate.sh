@@ -23,10 +23,12 @@ seeds=10
 start=$(date +%s%N)
 "$bin" eval "$manifest" --leave-one-out --seeds "$seeds" -q -o "$work/now"
 end=$(date +%s%N)
-# The defaults before tuning: stage 1 with M = 24 over all seven phrase features, a 0.8 s
-# return from each join, idle sway alone in pauses.
+# The defaults before tuning: stage 1 with M = 24 over all seven phrase features, stage 2 by
+# the contour alone (no coupling model), a 0.8 s return from each join, seams smoothed over
+# +-0.06 s, idle sway alone in pauses.
 "$bin" eval "$manifest" --leave-one-out --seeds "$seeds" -q -o "$work/before" \
   --synthesis-param match.phrases=24 --synthesis-param match.f0_level_weight=1 \
+  --synthesis-param match.coupling_weight=0 --synthesis-param join.seam_smooth_s=0.06 \
   --synthesis-param join.drift_time_s=0.8 --synthesis-param join.lead_in_s=0 \
   --synthesis-param join.lead_out_s=0
 
@@ -63,8 +65,10 @@ tables() { sed -n '/^## Speech-motion coupling/,/^## Reading/p' "$1" | sed '$d' 
   echo
   echo "The same run with the synthesis defaults before tuning (\`match.phrases = 24\`,"
   echo "\`match.f0_level_weight = 1\`, i.e. stage 1 as in the paper over all seven phrase"
-  echo "features; \`join.drift_time_s = 0.8\`, \`join.lead_in_s = join.lead_out_s = 0\`, i.e."
-  echo "idle sway alone in pauses). The changes and their reasons: evaluation.md, \"Tuning\"."
+  echo "features; \`match.coupling_weight = 0\`, i.e. stage 2 by the pitch contour alone;"
+  echo "\`join.drift_time_s = 0.8\`, \`join.seam_smooth_s = 0.06\`,"
+  echo "\`join.lead_in_s = join.lead_out_s = 0\`, i.e. idle sway alone in pauses). The changes"
+  echo "and their reasons: evaluation.md, \"Tuning\"."
   echo
   tables "$work/before/report.md"
   echo

@@ -252,14 +252,20 @@ int Run(const SynthArgs& args) {
   params.output.translation = !args.export_args.no_translation;
   if (Status valid = params.Validate(); !valid) return cli::ReportError(valid.error());
 
-  // Stage 1's index depends on the database only: built once here rather than once per input.
+  // Stage 1's index and the coupling model depend on the database only: built once here
+  // rather than once per input.
   // The jobs share it read-only (NearestPhrases takes it by const reference).
   synthesis::SynthesisOptions options;
   if (cues) options.cues = &*cues;
   std::optional<synthesis::PhraseIndex> index;
+  std::optional<synthesis::CouplingModel> coupling;
   if (!jobs->empty()) {
     index = synthesis::PhraseIndex::Build(*db);
     options.index = &*index;
+    if (params.match.coupling_weight > 0.0) {
+      coupling = synthesis::CouplingModel::Fit(*db);
+      options.coupling = &*coupling;
+    }
   }
 
   // A pipe or device is read once into a temporary file (before the jobs, so that variants of

@@ -22,9 +22,13 @@ namespace headmotion::bindings {
 namespace {
 
 DatabasePtr Load(database::Database db, std::string file) {
-  auto loaded = std::make_shared<LoadedDatabase>(LoadedDatabase{
-      .db = std::move(db), .index = synthesis::PhraseIndex{}, .file = std::move(file)});
+  auto loaded =
+      std::make_shared<LoadedDatabase>(LoadedDatabase{.db = std::move(db),
+                                                      .index = synthesis::PhraseIndex{},
+                                                      .coupling = synthesis::CouplingModel{},
+                                                      .file = std::move(file)});
   loaded->index = synthesis::PhraseIndex::Build(loaded->db);
+  loaded->coupling = synthesis::CouplingModel::Fit(loaded->db);
   return loaded;
 }
 
@@ -203,6 +207,7 @@ Result<Motion> SynthesizeFile(const LoadedDatabase& db, const std::string& audio
                               const synthesis::SynthesisParams& params) {
   synthesis::SynthesisOptions options;
   options.index = &db.index;
+  options.coupling = &db.coupling;
   Result<synthesis::SynthesisResult> r =
       synthesis::SynthesizeFile(audio_path, db.db, params, options);
   if (!r) return r.error();
@@ -217,6 +222,7 @@ Result<Motion> SynthesizeSamples(const LoadedDatabase& db, std::span<const float
   if (!signal) return signal.error();
   synthesis::SynthesisOptions options;
   options.index = &db.index;
+  options.coupling = &db.coupling;
   Result<synthesis::SynthesisResult> r =
       synthesis::SynthesizeSignal(*signal, db.db, params, options);
   if (!r) return r.error();

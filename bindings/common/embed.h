@@ -36,11 +36,13 @@
 
 namespace headmotion::bindings {
 
-// A database and its stage-1 index, built once and shared read-only by every synthesis and
-// stream that uses it, from any thread (the CLI builds the index once per run likewise).
+// A database, its stage-1 index and its coupling model, built once and shared read-only by every
+// synthesis and stream that uses it, from any thread (the CLI builds the index once per run
+// likewise).
 struct LoadedDatabase {
   database::Database db;
   synthesis::PhraseIndex index;
+  synthesis::CouplingModel coupling;
   std::string file;  // The file it was opened from or written to; empty when only in memory.
 };
 using DatabasePtr = std::shared_ptr<const LoadedDatabase>;

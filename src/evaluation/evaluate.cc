@@ -439,6 +439,7 @@ struct TakeContext {
   const EvalParams* params = nullptr;
   const database::Database* db = nullptr;
   const synthesis::InputAnalysis* input = nullptr;
+  const synthesis::CouplingModel* coupling = nullptr;  // Of db, shared by the runs.
   const audio::Signal* audio = nullptr;  // The held-out take's speech, for the live system.
   std::vector<const AngleSeries*> train_angles = {};
   NoiseModel noise = {};
@@ -521,6 +522,7 @@ Result<SystemRun> RunSystem(const TakeContext& c, size_t s, int k) {
       sp.output.translation = false;
       sp.output.seed = static_cast<uint64_t>(k);
       synthesis::SynthesisOptions options;
+      options.coupling = c.coupling;
       if (s == kGreedy) options.search = synthesis::SearchMode::kGreedy;
       if (s == kNoStage1) sp.match.phrases = 0;
       Result<synthesis::SynthesisResult> r = synthesis::Synthesize(*c.input, *c.db, sp, options);
@@ -627,6 +629,8 @@ Result<TakeEvaluation> EvaluateTake(const corpus::Take& held,
                 .db = &*db,
                 .frames = n,
                 .t0 = analysed.pitch.grid.first_time_s};
+  const synthesis::CouplingModel coupling = synthesis::CouplingModel::Fit(*db);
+  c.coupling = &coupling;
   // The training takes' motion on their own evaluation timelines.
   std::vector<AngleSeries> train_angles;
   for (const database::AnalyzedTake* t : training) {

@@ -1,5 +1,5 @@
 headmotion_module(NAME synthesis
-  SOURCES params.cc direction.cc cues.cc matching.cc path.cc join.cc synthesize.cc synthesize_file.cc stream.cc
+  SOURCES params.cc direction.cc cues.cc coupling.cc matching.cc path.cc join.cc synthesize.cc synthesize_file.cc stream.cc
           osc_cues.cc
   PUBLIC_DEPS headmotion::database
   PRIVATE_DEPS nlohmann_json::nlohmann_json ${OSCPACK_LIBRARY}

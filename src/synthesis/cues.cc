@@ -501,6 +501,15 @@ double CueNodeCost(const PreparedCues& cues, const database::Database& db, int64
   return cost;
 }
 
+bool HasGestureCue(const PreparedCues& cues, double begin_s, double end_s) {
+  for (const Cue& c : cues.list.cues) {
+    if (GestureOf(c.kind) == database::GestureKind::kNone) continue;
+    const CueSpan span = SpanOf(c, cues.params);
+    if (span.begin_s < end_s && span.end_s > begin_s) return true;
+  }
+  return false;
+}
+
 void CheckRecordedGestures(const std::vector<Eigen::Vector3d>& phi, double first_time_s,
                            double step_s, PreparedCues& cues) {
   const auto n = static_cast<int64_t>(phi.size());

@@ -103,11 +103,12 @@ std::vector<PhraseMatch> NearestPhrases(const database::Database& db,
   return NearestPhrases(PhraseIndex::Build(db), normalized, params);
 }
 
-std::vector<std::vector<Candidate>> MatchSegments(const database::Database& db,
-                                                  const InputAnalysis& input, size_t phrase,
-                                                  const std::vector<PhraseMatch>& near,
-                                                  const SynthesisParams& params,
-                                                  const Direction* direction) {
+std::vector<std::vector<Candidate>> MatchSegments(
+    const database::Database& db, const InputAnalysis& input, size_t phrase,
+    const std::vector<PhraseMatch>& near, const SynthesisParams& params, const Direction* direction,
+    const CouplingModel* coupling, std::span<const float> predicted) {
+  const bool coupled = coupling != nullptr && coupling->fitted() &&
+                       params.match.coupling_weight > 0.0 && !predicted.empty();
   const prosody::Phrase& ph = input.segmentation.phrases()[phrase];
   const double c = params.match.c;
   const auto n_keep = static_cast<size_t>(std::max(1, params.match.candidates));
@@ -149,6 +150,21 @@ std::vector<std::vector<Candidate>> MatchSegments(const database::Database& db,
           cand.cost += cand.style + cand.activity;
         }
         list.push_back(cand);
+      }
+    }
+    if (coupled) {
+      // The coupling ranks the pool of the best candidates by the rest of the cost.
+      const size_t pool = std::min(
+          list.size(), static_cast<size_t>(std::max<int64_t>(params.match.coupling_pool, n_keep)));
+      std::partial_sort(list.begin(), list.begin() + static_cast<std::ptrdiff_t>(pool), list.end(),
+                        less);
+      list.resize(pool);
+      const std::span<const float> want = predicted.subspan(
+          static_cast<size_t>(s) * CouplingModel::kDescriptor, CouplingModel::kDescriptor);
+      for (Candidate& cand : list) {
+        cand.coupling = params.match.coupling_weight *
+                        (1.0 - coupling->Agreement(want, coupling->Recorded(cand.segment)));
+        cand.cost += cand.coupling;
       }
     }
     const size_t keep = std::min(n_keep, list.size());

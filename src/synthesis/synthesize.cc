@@ -252,6 +252,10 @@ struct Prepared {
   Direction at_activity_one;
   bool gains_amplitude() const { return direction.activity != 1.0; }
   std::optional<PreparedCues> cues;  // SynthesisOptions::cues, checked and prepared.
+  // With match.coupling_weight > 0: the caller's model or one fitted for this synthesis.
+  std::optional<CouplingModel> own_coupling;
+  const CouplingModel* caller_coupling = nullptr;
+  const CouplingModel* coupling() const { return own_coupling ? &*own_coupling : caller_coupling; }
 };
 
 // `duration_s`: of the audio, what the cues must lie within.
@@ -267,6 +271,13 @@ Result<Prepared> Prepare(const database::Database& db, const SynthesisParams& pa
     out.cues = std::move(*cues);
   }
   out.direction = std::move(*direction);
+  if (params.match.coupling_weight > 0.0) {
+    if (options.coupling != nullptr) {
+      out.caller_coupling = options.coupling;
+    } else {
+      out.own_coupling = CouplingModel::Fit(db);
+    }
+  }
   out.at_activity_one = out.direction;
   out.at_activity_one.activity_cost.clear();
   out.at_activity_one.activity = 1.0;
@@ -296,6 +307,37 @@ Result<DirectedInput> DirectInput(const InputAnalysis& plain, const database::Da
   at->duration_s = plain.duration_s;
   out.at_activity = std::move(*at);
   return out;
+}
+
+// The coupling model's prediction for every input segment (CouplingModel::Predict), empty
+// without a fitted model. A busier or calmer head (direction.activity) is asked of the model
+// too: the predicted speed, in the takes' standard deviations, shifts by activity_weight *
+// ln(activity), as the activity's own cost does (direction.h). Where a gesture cue acts, the
+// cue and not the model says how the head moves: no prediction there, so that every
+// candidate pays the same.
+std::vector<float> PredictedMotion(const CouplingModel* coupling, const InputAnalysis& input,
+                                   const DirectionParams& direction, const PreparedCues* cues) {
+  if (coupling == nullptr || !coupling->fitted()) return {};
+  const prosody::Segmentation& seg = input.segmentation;
+  std::vector<double> intensity(input.pitch.frames.size());
+  for (size_t i = 0; i < intensity.size(); ++i) intensity[i] = input.pitch.frames[i].intensity_db;
+  std::vector<float> predicted = coupling->Predict(seg, intensity);
+  if (direction.activity != 1.0) {
+    const auto shift = static_cast<float>(direction.activity_weight * std::log(direction.activity));
+    for (size_t i = CouplingModel::kSpeedColumn; i < predicted.size();
+         i += CouplingModel::kMotion) {
+      predicted[i] += shift;
+    }
+  }
+  for (size_t s = 0; cues != nullptr && s < seg.segments().size(); ++s) {
+    const prosody::Segment& g = seg.segments()[s];
+    if (HasGestureCue(*cues, seg.pitch().time_s(g.begin),
+                      seg.pitch().time_s(g.end - 1) + seg.step_s())) {
+      std::fill_n(predicted.begin() + static_cast<std::ptrdiff_t>(s) * CouplingModel::kDescriptor,
+                  CouplingModel::kDescriptor, 0.0f);
+    }
+  }
+  return predicted;
 }
 
 // The method on one input: the joined motion on the input's 120 Hz timeline, and `ex` filled
@@ -329,6 +371,9 @@ MotionCurve SynthesizeCurve(const DirectedInput& in, const database::Database& d
   const JoinParams join_params = DirectedJoin(params.join, params.direction);
   SynthesisParams matching = params;
   matching.match = DirectedMatch(params.match, params.direction);
+  const CouplingModel* coupling = prepared.coupling();
+  const std::vector<float> predicted =
+      PredictedMotion(coupling, input, params.direction, prepared.cues ? &*prepared.cues : nullptr);
   for (size_t p = 0; p < phrases.size(); ++p) {
     const prosody::Phrase& ph = phrases[p];
     PhraseChoice pc;
@@ -337,7 +382,8 @@ MotionCurve SynthesizeCurve(const DirectedInput& in, const database::Database& d
     pc.end_s = seg.pitch().time_s(ph.end - 1) + step;
     pc.nearest = NearestPhrases(index, input.phrase_features[p], params.match);
     PhraseLattice pl;
-    pl.candidates = MatchSegments(db, input, p, pc.nearest, matching, &prepared.direction);
+    pl.candidates =
+        MatchSegments(db, input, p, pc.nearest, matching, &prepared.direction, coupling, predicted);
     if (!PrepareLattice(db, seg, ph, pl)) {
       ex.warnings.push_back("phrase at " + FormatDouble(pc.begin_s, 4) +
                             " s: no database segment with motion to match; idle motion there");
@@ -375,6 +421,7 @@ MotionCurve SynthesizeCurve(const DirectedInput& in, const database::Database& d
     Prepared reference;
     reference.direction = prepared.at_activity_one;
     reference.caller_index = &index;
+    reference.caller_coupling = prepared.coupling();
     Explanation unused;
     const MotionCurve at_one =
         SynthesizeCurve(DirectedInput{in.plain, std::nullopt}, db, reference_params, reference,
@@ -604,6 +651,7 @@ std::string ExplanationToJson(const Explanation& ex) {
           {"tail_dist", s.chosen.tail_dist},
           {"style", s.chosen.style},
           {"activity", s.chosen.activity},
+          {"coupling", s.chosen.coupling},
           {"S", s.chosen.cost}}},
         {"transition_cost",
          {{"position", s.transition.position},

@@ -244,7 +244,7 @@ TEST_F(CueSynthesis, NodsShakesAndTiltsAppearAtTheirTimes) {
   const CueKind kinds[] = {CueKind::kNod, CueKind::kShake, CueKind::kTilt};
   for (int i = 0; i < 9; ++i) {
     cues.cues.push_back(
-        {.time_s = 1.0 + 1.3 * i, .kind = kinds[i % 3], .where = "/" + std::to_string(i)});
+        {.time_s = 3.0 + 1.3 * i, .kind = kinds[i % 3], .where = "/" + std::to_string(i)});
   }
   ASSERT_TRUE(CheckCues(cues, duration).ok());
   const motion::HeadTrack plain = Synth(nullptr);

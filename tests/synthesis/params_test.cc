@@ -27,7 +27,7 @@ TEST(SynthesisParams, EveryFieldIsListedOnceAndTheDefaultsAreValid) {
   });
   EXPECT_EQ(fields.size(), names.size());
   // Every member of the four groups (their sizes in scalars, padding aside).
-  EXPECT_EQ(names.size(), 33u);
+  EXPECT_EQ(names.size(), 35u);
 }
 
 TEST(SynthesisParams, TheExplanationRecordsEveryFieldWithItsValue) {
@@ -107,7 +107,7 @@ TEST(SynthesisParams, SetByName) {
 TEST(SynthesisParams, TunableNamesLeaveOutWhatEachRunChooses) {
   const std::vector<std::string> names = TunableSynthesisParamNames();
   const std::set<std::string> set(names.begin(), names.end());
-  EXPECT_EQ(set.size(), 29u);
+  EXPECT_EQ(set.size(), 31u);
   EXPECT_EQ(set.count("output.intensity"), 1u);
   EXPECT_EQ(set.count("match.f0_level_weight"), 1u);
   for (const char* per_run : {"output.fps", "output.seed", "output.still", "output.translation"}) {

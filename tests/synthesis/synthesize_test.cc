@@ -69,6 +69,10 @@ TEST(Synthesize, SeedsGiveVariantsAndTheSameSeedTheSameMotion) {
 TEST(Synthesize, ViterbiPathCostsNoMoreThanGreedy) {
   const InputAnalysis in = SelfInput(20.0, 2);
   SynthesisParams params;
+  // No repeat penalties, so that both searches see the same lattice in every phrase (a
+  // penalty depends on the segments earlier phrases chose, and the search again on the path).
+  params.path.repeat_window_s = 0.0;
+  params.path.repeat_passes = 0;
   Result<SynthesisResult> v = Synthesize(in, SyntheticDb(), params);
   Result<SynthesisResult> g =
       Synthesize(in, SyntheticDb(), params, {.search = SearchMode::kGreedy});

@@ -145,6 +145,10 @@ Result<PreparedCues> PrepareCueShapes(const database::Database& db, const CuePar
 double CueNodeCost(const PreparedCues& cues, const database::Database& db, int64_t segment,
                    double begin_s, double end_s);
 
+// Whether the span of a nod, shake or tilt cue overlaps [begin_s, end_s): there the cue, not
+// the coupling model, says how the head moves.
+bool HasGestureCue(const PreparedCues& cues, double begin_s, double end_s);
+
 // Marks in cues.recorded the gesture cues that the joined motion `phi` (rotation vectors
 // around the neutral pose, frame 0 at first_time_s, frame interval step_s) already holds: a
 // gesture of the kind whose peak is within tolerance_s of the cue and whose amplitude reaches

@@ -6,7 +6,8 @@
 //   NearestPhrases (stage 1): the M database phrases nearest to an input phrase.
 //   MatchSegments (stage 2): for each input segment of the phrase, the N best usable
 //     segments of those phrases by Dtotal = c * Pdist + (1 - c) * Ldist, with the segment cost
-//     S = Dtotal + tail term.
+//     S = Dtotal + tail term; with a coupling model, the best MatchParams::coupling_pool of
+//     them also pay for moving unlike the motion it predicts (coupling.h).
 //
 //   Result<InputAnalysis> in = AnalyzeInput(signal, db);
 //   for (size_t p = 0; p < in->segmentation.phrases().size(); ++p) {
@@ -24,6 +25,7 @@
 #include "headmotion/pitch/tracker.h"
 #include "headmotion/prosody/features.h"
 #include "headmotion/prosody/segmentation.h"
+#include "headmotion/synthesis/coupling.h"
 #include "headmotion/synthesis/direction.h"
 #include "headmotion/synthesis/params.h"
 
@@ -87,17 +89,21 @@ struct Candidate {
   double tail_dist = 0.0;  // |tail_db - tail_in| / input segment length.
   double style = 0.0;      // Direction::StyleCostOf its take (0 without --style-weight).
   double activity = 0.0;   // Direction::ActivityCostOf the segment (0 at activity 1).
-  double cost = 0.0;       // S = dtotal + tail_weight * tail_dist + style + activity.
+  double coupling = 0.0;   // coupling_weight * (1 - agreement with the predicted motion).
+  double cost = 0.0;       // S = dtotal + tail_weight * tail_dist + style + activity + coupling.
 };
 
 // Stage 2 for every segment of input phrase `phrase`: per segment the `params.match.candidates`
-// lowest-cost candidates, lowest first, ties by segment index. Every list is non-empty when
-// `near` holds a phrase with a usable segment (of a take `direction` allows). `direction`:
-// params.direction prepared (PrepareDirection); null for every take at no extra cost.
+// lowest-cost candidates, lowest first, ties by segment index. `coupling` and `predicted`
+// (CouplingModel::Predict of the input): the coupling term; none when either is missing. Every list
+// is non-empty when `near` holds a phrase with a usable segment (of a take `direction` allows).
+// `direction`: params.direction prepared (PrepareDirection); null for every take at no extra cost.
 std::vector<std::vector<Candidate>> MatchSegments(const database::Database& db,
                                                   const InputAnalysis& input, size_t phrase,
                                                   const std::vector<PhraseMatch>& near,
                                                   const SynthesisParams& params,
-                                                  const Direction* direction = nullptr);
+                                                  const Direction* direction = nullptr,
+                                                  const CouplingModel* coupling = nullptr,
+                                                  std::span<const float> predicted = {});
 
 }  // namespace headmotion::synthesis

@@ -36,6 +36,16 @@ struct MatchParams {
   // contours (semitones re the phrase mean); Ldist: |len_db - len_in| / len_in of the pitch
   // segments. c weighs a semitone of contour difference against a 100 % length difference.
   double c = 0.5;
+  // Stage 2: a candidate pays coupling_weight * (1 - cos) more, cos the agreement (cosine) of
+  // its recorded motion with the motion that the database's coupling model predicts from the
+  // input's speech over the input segment (synthesis/coupling.h; docs/synthesis.md,
+  // "Coupling"; 1 - cos lies in [0, 2]). 0 = off, as in the paper. The streaming synthesiser does not use it: at an
+  // onset it knows only the lookahead of the segment's speech (docs/streaming.md).
+  double coupling_weight = 5.0;
+  // The coupling term ranks only the coupling_pool best candidates by the rest of the cost
+  // (at least `candidates`), so that it cannot bring in a segment that fits the input's
+  // contour or length badly (its motion would be warped far to fit).
+  int coupling_pool = 48;
 };
 
 // The path cost sum_k (alpha * S_k + beta * G_k,k+1) of section 3.2.2.
@@ -75,7 +85,7 @@ struct JoinParams {
   double drift_time_s = 0.3;
   // Seams are smoothed over +-seam_smooth_s: a Gaussian-smoothed copy (sigma = half of it) is
   // blended in with a triangular weight, making the velocity continuous.
-  double seam_smooth_s = 0.06;
+  double seam_smooth_s = 0.12;
   // Around each phrase: the recorded motion that preceded the first chosen segment in its
   // take is played into the pause before the phrase (up to lead_in_s), and the motion that
   // followed the last chosen segment into the pause after it (up to lead_out_s); each takes
@@ -167,6 +177,8 @@ void VisitSynthesisParams(Params& params, Visit&& visit) {
   visit(ParamInfo{.name = "match.f0_level_weight"}, m.f0_level_weight);
   visit(ParamInfo{.name = "match.candidates", .min = 1}, m.candidates);
   visit(ParamInfo{.name = "match.c", .max = 1}, m.c);
+  visit(ParamInfo{.name = "match.coupling_weight"}, m.coupling_weight);
+  visit(ParamInfo{.name = "match.coupling_pool", .min = 1, .max = kInf}, m.coupling_pool);
   auto& p = params.path;
   visit(ParamInfo{.name = "path.alpha"}, p.alpha);
   visit(ParamInfo{.name = "path.beta"}, p.beta);

@@ -115,6 +115,9 @@ struct SynthesisOptions {
   // Stage 1's index of the database, when the caller keeps one for many inputs; built per
   // call otherwise. Must come from the same database.
   const PhraseIndex* index = nullptr;
+  // The database's coupling model (CouplingModel::Fit), likewise kept by a caller for many
+  // inputs; fitted per call otherwise (when match.coupling_weight > 0).
+  const CouplingModel* coupling = nullptr;
   // How SynthesizeFile and SynthesizeToFile read a file (Synthesize and SynthesizeSignal do
   // not use them). file.whole_below_s is the one threshold of both how pitch is tracked and
   // how the file is synthesised: a file up to that long whole, a longer one in `parts`.
