@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
+#include <optional>
 #include <string>
 
 #include "headmotion/database/database.h"
@@ -41,12 +42,19 @@ void BM_OpenRead(benchmark::State& state) { Open(state, false); }
 BENCHMARK(BM_OpenMapped)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenRead)->Unit(benchmark::kMillisecond);
 
-void BM_ScanSegments(benchmark::State& state) {
+// The database opened once, or the benchmark skipped with the reason.
+std::optional<database::Database> OpenOrSkip(benchmark::State& state) {
   Result<database::Database> db = database::Database::Open(DatabasePath());
   if (!db) {
     state.SkipWithError(db.error().ToString().c_str());
-    return;
+    return std::nullopt;
   }
+  return std::move(*db);
+}
+
+void BM_ScanSegments(benchmark::State& state) {
+  std::optional<database::Database> db = OpenOrSkip(state);
+  if (!db) return;
   for (auto _ : state) {
     double sum = 0.0;
     for (size_t s = 0; s < db->segment_count(); ++s) {
@@ -60,11 +68,8 @@ void BM_ScanSegments(benchmark::State& state) {
 BENCHMARK(BM_ScanSegments)->Unit(benchmark::kMicrosecond);
 
 void BM_FitCouplingModel(benchmark::State& state) {
-  Result<database::Database> db = database::Database::Open(DatabasePath());
-  if (!db) {
-    state.SkipWithError(db.error().ToString().c_str());
-    return;
-  }
+  std::optional<database::Database> db = OpenOrSkip(state);
+  if (!db) return;
   for (auto _ : state) {
     const synthesis::CouplingModel model = synthesis::CouplingModel::Fit(*db);
     benchmark::DoNotOptimize(model.fitted());

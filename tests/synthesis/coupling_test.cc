@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "headmotion/synthesis/synthesize.h"
@@ -60,6 +61,20 @@ class DefaultCoupling : public ::testing::Test {
     model_ = CouplingModel::Fit(*db_);
     ASSERT_TRUE(model_.fitted());
   }
+  // Speech in no take, analysed for the default database.
+  std::optional<InputAnalysis> LibriVox() const {
+    Result<audio::Signal> clip = audio::DecodeMono(testing::kLibriVoxClip);
+    if (!clip) return std::nullopt;
+    Result<InputAnalysis> in = AnalyzeInput(*clip, *db_);
+    if (!in) return std::nullopt;
+    return std::move(*in);
+  }
+  std::vector<float> Predicted(const InputAnalysis& in) const {
+    std::vector<double> intensity;
+    for (const pitch::PitchFrame& f : in.pitch.frames) intensity.push_back(f.intensity_db);
+    return model_.Predict(in.segmentation, intensity);
+  }
+
   const database::Database* db_ = nullptr;
   CouplingModel model_;
 };
@@ -121,13 +136,9 @@ TEST_F(DefaultCoupling, StageTwoChoosesSegmentsThatMoveAsPredicted) {
   // Speech in no take: the chosen segments agree with the prediction better with the term
   // than without it.
   if (!std::filesystem::exists(testing::kLibriVoxClip)) GTEST_SKIP() << "no LibriVox clip";
-  Result<audio::Signal> clip = audio::DecodeMono(testing::kLibriVoxClip);
-  ASSERT_TRUE(clip.ok());
-  Result<InputAnalysis> in = AnalyzeInput(*clip, *db_);
-  ASSERT_TRUE(in.ok());
-  std::vector<double> intensity;
-  for (const pitch::PitchFrame& f : in->pitch.frames) intensity.push_back(f.intensity_db);
-  const std::vector<float> predicted = model_.Predict(in->segmentation, intensity);
+  const std::optional<InputAnalysis> in = LibriVox();
+  ASSERT_TRUE(in.has_value());
+  const std::vector<float> predicted = Predicted(*in);
   auto mean_agreement = [&](double weight) {
     SynthesisParams params;
     params.match.coupling_weight = weight;
@@ -156,13 +167,9 @@ TEST_F(DefaultCoupling, ThePoolBoundsWhatTheTermCanBringIn) {
   // The term only reorders the coupling_pool best candidates by the rest of the cost: with a
   // pool as large as the candidates kept, the same segments are kept as without it.
   if (!std::filesystem::exists(testing::kLibriVoxClip)) GTEST_SKIP() << "no LibriVox clip";
-  Result<audio::Signal> clip = audio::DecodeMono(testing::kLibriVoxClip);
-  ASSERT_TRUE(clip.ok());
-  Result<InputAnalysis> in = AnalyzeInput(*clip, *db_);
-  ASSERT_TRUE(in.ok());
-  std::vector<double> intensity;
-  for (const pitch::PitchFrame& f : in->pitch.frames) intensity.push_back(f.intensity_db);
-  const std::vector<float> predicted = model_.Predict(in->segmentation, intensity);
+  const std::optional<InputAnalysis> in = LibriVox();
+  ASSERT_TRUE(in.has_value());
+  const std::vector<float> predicted = Predicted(*in);
   SynthesisParams params;
   params.match.coupling_pool = params.match.candidates;
   SynthesisParams off = params;
