@@ -253,8 +253,7 @@ int Run(const SynthArgs& args) {
   if (Status valid = params.Validate(); !valid) return cli::ReportError(valid.error());
 
   // Stage 1's index and the coupling model depend on the database only: built once here
-  // rather than once per input.
-  // The jobs share it read-only (NearestPhrases takes it by const reference).
+  // rather than once per input. The jobs share them read-only.
   synthesis::SynthesisOptions options;
   if (cues) options.cues = &*cues;
   std::optional<synthesis::PhraseIndex> index;

@@ -36,8 +36,8 @@
 
 namespace headmotion::bindings {
 
-// A database, its stage-1 index and its coupling model, built once and shared read-only by every
-// synthesis and stream that uses it, from any thread (the CLI builds the index once per run
+// A database, its stage-1 index and its coupling model, built once and shared read-only by
+// every synthesis and stream that uses it, from any thread (the CLI builds both once per run
 // likewise).
 struct LoadedDatabase {
   database::Database db;

@@ -4,7 +4,7 @@
 //
 // Per frame, the speech is described by five columns: log F0 (linear through unvoiced
 // stretches), intensity (dB), their time derivatives and voicing, each box-smoothed over
-// CouplingParams::smooth_s and standardised over the take (the speaker's level removed). The
+// kSmoothS (0.5 s) and standardised over the take (the speaker's level removed). The
 // motion by four: the angular velocity's three components and the angular speed, smoothed the
 // same way and standardised over the take. A ridge regression over all takes' frames maps the
 // first to the second. The database's mirrored copies cancel what prosody cannot tell (the
@@ -51,7 +51,8 @@ class CouplingModel {
   double smooth_s() const { return smooth_s_; }
   // The recorded motion of database segment `segment` (standardised): kDescriptor values.
   std::span<const float> Recorded(int64_t segment) const;
-  // The predicted motion of each input segment, kDescriptor values each.
+  // The predicted motion of each input segment, kDescriptor values each; the speech is
+  // standardised over the whole input, as a take's over the take.
   std::vector<float> Predict(const prosody::Segmentation& segmentation,
                              std::span<const double> intensity_db) const;
   // Predicted motion per frame (frames x kMotion) from standardised speech columns.
@@ -72,9 +73,10 @@ class CouplingModel {
 
  private:
   bool fitted_ = false;
-  double smooth_s_ = 0.5;
+  double smooth_s_ = kSmoothS;
   std::array<bool, kMotion> used_{};
-  std::vector<double> weights_;  // (kSpeech + 1) x kMotion, row-major; row 0 the intercept.
+  // Per motion column its intercept and its kSpeech weights: kMotion x (kSpeech + 1).
+  std::vector<double> weights_;
   std::vector<float> recorded_;  // segment_count x kDescriptor.
 };
 
