@@ -425,6 +425,12 @@ TEST(OpenFaceCsvTest, InvalidInputsFailWithLocatedMessages) {
       {"frame jump", OpenFaceRows(far), "line 4, column frame", "far beyond"},
       {"bad face id", "frame,face_id,confidence,success,pose_Rx,pose_Ry,pose_Rz\n1,a,1,1,0,0,0\n",
        "line 2, column face_id", "not an integer"},
+      // Beyond long long's range: refused before any conversion.
+      {"huge frame",
+       "frame,confidence,success,pose_Rx,pose_Ry,pose_Rz\n" + std::string(77, '4') + ",1,1,0,0,0\n",
+       "line 2, column frame", "not an integer"},
+      {"huge integral frame", "frame,confidence,success,pose_Rx,pose_Ry,pose_Rz\n1e300,1,1,0,0,0\n",
+       "line 2, column frame", "not an integer"},
   };
   for (const Case& c : cases) {
     Result<HeadTrack> t = ParseOpenFaceCsv(c.text, "bad.csv", ImportOptions{});

@@ -56,7 +56,8 @@ Result<long long> CsvTable::Integer(size_t row, size_t column) const {
   if (!v) {
     // Some writers print integral columns as "12.0".
     std::optional<double> d = ParseDouble(cell);
-    if (d && *d == static_cast<double>(static_cast<long long>(*d)) && std::abs(*d) < 1e15) {
+    // The range first: converting a double outside long long's range is undefined.
+    if (d && std::abs(*d) < 1e15 && *d == static_cast<double>(static_cast<long long>(*d))) {
       return static_cast<long long>(*d);
     }
     return MakeError(ErrorCode::kFormat, source, Location(row, column),
